@@ -1,0 +1,183 @@
+//! The byte-level primitives every HLA codec is built from: an [`Encoder`] that writes
+//! with alignment padding, and a [`Decoder`] that reads with bounds checks.
+//!
+//! Offsets are relative to the start of the attribute or parameter value: a container
+//! always aligns itself to its own boundary, which is at least that of every member, so
+//! relative and absolute alignment coincide (IEEE 1516.2 §4.13, as OpenRTI and Pitch do).
+
+use super::DecodeError;
+
+/// Writes an HLA-encoded value. Padding bytes are zero.
+#[derive(Debug, Default, Clone)]
+pub struct Encoder {
+    buf: Vec<u8>,
+}
+
+macro_rules! put_num {
+    ($($be:ident, $le:ident, $t:ty;)*) => {$(
+        #[doc = concat!("Writes a big-endian `", stringify!($t), "` (no alignment).")]
+        pub fn $be(&mut self, v: $t) { self.buf.extend_from_slice(&v.to_be_bytes()); }
+        #[doc = concat!("Writes a little-endian `", stringify!($t), "` (no alignment).")]
+        pub fn $le(&mut self, v: $t) { self.buf.extend_from_slice(&v.to_le_bytes()); }
+    )*};
+}
+
+impl Encoder {
+    pub fn new() -> Self {
+        Encoder { buf: Vec::new() }
+    }
+
+    pub fn with_capacity(n: usize) -> Self {
+        Encoder { buf: Vec::with_capacity(n) }
+    }
+
+    /// Current offset from the start of the value.
+    pub fn position(&self) -> usize {
+        self.buf.len()
+    }
+
+    /// Pads with zeros up to the next multiple of `boundary` (1, 2, 4 or 8).
+    pub fn align(&mut self, boundary: usize) {
+        let pad = padding(self.buf.len(), boundary);
+        self.buf.resize(self.buf.len() + pad, 0);
+    }
+
+    pub fn put_u8(&mut self, v: u8) {
+        self.buf.push(v);
+    }
+
+    pub fn put_bytes(&mut self, v: &[u8]) {
+        self.buf.extend_from_slice(v);
+    }
+
+    put_num! {
+        put_u16_be, put_u16_le, u16;
+        put_i16_be, put_i16_le, i16;
+        put_u32_be, put_u32_le, u32;
+        put_i32_be, put_i32_le, i32;
+        put_u64_be, put_u64_le, u64;
+        put_i64_be, put_i64_le, i64;
+        put_f32_be, put_f32_le, f32;
+        put_f64_be, put_f64_le, f64;
+    }
+
+    /// Overwrites 4 bytes at `at` with a big-endian `u32` (used to back-patch lengths).
+    pub fn patch_u32_be(&mut self, at: usize, v: u32) {
+        if let Some(slot) = self.buf.get_mut(at..at + 4) {
+            slot.copy_from_slice(&v.to_be_bytes());
+        }
+    }
+
+    pub fn as_bytes(&self) -> &[u8] {
+        &self.buf
+    }
+
+    pub fn into_bytes(self) -> Vec<u8> {
+        self.buf
+    }
+
+    /// Empties the buffer, keeping its allocation (for hot publish loops).
+    pub fn clear(&mut self) {
+        self.buf.clear();
+    }
+}
+
+/// Reads an HLA-encoded value. Every read is bounds-checked; nothing panics on bad input.
+#[derive(Debug, Clone)]
+pub struct Decoder<'a> {
+    buf: &'a [u8],
+    pos: usize,
+}
+
+macro_rules! get_num {
+    ($($be:ident, $le:ident, $t:ty, $n:literal;)*) => {$(
+        #[doc = concat!("Reads a big-endian `", stringify!($t), "` (no alignment).")]
+        pub fn $be(&mut self) -> Result<$t, DecodeError> { Ok(<$t>::from_be_bytes(self.array::<$n>()?)) }
+        #[doc = concat!("Reads a little-endian `", stringify!($t), "` (no alignment).")]
+        pub fn $le(&mut self) -> Result<$t, DecodeError> { Ok(<$t>::from_le_bytes(self.array::<$n>()?)) }
+    )*};
+}
+
+impl<'a> Decoder<'a> {
+    pub fn new(buf: &'a [u8]) -> Self {
+        Decoder { buf, pos: 0 }
+    }
+
+    /// Current offset from the start of the value.
+    pub fn position(&self) -> usize {
+        self.pos
+    }
+
+    pub fn remaining(&self) -> usize {
+        self.buf.len() - self.pos
+    }
+
+    /// Skips padding up to the next multiple of `boundary`. Padding content is not checked
+    /// (senders must write zeros; receivers tolerate anything, as OpenRTI and Pitch do).
+    /// Padding that runs past the end is an error only if something is read after it.
+    pub fn align(&mut self, boundary: usize) -> Result<(), DecodeError> {
+        let pad = padding(self.pos, boundary);
+        self.take(pad)?;
+        Ok(())
+    }
+
+    /// Takes the next `n` bytes.
+    pub fn take(&mut self, n: usize) -> Result<&'a [u8], DecodeError> {
+        let end = self.pos.checked_add(n).filter(|&e| e <= self.buf.len()).ok_or(DecodeError::Truncated {
+            at: self.pos,
+            needed: n,
+            available: self.buf.len() - self.pos,
+        })?;
+        let out = &self.buf[self.pos..end];
+        self.pos = end;
+        Ok(out)
+    }
+
+    fn array<const N: usize>(&mut self) -> Result<[u8; N], DecodeError> {
+        let mut out = [0u8; N];
+        out.copy_from_slice(self.take(N)?);
+        Ok(out)
+    }
+
+    pub fn get_u8(&mut self) -> Result<u8, DecodeError> {
+        Ok(self.array::<1>()?[0])
+    }
+
+    get_num! {
+        get_u16_be, get_u16_le, u16, 2;
+        get_i16_be, get_i16_le, i16, 2;
+        get_u32_be, get_u32_le, u32, 4;
+        get_i32_be, get_i32_le, i32, 4;
+        get_u64_be, get_u64_le, u64, 8;
+        get_i64_be, get_i64_le, i64, 8;
+        get_f32_be, get_f32_le, f32, 4;
+        get_f64_be, get_f64_le, f64, 8;
+    }
+
+    /// Reads a variable-array element count (HLAinteger32BE) and checks it against what
+    /// is left, so a garbage count cannot make the caller allocate gigabytes.
+    /// `min_element_size` is the smallest encoded size of one element (0 allowed).
+    pub fn get_count(&mut self, min_element_size: usize) -> Result<usize, DecodeError> {
+        let at = self.pos;
+        let raw = self.get_i32_be()?;
+        let count = usize::try_from(raw).map_err(|_| DecodeError::BadCount { at, count: i64::from(raw) })?;
+        if min_element_size > 0 && count.saturating_mul(min_element_size) > self.remaining() {
+            return Err(DecodeError::BadCount { at, count: i64::from(raw) });
+        }
+        Ok(count)
+    }
+
+    /// Succeeds only when every byte was consumed.
+    pub fn finish(&self) -> Result<(), DecodeError> {
+        if self.pos == self.buf.len() {
+            Ok(())
+        } else {
+            Err(DecodeError::TrailingBytes { at: self.pos, count: self.buf.len() - self.pos })
+        }
+    }
+}
+
+/// Zero bytes needed after `offset` to reach a multiple of `boundary`.
+pub fn padding(offset: usize, boundary: usize) -> usize {
+    if boundary <= 1 { 0 } else { (boundary - offset % boundary) % boundary }
+}
