@@ -1,1 +1,4 @@
-//! placeholder
+//! The CB3A / UAVSim federates.
+#![cfg_attr(test, allow(clippy::unwrap_used))]
+
+pub mod models;

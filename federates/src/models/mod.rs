@@ -1,0 +1,1 @@
+//! Sans-IO simulation and autonomy models: world, aircraft, autopilot, sensors, planner, recovery.
