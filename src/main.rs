@@ -1,1 +1,22 @@
-fn main() {}
+//! `cb3a`: one binary in front of the whole product.
+//!
+//! Each subcommand lives in its own module under `cli/`; this file only parses the
+//! command line and turns errors into a message and a non-zero exit code.
+
+mod cli;
+
+use std::process::ExitCode;
+
+use clap::Parser;
+
+fn main() -> ExitCode {
+    let args = cli::Cli::parse();
+    cli::init_tracing(args.verbose);
+    match cli::run(args) {
+        Ok(code) => code,
+        Err(err) => {
+            eprintln!("error: {err}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,62 @@
+//! `cb3a fom ...`: validate FOM modules and print what they hold.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Subcommand;
+
+use super::CliError;
+
+#[derive(Debug, Subcommand)]
+pub enum FomCommand {
+    /// Validate FOM modules (merged with the standard MIM) and print a summary.
+    Check {
+        /// FOM module files (XML of any OMT dialect, or HLA 1.3 .fed), merged in this order.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+    },
+}
+
+pub fn run(cmd: FomCommand) -> Result<ExitCode, CliError> {
+    match cmd {
+        FomCommand::Check { files } => {
+            let model = cb3a_fom::load_modules(&files)?;
+            print!("{}", summary(&model));
+            Ok(ExitCode::SUCCESS)
+        }
+    }
+}
+
+/// What a user wants to see after a check: counts, then each class with its attributes.
+fn summary(model: &cb3a_fom::ObjectModel) -> String {
+    use std::fmt::Write;
+    let mut out = String::new();
+    let attrs: usize = model.object_classes.iter().map(|c| c.attributes.len()).sum();
+    let params: usize = model.interaction_classes.iter().map(|c| c.parameters.len()).sum();
+    let _ = writeln!(
+        out,
+        "OK: {} object classes ({} attributes), {} interaction classes ({} parameters), {} datatypes",
+        model.object_classes.len(),
+        attrs,
+        model.interaction_classes.len(),
+        params,
+        model.datatypes.len()
+    );
+    for (i, class) in model.object_classes.iter().enumerate() {
+        if class.attributes.is_empty() {
+            continue;
+        }
+        let names: Vec<String> =
+            model.all_attributes(i).iter().map(|a| format!("{}: {}", a.name, a.datatype)).collect();
+        let _ = writeln!(out, "  object {}\n    {}", class.qualified_name, names.join("\n    "));
+    }
+    for (i, class) in model.interaction_classes.iter().enumerate() {
+        if class.qualified_name.starts_with("HLAinteractionRoot.HLAmanager") {
+            continue; // the MIM's management interactions would drown the user's own
+        }
+        let names: Vec<String> =
+            model.all_parameters(i).iter().map(|p| format!("{}: {}", p.name, p.datatype)).collect();
+        let _ = writeln!(out, "  interaction {}\n    {}", class.qualified_name, names.join("\n    "));
+    }
+    out
+}

@@ -1,0 +1,51 @@
+//! Command-line front end: argument structs and dispatch.
+
+mod fom;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// CB3A: component-based three-layer autonomy for UAVs, as an HLA-style federation.
+#[derive(Debug, Parser)]
+#[command(name = "cb3a", version, about)]
+pub struct Cli {
+    /// More log output (-v: debug, -vv: trace). RUST_LOG overrides.
+    #[arg(short, long, global = true, action = clap::ArgAction::Count)]
+    pub verbose: u8,
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Read, check and generate code from FOM modules.
+    #[command(subcommand)]
+    Fom(fom::FomCommand),
+}
+
+/// A failed command: the message is shown to the user as is.
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    #[error(transparent)]
+    Fom(#[from] cb3a_fom::FomError),
+    #[error("{0}")]
+    Other(String),
+}
+
+pub fn init_tracing(verbose: u8) {
+    let default = match verbose {
+        0 => "warn",
+        1 => "debug",
+        _ => "trace",
+    };
+    let filter = tracing_subscriber::EnvFilter::try_from_default_env()
+        .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new(default));
+    let _ = tracing_subscriber::fmt().with_env_filter(filter).with_writer(std::io::stderr).try_init();
+}
+
+pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
+    match cli.command {
+        Command::Fom(cmd) => fom::run(cmd),
+    }
+}
