@@ -1,13 +1,45 @@
 //! HLA 1516.2 data encoding.
 //!
 //! [`Encoder`] and [`Decoder`] are the byte-level primitives (alignment, bounds checks);
-//! [`HlaCodec`] is what generated types implement. (The model-driven dynamic codec lands
-//! with issue 2.)
+//! [`HlaCodec`] is what generated types implement; [`TypeCodec`] encodes and decodes a
+//! dynamic [`Value`] for any datatype of an [`ObjectModel`](crate::ObjectModel), driven by
+//! the model alone.
+//!
+//! ```
+//! use cb3a_fom::codec::{TypeCodec, Value};
+//! use cb3a_fom::{DataType, Dialect, Field, FixedRecordData, ObjectModel, RecordEncoding};
+//!
+//! let mut model = ObjectModel::empty(Dialect::Ieee1516_2010);
+//! let field = |name: &str, datatype: &str| Field {
+//!     name: name.into(),
+//!     datatype: datatype.into(),
+//!     semantics: String::new(),
+//! };
+//! model.datatypes.push(DataType::FixedRecord(FixedRecordData {
+//!     name: "Sample".into(),
+//!     encoding: RecordEncoding::Fixed,
+//!     fields: vec![field("a", "HLAoctet"), field("b", "HLAinteger32BE"), field("c", "HLAfloat64BE")],
+//!     semantics: String::new(),
+//!     location: Default::default(),
+//! }));
+//! model.reindex();
+//! let codec = TypeCodec::new(&model, "Sample").unwrap();
+//! let value = Value::Record(vec![Value::UInt(1), Value::Int(2), Value::Float(1.0)]);
+//! let bytes = codec.encode(&value).unwrap();
+//! // a, 3 octets of padding, b, then c on its 8-octet boundary; nothing after c.
+//! assert_eq!(bytes, [1, 0, 0, 0, 0, 0, 0, 2, 0x3f, 0xf0, 0, 0, 0, 0, 0, 0]);
+//! assert_eq!(codec.decode(&bytes).unwrap(), value);
+//! ```
 
 mod buffer;
+mod dynamic;
+mod plan;
 pub mod support;
+mod value;
 
 pub use buffer::{Decoder, Encoder, padding};
+pub use dynamic::{CodecBuilder, MAX_ZERO_SIZE_ELEMENTS, TypeCodec, octet_boundary};
+pub use value::{EncodeError, EncodeErrorKind, PlanError, Value};
 
 /// Bytes could not be decoded as the expected datatype.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
