@@ -1,1 +1,27 @@
 //! Sans-IO simulation and autonomy models: world, aircraft, autopilot, sensors, planner, recovery.
+//!
+//! Everything here is plain data and logic: time comes in as an argument,
+//! randomness comes from a `u64` seed, and nothing touches the middleware, the
+//! clock or threads. The federates wrap these models and move their inputs and
+//! outputs over the wrapper interface. Positions are metres in the local
+//! east-north-up frame around home ([`GeoFrame`]); headings and courses are
+//! radians clockwise from north unless a name ends in `_deg`.
+
+mod aircraft;
+mod autopilot;
+mod geo;
+mod obstacle;
+mod terrain;
+mod wind;
+mod world;
+
+pub use aircraft::{
+    Aircraft, AircraftCommand, AircraftError, AircraftEvent, AircraftParams, AircraftState, G, Phase, Vertical,
+    min_turn_radius,
+};
+pub use autopilot::{Autopilot, AutopilotError, AutopilotOutput, AutopilotParams, Mode, OrbitDirection, Waypoint};
+pub use geo::{GeoError, GeoFrame, Geodetic};
+pub use obstacle::{Obstacle, ObstacleConfig, ObstacleShape};
+pub use terrain::{HeightFieldConfig, Terrain, TerrainConfig};
+pub use wind::{GustConfig, Wind, WindConfig};
+pub use world::{Clearance, Hit, HitTarget, RayHit, World, WorldConfig, WorldError};
