@@ -128,16 +128,29 @@ fn model() -> ObjectModel {
         array("VarRecOFI", "RecOFI", Cardinality::Dynamic, ArrayEncoding::Variable),
         array("VarF64", "HLAfloat64BE", Cardinality::Dynamic, ArrayEncoding::Variable),
         array("Octets3", "HLAoctet", Cardinality::Fixed(3), ArrayEncoding::Fixed),
-        record("RecStr", &[("a", "HLAoctet"), ("s", "HLAASCIIstring"), ("b", "HLAoctet"), ("c", "HLAfloat64BE")]),
+        record(
+            "RecStr",
+            &[("a", "HLAoctet"), ("s", "HLAASCIIstring"), ("b", "HLAoctet"), ("c", "HLAfloat64BE")],
+        ),
         enumerated("Kind32", "HLAinteger32BE", &[("One", 1), ("Two", 2)]),
         enumerated("Kind8", "HLAoctet", &[("One", 1)]),
-        variant("VarF64Oct", "Kind32", &[("One", "HLAfloat64BE"), ("Two", "HLAoctet")], VariantEncoding::Variant),
+        variant(
+            "VarF64Oct",
+            "Kind32",
+            &[("One", "HLAfloat64BE"), ("Two", "HLAoctet")],
+            VariantEncoding::Variant,
+        ),
         variant("VarOctI32", "Kind8", &[("One", "HLAinteger32BE")], VariantEncoding::Variant),
         variant("VarOctF64", "Kind8", &[("One", "HLAfloat64BE")], VariantEncoding::Variant),
         record("RecVar", &[("a", "HLAoctet"), ("v", "VarOctF64")]),
         record("RecFO", &[("x", "HLAfloat64BE"), ("y", "HLAoctet")]),
         array("FixRecFO2", "RecFO", Cardinality::Fixed(2), ArrayEncoding::Fixed),
-        variant("ExtF64Oct", "Kind32", &[("One", "HLAfloat64BE"), ("Two", "HLAoctet")], VariantEncoding::Extendable),
+        variant(
+            "ExtF64Oct",
+            "Kind32",
+            &[("One", "HLAfloat64BE"), ("Two", "HLAoctet")],
+            VariantEncoding::Extendable,
+        ),
         variant("ExtOctI16", "Kind8", &[("One", "HLAinteger16BE")], VariantEncoding::Extendable),
     ]);
     m.reindex();
@@ -162,7 +175,9 @@ fn case(label: &str) -> Option<(&'static str, Value)> {
         "HLAfloat32BE 1.0" => ("HLAfloat32BE", Float(1.0)),
         "HLAfloat32LE 1.0" => ("HLAfloat32LE", Float(1.0)),
         "HLAinteger64BE -2" => ("HLAinteger64BE", Int(-2)),
-        "rec{octet,ASCIIstring,octet,f64}" => ("RecStr", Record(vec![UInt(7), String("ab".into()), UInt(9), Float(2.0)])),
+        "rec{octet,ASCIIstring,octet,f64}" => {
+            ("RecStr", Record(vec![UInt(7), String("ab".into()), UInt(9), Float(2.0)]))
+        }
         "variant{i32 disc=1 -> f64 1.0 | 2 -> octet}" => ("VarF64Oct", Value::variant(1, Float(1.0))),
         "variant{i32 disc=2 -> octet 0xab}" | "variant(2025){i32 disc=2 -> octet 0xab}" => {
             ("VarF64Oct", Value::variant(2, UInt(0xab)))
@@ -291,7 +306,8 @@ fn openrti_and_pitch_vector_files_reproduced() {
     let Some(dir) = vectors_dir() else { return };
     let model = model();
     let mut seen = std::collections::BTreeSet::new();
-    for file in ["openrti_2023_vectors.txt", "pitch_fedpro_2010_vectors.txt", "pitch_fedpro_2025_vectors.txt"] {
+    for file in ["openrti_2023_vectors.txt", "pitch_fedpro_2010_vectors.txt", "pitch_fedpro_2025_vectors.txt"]
+    {
         let path = dir.join(file);
         let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         let lines = parse_vectors(&text, file);

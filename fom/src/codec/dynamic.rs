@@ -198,7 +198,10 @@ fn enum_value(rep: IntRep, raw: i128) -> i64 {
 
 fn put_enum(node: &Node, rep: IntRep, v: i64, enc: &mut Encoder) -> Result<(), EncodeError> {
     let bits = enum_bits(rep, v).ok_or_else(|| {
-        EncodeError::new(EncodeErrorKind::OutOfRange { datatype: node.name.to_string(), value: v.to_string() })
+        EncodeError::new(EncodeErrorKind::OutOfRange {
+            datatype: node.name.to_string(),
+            value: v.to_string(),
+        })
     })?;
     put_int(rep, bits, enc);
     Ok(())
@@ -232,9 +235,13 @@ fn encode(node: &Node, value: &Value, enc: &mut Encoder) -> Result<(), EncodeErr
         },
         (Kind::Float { .. }, v) => return Err(shape(node, "Float", v)),
         (Kind::OpaqueBasic(1), Value::UInt(u)) => {
-            let bits = int_bits(IntRep { size: 1, big: true, signed: false }, i128::from(*u)).ok_or_else(|| {
-                EncodeError::new(EncodeErrorKind::OutOfRange { datatype: node.name.to_string(), value: u.to_string() })
-            })?;
+            let bits =
+                int_bits(IntRep { size: 1, big: true, signed: false }, i128::from(*u)).ok_or_else(|| {
+                    EncodeError::new(EncodeErrorKind::OutOfRange {
+                        datatype: node.name.to_string(),
+                        value: u.to_string(),
+                    })
+                })?;
             enc.put_u8(bits as u8);
         }
         (Kind::OpaqueBasic(1), v) => return Err(shape(node, "UInt", v)),
@@ -244,7 +251,10 @@ fn encode(node: &Node, value: &Value, enc: &mut Encoder) -> Result<(), EncodeErr
         (Kind::Enum(rep), Value::Enum(v) | Value::Int(v)) => put_enum(node, *rep, *v, enc)?,
         (Kind::Enum(rep), Value::UInt(u)) => {
             let v = i64::try_from(*u).map_err(|_| {
-                EncodeError::new(EncodeErrorKind::OutOfRange { datatype: node.name.to_string(), value: u.to_string() })
+                EncodeError::new(EncodeErrorKind::OutOfRange {
+                    datatype: node.name.to_string(),
+                    value: u.to_string(),
+                })
             })?;
             put_enum(node, *rep, v, enc)?;
         }
@@ -315,7 +325,10 @@ fn encode_variant(
     };
     let selected = plan.select(discriminant);
     if selected.is_none() && !plan.extendable {
-        return Err(EncodeError::new(EncodeErrorKind::NoAlternative { datatype: node.name.to_string(), discriminant }));
+        return Err(EncodeError::new(EncodeErrorKind::NoAlternative {
+            datatype: node.name.to_string(),
+            discriminant,
+        }));
     }
     put_enum(node, plan.disc, discriminant, enc)?;
     let length_at = if plan.extendable {
@@ -367,7 +380,12 @@ fn encode_variant(
 }
 
 /// Reads and checks an element count (or takes the fixed one).
-fn get_count(node: &Node, count: Count, min_elem: usize, dec: &mut Decoder<'_>) -> Result<usize, DecodeError> {
+fn get_count(
+    node: &Node,
+    count: Count,
+    min_elem: usize,
+    dec: &mut Decoder<'_>,
+) -> Result<usize, DecodeError> {
     match count {
         Count::Fixed(n) => {
             if min_elem == 0 && n > MAX_ZERO_SIZE_ELEMENTS {

@@ -35,7 +35,10 @@ pub(crate) enum Count {
 #[derive(Debug, Clone)]
 pub(crate) enum Kind {
     Int(IntRep),
-    Float { double: bool, big: bool },
+    Float {
+        double: bool,
+        big: bool,
+    },
     /// An opaque basic of this many octets.
     OpaqueBasic(usize),
     Enum(IntRep),
@@ -45,7 +48,10 @@ pub(crate) enum Kind {
     /// UTF-16 big-endian code units.
     Unicode(Count),
     Octets(Count),
-    Array { count: Count, elem: Arc<Node> },
+    Array {
+        count: Count,
+        elem: Arc<Node>,
+    },
     Record(Vec<(Arc<str>, Arc<Node>)>),
     Variant(Box<VariantPlan>),
     /// Custom encodings and datatype-less attributes: the raw rest of the value.
@@ -179,10 +185,12 @@ impl<'m> Planner<'m> {
             ArrayEncoding::Variable => true,
             ArrayEncoding::Custom(_) => return Ok(custom(&a.name, elem.boundary)),
         };
-        let dims: &[Cardinality] = if a.cardinality.is_empty() { &[Cardinality::Dynamic] } else { &a.cardinality };
+        let dims: &[Cardinality] =
+            if a.cardinality.is_empty() { &[Cardinality::Dynamic] } else { &a.cardinality };
         let mut counts = Vec::with_capacity(dims.len());
         for (i, c) in dims.iter().enumerate() {
-            let to_usize = |n: u64| usize::try_from(n).map_err(|_| invalid(format!("cardinality {n} too large")));
+            let to_usize =
+                |n: u64| usize::try_from(n).map_err(|_| invalid(format!("cardinality {n} too large")));
             let count = match (*c, variable) {
                 (Cardinality::Fixed(n), false) => Count::Fixed(to_usize(n)?),
                 (Cardinality::Fixed(n), true) => {
@@ -193,7 +201,9 @@ impl<'m> Planner<'m> {
                 (Cardinality::Range(lo, hi), true) if lo <= hi => {
                     Count::Variable { min: to_usize(lo)?, max: to_usize(hi).unwrap_or(usize::MAX) }
                 }
-                (Cardinality::Range(lo, hi), true) => return Err(invalid(format!("empty cardinality [{lo}..{hi}]"))),
+                (Cardinality::Range(lo, hi), true) => {
+                    return Err(invalid(format!("empty cardinality [{lo}..{hi}]")));
+                }
                 (other, false) => {
                     return Err(invalid(format!(
                         "HLAfixedArray needs a fixed cardinality, dimension {} is {other:?}",
@@ -276,14 +286,24 @@ impl<'m> Planner<'m> {
 
     fn variant(&mut self, v: &VariantRecordData) -> Result<Node, PlanError> {
         let invalid = |reason: String| PlanError::Invalid { name: v.name.clone(), reason };
-        let disc_dt = match self.model.datatype(&v.discriminant_type).cloned().or_else(|| builtin(&v.discriminant_type))
+        let disc_dt = match self
+            .model
+            .datatype(&v.discriminant_type)
+            .cloned()
+            .or_else(|| builtin(&v.discriminant_type))
         {
             Some(DataType::Enumerated(e)) => e,
             Some(_) => {
-                return Err(invalid(format!("discriminant type `{}` is not an enumeration", v.discriminant_type)));
+                return Err(invalid(format!(
+                    "discriminant type `{}` is not an enumeration",
+                    v.discriminant_type
+                )));
             }
             None => {
-                return Err(PlanError::Unknown { name: v.discriminant_type.clone(), used_by: v.name.clone() });
+                return Err(PlanError::Unknown {
+                    name: v.discriminant_type.clone(),
+                    used_by: v.name.clone(),
+                });
             }
         };
         let disc = self.int_rep(&disc_dt.representation, &disc_dt.name)?;
@@ -323,7 +343,9 @@ impl<'m> Planner<'m> {
         let extendable = match v.encoding {
             VariantEncoding::Variant => false,
             VariantEncoding::Extendable => true,
-            VariantEncoding::Custom(_) => return Ok(custom(&v.name, alt_boundary.max(usize::from(disc.size)))),
+            VariantEncoding::Custom(_) => {
+                return Ok(custom(&v.name, alt_boundary.max(usize::from(disc.size))));
+            }
         };
         let disc_size = usize::from(disc.size);
         let mut boundary = disc_size.max(alt_boundary);
@@ -345,11 +367,9 @@ fn basic(b: &BasicData) -> Result<Node, PlanError> {
     let size = usize::try_from(b.size_bits / 8).map_err(|_| invalid("size too large".into()))?;
     let big = b.endian == Endian::Big;
     let kind = match (b.kind, size) {
-        (BasicKind::SignedInteger | BasicKind::UnsignedInteger, 1 | 2 | 4 | 8) => Kind::Int(IntRep {
-            size: size as u8,
-            big,
-            signed: b.kind == BasicKind::SignedInteger,
-        }),
+        (BasicKind::SignedInteger | BasicKind::UnsignedInteger, 1 | 2 | 4 | 8) => {
+            Kind::Int(IntRep { size: size as u8, big, signed: b.kind == BasicKind::SignedInteger })
+        }
         (BasicKind::Float, 4 | 8) => Kind::Float { double: size == 8, big },
         // Odd sizes of any kind are carried as raw octets rather than refused.
         _ => Kind::OpaqueBasic(size),
