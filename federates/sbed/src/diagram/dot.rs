@@ -1,0 +1,4 @@
+use crate::Chart;
+pub fn diagram_dot(_c: &Chart) -> String {
+    String::new()
+}

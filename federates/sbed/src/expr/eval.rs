@@ -1,0 +1,224 @@
+//! Evaluation of parsed expressions against the datamodel.
+//!
+//! Semantics follow ECMAScript where the subset overlaps (truthiness, `+` concatenating when a
+//! string is involved, `==` converting numbers and strings), so the W3C tests written for the
+//! ECMAScript datamodel run unchanged.
+
+use std::collections::{BTreeMap, HashMap};
+
+use super::{BinOp, Expr, UnOp};
+use crate::Value;
+use crate::interp::HostFn;
+
+/// Everything an expression can see.
+pub(crate) struct EvalContext<'a> {
+    pub(crate) vars: &'a BTreeMap<String, Value>,
+    pub(crate) functions: &'a HashMap<String, HostFn>,
+    pub(crate) in_state: &'a dyn Fn(&str) -> bool,
+}
+
+fn to_number(v: &Value) -> f64 {
+    match v {
+        Value::Number(n) => *n,
+        Value::Bool(b) => f64::from(u8::from(*b)),
+        Value::Null => 0.0,
+        Value::String(s) if s.trim().is_empty() => 0.0,
+        Value::String(s) => s.trim().parse().unwrap_or(f64::NAN),
+        Value::Undefined | Value::Array(_) | Value::Object(_) => f64::NAN,
+    }
+}
+
+fn loose_eq(a: &Value, b: &Value) -> bool {
+    match (a, b) {
+        (Value::Undefined | Value::Null, Value::Undefined | Value::Null) => true,
+        (Value::Undefined | Value::Null, _) | (_, Value::Undefined | Value::Null) => false,
+        (Value::Number(_) | Value::Bool(_), Value::String(_) | Value::Bool(_))
+        | (Value::String(_) | Value::Bool(_), Value::Number(_)) => to_number(a) == to_number(b),
+        _ => a == b,
+    }
+}
+
+fn compare(op: BinOp, a: &Value, b: &Value) -> bool {
+    if let (Value::String(x), Value::String(y)) = (a, b) {
+        return match op {
+            BinOp::Lt => x < y,
+            BinOp::Le => x <= y,
+            BinOp::Gt => x > y,
+            _ => x >= y,
+        };
+    }
+    let (x, y) = (to_number(a), to_number(b));
+    match op {
+        BinOp::Lt => x < y,
+        BinOp::Le => x <= y,
+        BinOp::Gt => x > y,
+        _ => x >= y,
+    }
+}
+
+fn number_fn(name: &str, args: &[Value]) -> Option<Result<Value, String>> {
+    let name = name.strip_prefix("Math.").unwrap_or(name);
+    let nums: Vec<f64> = args.iter().map(to_number).collect();
+    let unary = |f: fn(f64) -> f64| match nums.as_slice() {
+        [x] => Ok(Value::Number(f(*x))),
+        _ => Err(format!("{name}() takes 1 argument, got {}", nums.len())),
+    };
+    let binary = |f: fn(f64, f64) -> f64| match nums.as_slice() {
+        [x, y] => Ok(Value::Number(f(*x, *y))),
+        _ => Err(format!("{name}() takes 2 arguments, got {}", nums.len())),
+    };
+    Some(match name {
+        "sqrt" => unary(f64::sqrt),
+        "abs" => unary(f64::abs),
+        "sin" => unary(f64::sin),
+        "cos" => unary(f64::cos),
+        "tan" => unary(f64::tan),
+        "atan" => unary(f64::atan),
+        "floor" => unary(f64::floor),
+        "ceil" => unary(f64::ceil),
+        "round" => unary(f64::round),
+        "toRadians" => unary(f64::to_radians),
+        "toDegrees" => unary(f64::to_degrees),
+        "atan2" => binary(f64::atan2),
+        "pow" => binary(f64::powf),
+        "hypot" => binary(f64::hypot),
+        "min" if !nums.is_empty() => Ok(Value::Number(nums.iter().copied().fold(f64::INFINITY, f64::min))),
+        "max" if !nums.is_empty() => {
+            Ok(Value::Number(nums.iter().copied().fold(f64::NEG_INFINITY, f64::max)))
+        }
+        _ => return None,
+    })
+}
+
+/// Evaluates `expr`; the error text becomes the data of the `error.execution` event.
+pub(crate) fn eval(expr: &Expr, cx: &EvalContext<'_>) -> Result<Value, String> {
+    Ok(match expr {
+        Expr::Literal(v) => v.clone(),
+        Expr::Var(name) => match cx.vars.get(name) {
+            Some(v) => v.clone(),
+            None => return Err(format!("`{name}` is not defined")),
+        },
+        Expr::Field(inner, name) => {
+            let base = eval(inner, cx)?;
+            if matches!(base, Value::Undefined | Value::Null) {
+                return Err(format!("cannot read field `{name}` of {}", base.type_name()));
+            }
+            base.field(name)
+        }
+        Expr::Index(inner, index) => {
+            let base = eval(inner, cx)?;
+            let index = eval(index, cx)?;
+            match (&base, &index) {
+                (Value::Array(items), Value::Number(n)) => {
+                    let i = *n as usize;
+                    if n.fract() == 0.0 && *n >= 0.0 {
+                        items.get(i).cloned().unwrap_or_default()
+                    } else {
+                        Value::Undefined
+                    }
+                }
+                (Value::Undefined | Value::Null, _) => {
+                    return Err(format!("cannot index {}", base.type_name()));
+                }
+                (_, key) => base.field(&key.to_string()),
+            }
+        }
+        Expr::Array(items) => Value::Array(items.iter().map(|i| eval(i, cx)).collect::<Result<_, _>>()?),
+        Expr::Unary(UnOp::Neg, e) => Value::Number(-to_number(&eval(e, cx)?)),
+        Expr::Unary(UnOp::Not, e) => Value::Bool(!eval(e, cx)?.truthy()),
+        Expr::Binary(BinOp::And, a, b) => {
+            let a = eval(a, cx)?;
+            if a.truthy() { eval(b, cx)? } else { a }
+        }
+        Expr::Binary(BinOp::Or, a, b) => {
+            let a = eval(a, cx)?;
+            if a.truthy() { a } else { eval(b, cx)? }
+        }
+        Expr::Binary(op, a, b) => {
+            let (a, b) = (eval(a, cx)?, eval(b, cx)?);
+            match op {
+                BinOp::Add => match (&a, &b) {
+                    (Value::String(_) | Value::Array(_) | Value::Object(_), _)
+                    | (_, Value::String(_) | Value::Array(_) | Value::Object(_)) => {
+                        Value::String(format!("{a}{b}"))
+                    }
+                    _ => Value::Number(to_number(&a) + to_number(&b)),
+                },
+                BinOp::Sub => Value::Number(to_number(&a) - to_number(&b)),
+                BinOp::Mul => Value::Number(to_number(&a) * to_number(&b)),
+                BinOp::Div => Value::Number(to_number(&a) / to_number(&b)),
+                BinOp::Rem => Value::Number(to_number(&a) % to_number(&b)),
+                BinOp::Eq => Value::Bool(loose_eq(&a, &b)),
+                BinOp::Ne => Value::Bool(!loose_eq(&a, &b)),
+                BinOp::StrictEq => Value::Bool(a == b),
+                BinOp::StrictNe => Value::Bool(a != b),
+                BinOp::Lt | BinOp::Le | BinOp::Gt | BinOp::Ge => Value::Bool(compare(*op, &a, &b)),
+                // Short-circuit operators returned above; this arm only keeps the match total.
+                BinOp::And | BinOp::Or => Value::Undefined,
+            }
+        }
+        Expr::Call(name, args) => {
+            let args: Vec<Value> = args.iter().map(|a| eval(a, cx)).collect::<Result<_, _>>()?;
+            if name == "In" {
+                return match args.as_slice() {
+                    [Value::String(id)] => Ok(Value::Bool((cx.in_state)(id))),
+                    _ => Err("In() takes one state id string".into()),
+                };
+            }
+            if let Some(f) = cx.functions.get(name) {
+                return f(&args).map_err(|e| format!("{name}(): {e}"));
+            }
+            match number_fn(name, &args) {
+                Some(result) => result?,
+                None => return Err(format!("unknown function `{name}`")),
+            }
+        }
+    })
+}
+
+/// Evaluates a guard to its truthiness.
+pub(crate) fn eval_bool(expr: &Expr, cx: &EvalContext<'_>) -> Result<bool, String> {
+    eval(expr, cx).map(|v| v.truthy())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::expr::parse_expr;
+
+    fn run(text: &str) -> Result<Value, String> {
+        let mut vars = BTreeMap::new();
+        vars.insert("Var1".to_string(), Value::Number(2.0));
+        vars.insert(
+            "_event".to_string(),
+            Value::object([
+                ("name", Value::from("pos")),
+                ("data", Value::object([("altitude", Value::from(120.0))])),
+            ]),
+        );
+        let functions = HashMap::new();
+        let in_state = |s: &str| s == "s1";
+        let cx = EvalContext { vars: &vars, functions: &functions, in_state: &in_state };
+        eval(&parse_expr(text).unwrap(), &cx)
+    }
+
+    #[test]
+    fn arithmetic_strings_and_fields() {
+        assert_eq!(run("Var1 + 1").unwrap(), Value::Number(3.0));
+        assert_eq!(run("'a' + Var1").unwrap(), Value::from("a2"));
+        assert_eq!(run("7 % 4 - -1").unwrap(), Value::Number(4.0));
+        assert_eq!(run("_event.data.altitude >= 100 && _event.name == 'pos'").unwrap(), Value::Bool(true));
+        assert_eq!(run("In('s1') && !In('s2')").unwrap(), Value::Bool(true));
+        assert_eq!(run("Var1 == '2'").unwrap(), Value::Bool(true));
+        assert_eq!(run("Var1 === '2'").unwrap(), Value::Bool(false));
+        assert!((run("sqrt(16) + tan(0)").unwrap().as_f64().unwrap() - 4.0).abs() < 1e-12);
+        assert_eq!(run("_event.data.missing").unwrap(), Value::Undefined);
+    }
+
+    #[test]
+    fn errors_are_reported_not_panicked() {
+        assert!(run("nope + 1").unwrap_err().contains("nope"));
+        assert!(run("_event.data.missing.deeper").is_err());
+        assert!(run("frobnicate(1)").unwrap_err().contains("frobnicate"));
+    }
+}

@@ -1,0 +1,323 @@
+//! Lexer and precedence-climbing parser for the expression language.
+
+use super::{BinOp, Expr, Location, UnOp};
+use crate::Value;
+
+/// What is wrong with an expression, and at which character offset (0-based) in its text.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(crate) struct SyntaxError {
+    pub(crate) offset: usize,
+    pub(crate) message: String,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+enum Tok {
+    Num(f64),
+    Str(String),
+    Ident(String),
+    Punct(&'static str),
+}
+
+const PUNCTS: [&str; 22] = [
+    "===", "!==", "==", "!=", "<=", ">=", "&&", "||", "<", ">", "+", "-", "*", "/", "%", "!", "(", ")", ",",
+    ".", "[", "]",
+];
+
+fn lex(text: &str) -> Result<Vec<(usize, Tok)>, SyntaxError> {
+    let chars: Vec<(usize, char)> = text.char_indices().collect();
+    let mut out = Vec::new();
+    let mut i = 0;
+    let err = |offset: usize, message: String| SyntaxError { offset, message };
+    while let Some(&(pos, c)) = chars.get(i) {
+        if c.is_whitespace() {
+            i += 1;
+        } else if c.is_ascii_digit()
+            || (c == '.' && chars.get(i + 1).is_some_and(|(_, d)| d.is_ascii_digit()))
+        {
+            let start = i;
+            while chars.get(i).is_some_and(|(_, d)| d.is_ascii_digit() || *d == '.') {
+                i += 1;
+            }
+            if chars.get(i).is_some_and(|(_, d)| *d == 'e' || *d == 'E') {
+                i += 1;
+                if chars.get(i).is_some_and(|(_, d)| *d == '+' || *d == '-') {
+                    i += 1;
+                }
+                while chars.get(i).is_some_and(|(_, d)| d.is_ascii_digit()) {
+                    i += 1;
+                }
+            }
+            let lexeme: String = chars[start..i].iter().map(|(_, c)| c).collect();
+            let n = lexeme.parse::<f64>().map_err(|_| err(pos, format!("bad number `{lexeme}`")))?;
+            out.push((pos, Tok::Num(n)));
+        } else if c == '\'' || c == '"' {
+            i += 1;
+            let mut s = String::new();
+            loop {
+                match chars.get(i) {
+                    None => return Err(err(pos, "unterminated string literal".into())),
+                    Some(&(_, q)) if q == c => break,
+                    Some(&(_, '\\')) => {
+                        let escaped = chars.get(i + 1).map(|(_, e)| *e);
+                        s.push(match escaped {
+                            Some('n') => '\n',
+                            Some('t') => '\t',
+                            Some(other) => other,
+                            None => return Err(err(pos, "unterminated string literal".into())),
+                        });
+                        i += 2;
+                        continue;
+                    }
+                    Some(&(_, ch)) => s.push(ch),
+                }
+                i += 1;
+            }
+            i += 1;
+            out.push((pos, Tok::Str(s)));
+        } else if c.is_alphabetic() || c == '_' || c == '$' {
+            let start = i;
+            while chars.get(i).is_some_and(|(_, d)| d.is_alphanumeric() || *d == '_' || *d == '$') {
+                i += 1;
+            }
+            out.push((pos, Tok::Ident(chars[start..i].iter().map(|(_, c)| c).collect())));
+        } else {
+            let rest = &text[pos..];
+            let Some(p) = PUNCTS.iter().find(|p| rest.starts_with(**p)) else {
+                return Err(err(pos, format!("unexpected character `{c}`")));
+            };
+            i += p.chars().count();
+            out.push((pos, Tok::Punct(p)));
+        }
+    }
+    Ok(out)
+}
+
+struct Parser {
+    toks: Vec<(usize, Tok)>,
+    at: usize,
+    end: usize,
+}
+
+fn binop(p: &str) -> Option<(BinOp, u8)> {
+    Some(match p {
+        "||" => (BinOp::Or, 1),
+        "&&" => (BinOp::And, 2),
+        "==" => (BinOp::Eq, 3),
+        "!=" => (BinOp::Ne, 3),
+        "===" => (BinOp::StrictEq, 3),
+        "!==" => (BinOp::StrictNe, 3),
+        "<" => (BinOp::Lt, 4),
+        "<=" => (BinOp::Le, 4),
+        ">" => (BinOp::Gt, 4),
+        ">=" => (BinOp::Ge, 4),
+        "+" => (BinOp::Add, 5),
+        "-" => (BinOp::Sub, 5),
+        "*" => (BinOp::Mul, 6),
+        "/" => (BinOp::Div, 6),
+        "%" => (BinOp::Rem, 6),
+        _ => return None,
+    })
+}
+
+impl Parser {
+    fn peek(&self) -> Option<&Tok> {
+        self.toks.get(self.at).map(|(_, t)| t)
+    }
+    fn offset(&self) -> usize {
+        self.toks.get(self.at).map_or(self.end, |(o, _)| *o)
+    }
+    fn err<T>(&self, message: impl Into<String>) -> Result<T, SyntaxError> {
+        Err(SyntaxError { offset: self.offset(), message: message.into() })
+    }
+    fn eat(&mut self, p: &str) -> bool {
+        if matches!(self.peek(), Some(Tok::Punct(q)) if *q == p) {
+            self.at += 1;
+            true
+        } else {
+            false
+        }
+    }
+    fn expect(&mut self, p: &str) -> Result<(), SyntaxError> {
+        if self.eat(p) { Ok(()) } else { self.err(format!("expected `{p}`")) }
+    }
+
+    fn expr(&mut self, min_prec: u8) -> Result<Expr, SyntaxError> {
+        let mut lhs = self.unary()?;
+        while let Some(Tok::Punct(p)) = self.peek() {
+            let Some((op, prec)) = binop(p) else { break };
+            if prec < min_prec {
+                break;
+            }
+            self.at += 1;
+            let rhs = self.expr(prec + 1)?;
+            lhs = Expr::Binary(op, Box::new(lhs), Box::new(rhs));
+        }
+        Ok(lhs)
+    }
+
+    fn unary(&mut self) -> Result<Expr, SyntaxError> {
+        if self.eat("-") {
+            return Ok(Expr::Unary(UnOp::Neg, Box::new(self.unary()?)));
+        }
+        if self.eat("!") {
+            return Ok(Expr::Unary(UnOp::Not, Box::new(self.unary()?)));
+        }
+        if self.eat("+") {
+            return self.unary();
+        }
+        self.postfix()
+    }
+
+    fn postfix(&mut self) -> Result<Expr, SyntaxError> {
+        let mut e = self.primary()?;
+        loop {
+            if self.eat(".") {
+                let Some(Tok::Ident(name)) = self.peek().cloned() else {
+                    return self.err("expected a field name after `.`");
+                };
+                self.at += 1;
+                if matches!(self.peek(), Some(Tok::Punct("("))) {
+                    // `plan.kindOf(x)`: a dotted function name, only directly on a variable path.
+                    let Some(prefix) = dotted_name(&e) else {
+                        return self.err("a call needs a plain (dotted) function name");
+                    };
+                    self.at += 1;
+                    e = Expr::Call(format!("{prefix}.{name}"), self.args()?);
+                } else {
+                    e = Expr::Field(Box::new(e), name);
+                }
+            } else if self.eat("[") {
+                let index = self.expr(0)?;
+                self.expect("]")?;
+                e = Expr::Index(Box::new(e), Box::new(index));
+            } else {
+                return Ok(e);
+            }
+        }
+    }
+
+    fn args(&mut self) -> Result<Vec<Expr>, SyntaxError> {
+        let mut args = Vec::new();
+        if self.eat(")") {
+            return Ok(args);
+        }
+        loop {
+            args.push(self.expr(0)?);
+            if self.eat(")") {
+                return Ok(args);
+            }
+            self.expect(",")?;
+        }
+    }
+
+    fn primary(&mut self) -> Result<Expr, SyntaxError> {
+        let Some(tok) = self.peek().cloned() else {
+            return self.err("expression ends too early");
+        };
+        self.at += 1;
+        match tok {
+            Tok::Num(n) => Ok(Expr::Literal(Value::Number(n))),
+            Tok::Str(s) => Ok(Expr::Literal(Value::String(s))),
+            Tok::Ident(name) => Ok(match name.as_str() {
+                "true" => Expr::Literal(Value::Bool(true)),
+                "false" => Expr::Literal(Value::Bool(false)),
+                "null" => Expr::Literal(Value::Null),
+                "undefined" => Expr::Literal(Value::Undefined),
+                _ if self.eat("(") => Expr::Call(name, self.args()?),
+                _ => Expr::Var(name),
+            }),
+            Tok::Punct("(") => {
+                let e = self.expr(0)?;
+                self.expect(")")?;
+                Ok(e)
+            }
+            Tok::Punct("[") => {
+                let mut items = Vec::new();
+                if !self.eat("]") {
+                    loop {
+                        items.push(self.expr(0)?);
+                        if self.eat("]") {
+                            break;
+                        }
+                        self.expect(",")?;
+                    }
+                }
+                Ok(Expr::Array(items))
+            }
+            Tok::Punct(p) => {
+                self.at -= 1;
+                self.err(format!("unexpected `{p}`"))
+            }
+        }
+    }
+}
+
+fn dotted_name(e: &Expr) -> Option<String> {
+    match e {
+        Expr::Var(v) => Some(v.clone()),
+        Expr::Field(inner, f) => dotted_name(inner).map(|p| format!("{p}.{f}")),
+        _ => None,
+    }
+}
+
+/// Parses a whole expression.
+pub(crate) fn parse_expr(text: &str) -> Result<Expr, SyntaxError> {
+    let toks = lex(text)?;
+    let mut p = Parser { toks, at: 0, end: text.len() };
+    let e = p.expr(0)?;
+    if p.at < p.toks.len() {
+        return p.err("unexpected text after the expression");
+    }
+    Ok(e)
+}
+
+/// Parses an assignable location: `name` or `name.field.field`.
+pub(crate) fn parse_location(text: &str) -> Result<Location, SyntaxError> {
+    let expr = parse_expr(text)?;
+    let mut fields = Vec::new();
+    let mut e = &expr;
+    loop {
+        match e {
+            Expr::Var(v) => {
+                fields.reverse();
+                return Ok(Location { var: v.clone(), fields });
+            }
+            Expr::Field(inner, f) => {
+                fields.push(f.clone());
+                e = inner;
+            }
+            _ => {
+                return Err(SyntaxError {
+                    offset: 0,
+                    message: "a location must be a variable or a dotted field path".into(),
+                });
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn precedence_and_calls() {
+        let e = parse_expr("1 + 2 * 3 == 7 && In('s1')").unwrap();
+        let Expr::Binary(BinOp::And, lhs, rhs) = e else { panic!("top is &&") };
+        assert!(matches!(*lhs, Expr::Binary(BinOp::Eq, _, _)));
+        assert_eq!(*rhs, Expr::Call("In".into(), vec![Expr::Literal(Value::from("s1"))]));
+        let call = parse_expr("plan.kindOf(plan.currentId())").unwrap();
+        assert!(matches!(call, Expr::Call(ref n, ref a) if n == "plan.kindOf" && a.len() == 1));
+    }
+
+    #[test]
+    fn syntax_errors_name_the_offset() {
+        let e = parse_expr("Var1 + ").unwrap_err();
+        assert_eq!(e.offset, 7);
+        let e = parse_expr("a # b").unwrap_err();
+        assert_eq!(e.offset, 2);
+        assert!(parse_expr("'open").is_err());
+        assert!(parse_location("a + 1").is_err());
+        assert_eq!(parse_location("a.b").unwrap().fields, vec!["b".to_string()]);
+    }
+}

@@ -1,0 +1,563 @@
+//! The SCXML 1.0 step algorithm (spec Appendix D, informal semantics), written over the chart's
+//! index arena: state indices are document order, so ordered sets are `BTreeSet<usize>`.
+
+use std::collections::{BTreeSet, HashMap};
+
+use super::{Interpreter, MAX_MICROSTEPS, QueuedEvent};
+use crate::Value;
+use crate::expr::{EvalContext, eval, eval_bool};
+use crate::log::TransitionRecord;
+use crate::model::{Chart, DataInit, StateKind};
+
+/// Does the event name match a normalised descriptor? `error` matches `error` and
+/// `error.execution` but not `errors`; `*` matches everything.
+pub(crate) fn descriptor_matches(descriptor: &str, name: &str) -> bool {
+    descriptor == "*"
+        || name == descriptor
+        || (name.len() > descriptor.len()
+            && name.starts_with(descriptor)
+            && name.as_bytes().get(descriptor.len()) == Some(&b'.'))
+}
+
+/// The states to enter in one microstep, as the algorithm's `computeEntrySet` fills them.
+#[derive(Default)]
+struct EntrySet {
+    states: BTreeSet<usize>,
+    default_entry: BTreeSet<usize>,
+    /// Parent state → the history whose default transition content runs on entry.
+    default_history: HashMap<usize, usize>,
+}
+
+impl Interpreter {
+    fn kind(&self, s: usize) -> StateKind {
+        self.chart.kind(s).unwrap_or(StateKind::Atomic)
+    }
+
+    fn is_atomic(&self, s: usize) -> bool {
+        matches!(self.kind(s), StateKind::Atomic | StateKind::Final)
+    }
+
+    fn children(&self, s: usize) -> Vec<usize> {
+        self.chart.state(s).map(|n| n.children.clone()).unwrap_or_default()
+    }
+
+    fn parent(&self, s: usize) -> Option<usize> {
+        self.chart.state(s).and_then(|n| n.parent)
+    }
+
+    /// Ancestors of `s` from its parent upwards, stopping before `stop` (or after the root).
+    fn proper_ancestors(&self, s: usize, stop: Option<usize>) -> Vec<usize> {
+        let mut out = Vec::new();
+        let mut cur = self.parent(s);
+        while let Some(p) = cur {
+            if Some(p) == stop {
+                break;
+            }
+            out.push(p);
+            cur = self.parent(p);
+        }
+        out
+    }
+
+    pub(super) fn init_data(&mut self) {
+        let chart = self.chart.clone();
+        for (i, state) in chart.states.iter().enumerate() {
+            if !chart.late_binding || i == 0 {
+                self.init_state_data(&chart, i);
+            } else {
+                // Late binding still declares every variable up front, as undefined.
+                for d in &state.data {
+                    self.vars.entry(d.id.clone()).or_insert(Value::Undefined);
+                }
+            }
+        }
+    }
+
+    pub(super) fn init_state_data(&mut self, chart: &Chart, s: usize) {
+        if self.data_done.get(s).copied().unwrap_or(true) {
+            return;
+        }
+        if let Some(flag) = self.data_done.get_mut(s) {
+            *flag = true;
+        }
+        let Some(state) = chart.state(s) else { return };
+        for d in &state.data {
+            let value = match &d.init {
+                DataInit::Undefined => Ok(Value::Undefined),
+                DataInit::Value(v) => Ok(v.clone()),
+                DataInit::Expr(e) => self.eval(e),
+            };
+            match value {
+                Ok(v) => {
+                    self.vars.insert(d.id.clone(), v);
+                }
+                Err(message) => {
+                    self.vars.insert(d.id.clone(), Value::Undefined);
+                    let at = format!("{}:{}:{}", chart.origin, d.pos.line, d.pos.col);
+                    self.raise_error(format!("{at}: <data id=\"{}\">: {message}", d.id));
+                }
+            }
+        }
+    }
+
+    pub(super) fn eval(&self, e: &crate::expr::Expr) -> Result<Value, String> {
+        let in_state = |id: &str| self.chart.ids.get(id).is_some_and(|s| self.config.contains(s));
+        eval(e, &EvalContext { vars: &self.vars, functions: &self.functions, in_state: &in_state })
+    }
+
+    fn guard_holds(&mut self, t: usize) -> bool {
+        let chart = self.chart.clone();
+        let Some(cond) = chart.transitions.get(t).and_then(|t| t.cond.as_ref()) else { return true };
+        let in_state = |id: &str| self.chart.ids.get(id).is_some_and(|s| self.config.contains(s));
+        let cx = EvalContext { vars: &self.vars, functions: &self.functions, in_state: &in_state };
+        match eval_bool(&cond.expr, &cx) {
+            Ok(b) => b,
+            Err(message) => {
+                self.raise_error(format!("guard `{}`: {message}", cond.text));
+                false
+            }
+        }
+    }
+
+    pub(super) fn enter_initial(&mut self) {
+        let Some(initial) = self.chart.state(0).and_then(|r| r.initial) else { return };
+        self.current_event = None;
+        self.microstep(&[initial]);
+    }
+
+    /// Takes eventless transitions and internal events until neither is left.
+    pub(super) fn run_macrostep(&mut self) {
+        let mut steps = 0;
+        while self.running {
+            steps += 1;
+            if steps > MAX_MICROSTEPS {
+                self.raise_error(format!(
+                    "more than {MAX_MICROSTEPS} microsteps without settling: eventless cycle?"
+                ));
+                self.internal.clear();
+                return;
+            }
+            let mut enabled = self.select_transitions(None);
+            if enabled.is_empty() {
+                let Some(event) = self.internal.pop_front() else { return };
+                self.set_event(&event);
+                enabled = self.select_transitions(Some(&event.name));
+            }
+            if !enabled.is_empty() {
+                self.microstep(&enabled);
+            }
+        }
+    }
+
+    pub(super) fn process_event(&mut self, event: QueuedEvent) {
+        self.set_event(&event);
+        let enabled = self.select_transitions(Some(&event.name));
+        if !enabled.is_empty() {
+            self.microstep(&enabled);
+        }
+    }
+
+    fn set_event(&mut self, event: &QueuedEvent) {
+        self.current_event = Some(event.name.clone());
+        let origin = if event.kind == "external" && event.sendid.is_some() {
+            Value::from("#_scxml_sbed")
+        } else {
+            Value::Undefined
+        };
+        self.vars.insert(
+            "_event".into(),
+            Value::object([
+                ("name", Value::String(event.name.clone())),
+                ("type", Value::from(event.kind)),
+                ("sendid", event.sendid.clone().map_or(Value::Undefined, Value::String)),
+                ("origin", origin.clone()),
+                (
+                    "origintype",
+                    if origin == Value::Undefined {
+                        Value::Undefined
+                    } else {
+                        Value::from("http://www.w3.org/TR/scxml/#SCXMLEventProcessor")
+                    },
+                ),
+                ("invokeid", Value::Undefined),
+                ("data", event.data.clone()),
+            ]),
+        );
+    }
+
+    /// The optimal enabled transition set for `event` (None: eventless transitions).
+    fn select_transitions(&mut self, event: Option<&str>) -> Vec<usize> {
+        let chart = self.chart.clone();
+        let atomic: Vec<usize> = self.config.iter().copied().filter(|&s| self.is_atomic(s)).collect();
+        let mut enabled: Vec<usize> = Vec::new();
+        for s in atomic {
+            let mut chain = vec![s];
+            chain.extend(self.proper_ancestors(s, None));
+            'search: for state in chain {
+                let Some(node) = chart.state(state) else { continue };
+                for &t in &node.transitions {
+                    let Some(tx) = chart.transitions.get(t) else { continue };
+                    let event_ok = match event {
+                        None => tx.events.is_empty(),
+                        Some(name) => tx.events.iter().any(|d| descriptor_matches(d, name)),
+                    };
+                    if event_ok && self.guard_holds(t) {
+                        if !enabled.contains(&t) {
+                            enabled.push(t);
+                        }
+                        break 'search;
+                    }
+                }
+            }
+        }
+        self.remove_conflicts(enabled)
+    }
+
+    /// Two transitions conflict when their exit sets intersect; the one whose source is a
+    /// descendant wins, otherwise the earlier (document order of the active atomic state) wins.
+    fn remove_conflicts(&self, enabled: Vec<usize>) -> Vec<usize> {
+        let mut filtered: Vec<usize> = Vec::new();
+        for t1 in enabled {
+            let exit1 = self.exit_set(&[t1]);
+            let mut preempted = false;
+            let mut to_remove = Vec::new();
+            for &t2 in &filtered {
+                if !exit1.is_disjoint(&self.exit_set(&[t2])) {
+                    let (s1, s2) = (self.source(t1), self.source(t2));
+                    if self.chart.is_descendant(s1, s2) {
+                        to_remove.push(t2);
+                    } else {
+                        preempted = true;
+                        break;
+                    }
+                }
+            }
+            if !preempted {
+                filtered.retain(|t| !to_remove.contains(t));
+                filtered.push(t1);
+            }
+        }
+        filtered
+    }
+
+    fn source(&self, t: usize) -> usize {
+        self.chart.transitions.get(t).map_or(0, |t| t.source)
+    }
+
+    fn targets(&self, t: usize) -> Vec<usize> {
+        self.chart.transitions.get(t).map(|t| t.targets.clone()).unwrap_or_default()
+    }
+
+    pub(super) fn exit_set(&self, transitions: &[usize]) -> BTreeSet<usize> {
+        let mut out = BTreeSet::new();
+        for &t in transitions {
+            if self.targets(t).is_empty() {
+                continue;
+            }
+            if let Some(domain) = self.domain(t) {
+                out.extend(self.config.iter().copied().filter(|&s| self.chart.is_descendant(s, domain)));
+            }
+        }
+        out
+    }
+
+    fn domain(&self, t: usize) -> Option<usize> {
+        let tstates = self.effective_targets(t);
+        if tstates.is_empty() {
+            return None;
+        }
+        let tx = self.chart.transitions.get(t)?;
+        let source = tx.source;
+        let compound_source = matches!(self.kind(source), StateKind::Compound | StateKind::Root);
+        if tx.internal && compound_source && tstates.iter().all(|&s| self.chart.is_descendant(s, source)) {
+            return Some(source);
+        }
+        let mut list = vec![source];
+        list.extend(tstates);
+        Some(self.lcca(&list))
+    }
+
+    /// The least common compound ancestor (the root counts as compound).
+    fn lcca(&self, states: &[usize]) -> usize {
+        let Some((&head, rest)) = states.split_first() else { return 0 };
+        for anc in self.proper_ancestors(head, None) {
+            if !matches!(self.kind(anc), StateKind::Compound | StateKind::Root) {
+                continue;
+            }
+            if rest.iter().all(|&s| self.chart.is_descendant(s, anc)) {
+                return anc;
+            }
+        }
+        0
+    }
+
+    /// Targets with history pseudo-states replaced by what they stand for.
+    fn effective_targets(&self, t: usize) -> BTreeSet<usize> {
+        let mut out = BTreeSet::new();
+        let mut stack = self.targets(t);
+        let mut seen = BTreeSet::new();
+        while let Some(s) = stack.pop() {
+            if !matches!(self.kind(s), StateKind::History { .. }) {
+                out.insert(s);
+                continue;
+            }
+            if !seen.insert(s) {
+                continue;
+            }
+            match self.history.get(&s) {
+                Some(stored) => out.extend(stored.iter().copied()),
+                None => {
+                    if let Some(d) = self.chart.state(s).and_then(|n| n.initial) {
+                        stack.extend(self.targets(d));
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    fn microstep(&mut self, enabled: &[usize]) {
+        let before: Vec<String> = self.leaf_ids();
+        let exits: Vec<BTreeSet<usize>> = enabled.iter().map(|&t| self.exit_set(&[t])).collect();
+        self.exit_states(enabled);
+        let chart = self.chart.clone();
+        for &t in enabled {
+            if let Some(tx) = chart.transitions.get(t) {
+                self.run_block(&tx.content);
+            }
+        }
+        let entries: Vec<BTreeSet<usize>> = enabled.iter().map(|&t| self.entry_set(&[t]).states).collect();
+        for ((&t, exited), entered) in enabled.iter().zip(exits).zip(entries) {
+            self.record(&chart, t, &before, &exited, &entered);
+        }
+        self.enter_states(enabled);
+    }
+
+    fn leaf_ids(&self) -> Vec<String> {
+        self.config
+            .iter()
+            .filter(|&&s| self.is_atomic(s))
+            .filter_map(|&s| self.chart.state(s).map(|n| n.id.clone()))
+            .collect()
+    }
+
+    fn record(
+        &mut self,
+        chart: &Chart,
+        t: usize,
+        before: &[String],
+        exited: &BTreeSet<usize>,
+        entered: &BTreeSet<usize>,
+    ) {
+        let Some(tx) = chart.transitions.get(t) else { return };
+        let name = |s: &usize| chart.state(*s).map(|n| n.id.clone()).unwrap_or_default();
+        self.log.push(TransitionRecord {
+            time: self.now,
+            event: if tx.is_default && tx.source == 0 { None } else { self.current_event.clone() },
+            source: name(&tx.source),
+            from: before.to_vec(),
+            targets: tx.targets.iter().map(name).collect(),
+            guard: tx.cond.as_ref().map(|c| c.text.clone()),
+            guard_value: tx.cond.as_ref().map(|_| true),
+            exited: exited.iter().rev().map(name).collect(),
+            entered: entered.iter().map(name).collect(),
+        });
+    }
+
+    fn exit_states(&mut self, enabled: &[usize]) {
+        let to_exit = self.exit_set(enabled);
+        // Record history for every exited state before any onexit runs.
+        for &s in &to_exit {
+            for h in self.children(s) {
+                let StateKind::History { deep } = self.kind(h) else { continue };
+                let stored: Vec<usize> = if deep {
+                    self.config
+                        .iter()
+                        .copied()
+                        .filter(|&x| self.is_atomic(x) && self.chart.is_descendant(x, s))
+                        .collect()
+                } else {
+                    self.config.iter().copied().filter(|&x| self.parent(x) == Some(s)).collect()
+                };
+                self.history.insert(h, stored);
+            }
+        }
+        let chart = self.chart.clone();
+        for &s in to_exit.iter().rev() {
+            if let Some(node) = chart.state(s) {
+                for block in &node.onexit {
+                    self.run_block(block);
+                }
+            }
+            self.config.remove(&s);
+        }
+    }
+
+    fn entry_set(&self, enabled: &[usize]) -> EntrySet {
+        let mut set = EntrySet::default();
+        for &t in enabled {
+            for s in self.targets(t) {
+                self.add_descendants(s, &mut set);
+            }
+            let domain = self.domain(t);
+            for s in self.effective_targets(t) {
+                self.add_ancestors(s, domain, &mut set);
+            }
+        }
+        set
+    }
+
+    fn add_descendants(&self, s: usize, set: &mut EntrySet) {
+        match self.kind(s) {
+            StateKind::History { .. } => {
+                let parent = self.parent(s);
+                let stored = match self.history.get(&s) {
+                    Some(stored) => stored.clone(),
+                    None => {
+                        let default = self.chart.state(s).and_then(|n| n.initial);
+                        if let (Some(p), Some(_)) = (parent, default) {
+                            set.default_history.insert(p, s);
+                        }
+                        default.map(|d| self.targets(d)).unwrap_or_default()
+                    }
+                };
+                for &x in &stored {
+                    self.add_descendants(x, set);
+                }
+                for &x in &stored {
+                    self.add_ancestors(x, parent, set);
+                }
+            }
+            StateKind::Compound | StateKind::Root => {
+                set.states.insert(s);
+                set.default_entry.insert(s);
+                let initial =
+                    self.chart.state(s).and_then(|n| n.initial).map(|t| self.targets(t)).unwrap_or_default();
+                for &x in &initial {
+                    self.add_descendants(x, set);
+                }
+                for &x in &initial {
+                    self.add_ancestors(x, Some(s), set);
+                }
+            }
+            StateKind::Parallel => {
+                set.states.insert(s);
+                self.fill_parallel(s, set);
+            }
+            StateKind::Atomic | StateKind::Final => {
+                set.states.insert(s);
+            }
+        }
+    }
+
+    fn fill_parallel(&self, s: usize, set: &mut EntrySet) {
+        for child in self.children(s) {
+            if matches!(self.kind(child), StateKind::History { .. }) {
+                continue;
+            }
+            let covered = set.states.iter().any(|&x| x == child || self.chart.is_descendant(x, child));
+            if !covered {
+                self.add_descendants(child, set);
+            }
+        }
+    }
+
+    fn add_ancestors(&self, s: usize, stop: Option<usize>, set: &mut EntrySet) {
+        for anc in self.proper_ancestors(s, stop) {
+            if anc == 0 {
+                continue;
+            }
+            set.states.insert(anc);
+            if self.kind(anc) == StateKind::Parallel {
+                self.fill_parallel(anc, set);
+            }
+        }
+    }
+
+    fn enter_states(&mut self, enabled: &[usize]) {
+        let set = self.entry_set(enabled);
+        let chart = self.chart.clone();
+        for &s in &set.states {
+            let Some(node) = chart.state(s) else { continue };
+            self.config.insert(s);
+            if chart.late_binding {
+                self.init_state_data(&chart, s);
+            }
+            for block in &node.onentry {
+                self.run_block(block);
+            }
+            if set.default_entry.contains(&s)
+                && let Some(t) = node.initial.and_then(|t| chart.transitions.get(t))
+            {
+                self.run_block(&t.content);
+            }
+            if let Some(t) = set
+                .default_history
+                .get(&s)
+                .and_then(|&h| chart.state(h))
+                .and_then(|h| h.initial)
+                .and_then(|t| chart.transitions.get(t))
+            {
+                self.run_block(&t.content);
+            }
+            if node.kind != StateKind::Final {
+                continue;
+            }
+            let Some(parent) = node.parent else { continue };
+            if parent == 0 {
+                self.running = false;
+                continue;
+            }
+            let parent_id = chart.state(parent).map(|p| p.id.clone()).unwrap_or_default();
+            self.push_done(parent_id);
+            if let Some(grand) = self.parent(parent)
+                && self.kind(grand) == StateKind::Parallel
+                && self
+                    .children(grand)
+                    .iter()
+                    .filter(|&&c| !matches!(self.kind(c), StateKind::History { .. }))
+                    .all(|&c| self.in_final(c))
+            {
+                let grand_id = chart.state(grand).map(|g| g.id.clone()).unwrap_or_default();
+                self.push_done(grand_id);
+            }
+        }
+    }
+
+    fn push_done(&mut self, id: String) {
+        self.internal.push_back(QueuedEvent {
+            name: format!("done.state.{id}"),
+            data: Value::Undefined,
+            kind: "platform",
+            sendid: None,
+        });
+    }
+
+    fn in_final(&self, s: usize) -> bool {
+        match self.kind(s) {
+            StateKind::Compound => {
+                self.children(s).iter().any(|&c| self.kind(c) == StateKind::Final && self.config.contains(&c))
+            }
+            StateKind::Parallel => self
+                .children(s)
+                .iter()
+                .filter(|&&c| !matches!(self.kind(c), StateKind::History { .. }))
+                .all(|&c| self.in_final(c)),
+            _ => false,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::descriptor_matches;
+
+    #[test]
+    fn descriptors_match_by_token_prefix() {
+        assert!(descriptor_matches("error", "error.execution"));
+        assert!(descriptor_matches("error.execution", "error.execution"));
+        assert!(!descriptor_matches("error", "errors"));
+        assert!(!descriptor_matches("error.execution", "error"));
+        assert!(descriptor_matches("*", "anything.at.all"));
+    }
+}

@@ -1,0 +1,166 @@
+//! Executable content: raise, send, cancel, log, if, assign. An error stops the block and raises
+//! `error.execution`, as the spec requires; later blocks still run.
+
+use super::{Dest, Interpreter, Output, PendingSend, QueuedEvent, SESSION_ID};
+use crate::Value;
+use crate::expr::{Expr, Location};
+use crate::model::{Attr, Block, Delay, ExecKind, SendSpec};
+use crate::time::{Time, parse_delay};
+
+const SCXML_PROCESSOR: &str = "http://www.w3.org/TR/scxml/#SCXMLEventProcessor";
+
+impl Interpreter {
+    pub(super) fn run_block(&mut self, block: &Block) {
+        if let Err(message) = self.exec_block(block) {
+            self.raise_error(message);
+        }
+    }
+
+    fn exec_block(&mut self, block: &Block) -> Result<(), String> {
+        for item in block {
+            let origin = self.chart.clone();
+            let at = |m: String| format!("{}:{}:{}: {m}", origin.origin, item.pos.line, item.pos.col);
+            let result = match &item.kind {
+                ExecKind::Raise(name) => {
+                    self.internal.push_back(QueuedEvent {
+                        name: name.clone(),
+                        data: Value::Undefined,
+                        kind: "internal",
+                        sendid: None,
+                    });
+                    Ok(())
+                }
+                ExecKind::Send(spec) => self.exec_send(spec),
+                ExecKind::Cancel(id) => self.attr_string(id).map(|id| {
+                    self.timers.retain(|_, p| p.sendid != id);
+                }),
+                ExecKind::Log { label, expr } => {
+                    let message = match expr {
+                        Some(e) => self.eval(e).map(|v| v.to_string()),
+                        None => Ok(String::new()),
+                    };
+                    message.map(|message| self.outputs.push(Output::Log { label: label.clone(), message }))
+                }
+                ExecKind::If(branches) => {
+                    let mut chosen = None;
+                    for (cond, body) in branches {
+                        let holds = match cond {
+                            Some(c) => self.eval(c).map_err(&at)?.truthy(),
+                            None => true,
+                        };
+                        if holds {
+                            chosen = Some(body);
+                            break;
+                        }
+                    }
+                    match chosen {
+                        Some(body) => self.exec_block(body),
+                        None => Ok(()),
+                    }
+                }
+                ExecKind::Assign { location, expr } => {
+                    let value = self.eval(expr);
+                    value
+                        .and_then(|v| self.assign(location, v))
+                        .map_err(|e| format!("<assign location=\"{location}\">: {e}"))
+                }
+            };
+            result.map_err(&at)?;
+        }
+        Ok(())
+    }
+
+    fn attr_string(&self, attr: &Attr) -> Result<String, String> {
+        match attr {
+            Attr::Static(s) => Ok(s.clone()),
+            Attr::Expr(e) => self.eval(e).map(|v| v.to_string()),
+        }
+    }
+
+    /// Writes `value` at `location`; the variable must be declared (spec: assigning to an
+    /// undeclared location is an error) and system variables are read-only.
+    pub(super) fn assign(&mut self, location: &Location, value: Value) -> Result<(), String> {
+        if location.var.starts_with('_')
+            && matches!(location.var.as_str(), "_event" | "_sessionid" | "_name" | "_ioprocessors")
+        {
+            return Err(format!("`{}` is a read-only system variable", location.var));
+        }
+        let Some(mut slot) = self.vars.get_mut(&location.var) else {
+            return Err(format!("`{}` is not declared in the datamodel", location.var));
+        };
+        for field in &location.fields {
+            if matches!(slot, Value::Undefined | Value::Null) {
+                *slot = Value::Object(Default::default());
+            }
+            let Value::Object(map) = slot else {
+                return Err(format!("cannot set field `{field}` of a {}", slot.type_name()));
+            };
+            slot = map.entry(field.clone()).or_insert(Value::Undefined);
+        }
+        *slot = value;
+        Ok(())
+    }
+
+    fn exec_send(&mut self, spec: &SendSpec) -> Result<(), String> {
+        let name = match &spec.event {
+            Some(a) => self.attr_string(a)?,
+            None => String::new(),
+        };
+        let target = spec.target.as_ref().map(|a| self.attr_string(a)).transpose()?;
+        if let Some(kind) = spec.kind.as_ref().map(|a| self.attr_string(a)).transpose()?
+            && kind != SCXML_PROCESSOR
+            && kind != "scxml"
+        {
+            return Err(format!("<send type=\"{kind}\">: unsupported event processor"));
+        }
+        let delay = match &spec.delay {
+            None => Time::ZERO,
+            Some(Delay::Static(t)) => *t,
+            Some(Delay::Expr(e)) => parse_delay(&self.eval(e)?.to_string())?,
+        };
+        let data = self.send_data(spec)?;
+        self.send_seq += 1;
+        let sendid = spec.id.clone().unwrap_or_else(|| format!("send.{}", self.send_seq));
+        if let Some(loc) = &spec.idlocation {
+            self.assign(loc, Value::String(sendid.clone()))?;
+        }
+        let self_target = format!("#_scxml_{SESSION_ID}");
+        let dest = match target.as_deref() {
+            None => Dest::External,
+            Some(t) if t == self_target => Dest::External,
+            Some("#_internal") => Dest::Internal,
+            Some("") => return Err("<send target=\"\">: empty target".into()),
+            Some(t) => Dest::Host(t.to_owned()),
+        };
+        let kind = if matches!(dest, Dest::Internal) { "internal" } else { "external" };
+        let event = QueuedEvent { name, data, kind, sendid: Some(sendid.clone()) };
+        if delay == Time::ZERO {
+            self.deliver(event, dest);
+        } else {
+            self.timer_seq += 1;
+            self.timers.insert(
+                (self.now.saturating_add(delay), self.timer_seq),
+                PendingSend { sendid, event, dest },
+            );
+        }
+        Ok(())
+    }
+
+    fn send_data(&self, spec: &SendSpec) -> Result<Value, String> {
+        if let Some(content) = &spec.content {
+            return self.eval(content);
+        }
+        let mut map = std::collections::BTreeMap::new();
+        for loc in &spec.namelist {
+            let expr = loc
+                .fields
+                .iter()
+                .fold(Expr::Var(loc.var.clone()), |e, f| Expr::Field(Box::new(e), f.clone()));
+            map.insert(loc.to_string(), self.eval(&expr)?);
+        }
+        for (name, expr) in &spec.params {
+            map.insert(name.clone(), self.eval(expr)?);
+        }
+        Ok(if map.is_empty() { Value::Undefined } else { Value::Object(map) })
+    }
+}

@@ -1,0 +1,297 @@
+//! The runtime: an SCXML interpreter driven by logical time, returning what it wants sent.
+//!
+//! Sans-IO: the host feeds events and the current logical time in, and gets [`Output`]s back
+//! (commands to publish, log lines). Nothing here reads a clock or touches the network.
+
+mod algo;
+mod exec;
+
+use std::collections::{BTreeMap, BTreeSet, HashMap, VecDeque};
+use std::sync::Arc;
+
+use crate::Value;
+use crate::log::TransitionRecord;
+use crate::model::{Chart, StateKind};
+use crate::time::Time;
+
+/// A host-registered function callable from expressions, e.g. `plan.kindOf(id)`.
+pub type HostFn = Box<dyn Fn(&[Value]) -> Result<Value, String>>;
+
+/// An event given to the chart by the host.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Event {
+    pub name: String,
+    /// Seen by the chart as `_event.data`.
+    pub data: Value,
+}
+
+impl Event {
+    pub fn new(name: impl Into<String>, data: Value) -> Event {
+        Event { name: name.into(), data }
+    }
+    /// An event without data.
+    pub fn named(name: impl Into<String>) -> Event {
+        Event { name: name.into(), data: Value::Undefined }
+    }
+}
+
+/// Something the chart wants the host to do.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Output {
+    /// A `<send>` to a target outside the chart (e.g. `#autopilot`): publish it.
+    Send { event: String, target: String, data: Value },
+    /// A `<log>`.
+    Log { label: Option<String>, message: String },
+}
+
+/// Where a `<send>` goes once its delay has passed.
+#[derive(Debug, Clone)]
+enum Dest {
+    /// The chart's own external queue (no target, or `#_scxml_<session>`).
+    External,
+    /// `#_internal`: the internal queue.
+    Internal,
+    /// Any other target: handed to the host as [`Output::Send`].
+    Host(String),
+}
+
+#[derive(Debug, Clone)]
+struct QueuedEvent {
+    name: String,
+    data: Value,
+    /// `platform`, `internal` or `external`, as `_event.type`.
+    kind: &'static str,
+    sendid: Option<String>,
+}
+
+#[derive(Debug)]
+struct PendingSend {
+    sendid: String,
+    event: QueuedEvent,
+    dest: Dest,
+}
+
+/// Bound on microsteps in one macrostep: an eventless cycle in a bad chart must not hang the host.
+const MAX_MICROSTEPS: usize = 100_000;
+
+/// A running statechart instance.
+pub struct Interpreter {
+    chart: Arc<Chart>,
+    /// Active states (never the root, never history pseudo-states).
+    config: BTreeSet<usize>,
+    history: HashMap<usize, Vec<usize>>,
+    vars: BTreeMap<String, Value>,
+    functions: HashMap<String, HostFn>,
+    internal: VecDeque<QueuedEvent>,
+    external: VecDeque<QueuedEvent>,
+    timers: BTreeMap<(Time, u64), PendingSend>,
+    timer_seq: u64,
+    send_seq: u64,
+    now: Time,
+    started: bool,
+    running: bool,
+    data_done: Vec<bool>,
+    outputs: Vec<Output>,
+    log: Vec<TransitionRecord>,
+    /// Name of the event being processed, for the state log.
+    current_event: Option<String>,
+}
+
+impl std::fmt::Debug for Interpreter {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Interpreter")
+            .field("chart", &self.chart.origin)
+            .field("configuration", &self.configuration())
+            .field("now", &self.now)
+            .finish_non_exhaustive()
+    }
+}
+
+const SESSION_ID: &str = "sbed";
+
+impl Interpreter {
+    /// A new, not yet started, instance of `chart`.
+    pub fn new(chart: impl Into<Arc<Chart>>) -> Interpreter {
+        let chart = chart.into();
+        let mut vars = BTreeMap::new();
+        vars.insert("_sessionid".to_string(), Value::from(SESSION_ID));
+        vars.insert("_name".to_string(), chart.name.clone().map_or(Value::Undefined, Value::String));
+        vars.insert(
+            "_ioprocessors".to_string(),
+            Value::object([("scxml", Value::object([("location", Value::from("#_scxml_sbed"))]))]),
+        );
+        vars.insert("_event".to_string(), Value::Undefined);
+        let data_done = vec![false; chart.states.len()];
+        Interpreter {
+            chart,
+            config: BTreeSet::new(),
+            history: HashMap::new(),
+            vars,
+            functions: HashMap::new(),
+            internal: VecDeque::new(),
+            external: VecDeque::new(),
+            timers: BTreeMap::new(),
+            timer_seq: 0,
+            send_seq: 0,
+            now: Time::ZERO,
+            started: false,
+            running: false,
+            data_done,
+            outputs: Vec::new(),
+            log: Vec::new(),
+            current_event: None,
+        }
+    }
+
+    /// The chart this instance runs.
+    pub fn chart(&self) -> &Chart {
+        &self.chart
+    }
+
+    /// Makes `name(args…)` callable from the chart's expressions. Names may be dotted
+    /// (`plan.kindOf`); a host function shadows a built-in of the same name. An `Err` from the
+    /// function raises `error.execution` in the chart.
+    pub fn register_function(&mut self, name: impl Into<String>, f: HostFn) {
+        self.functions.insert(name.into(), f);
+    }
+
+    /// Initialises the datamodel and enters the initial configuration at logical time `now`,
+    /// then runs until the chart is stable. A second call does nothing.
+    pub fn start(&mut self, now: Time) -> Vec<Output> {
+        if self.started {
+            return Vec::new();
+        }
+        self.started = true;
+        self.running = true;
+        self.now = now;
+        self.init_data();
+        self.enter_initial();
+        self.run_macrostep();
+        self.drain_external();
+        std::mem::take(&mut self.outputs)
+    }
+
+    /// Delivers an external event at logical time `now`. Delayed sends due at or before `now`
+    /// fire first, in time order. Events after the chart has halted are ignored; events before
+    /// `start` wait in the queue.
+    pub fn send_external(&mut self, event: Event, now: Time) -> Vec<Output> {
+        let mut out = self.advance_to(now);
+        self.external.push_back(QueuedEvent {
+            name: event.name,
+            data: event.data,
+            kind: "external",
+            sendid: None,
+        });
+        if self.running {
+            self.drain_external();
+        }
+        out.append(&mut self.outputs);
+        out
+    }
+
+    /// Moves logical time to `now`, firing every delayed `<send>` due by then in order of due
+    /// time (ties in order of sending); each is fully processed before the next. Time never goes
+    /// backwards: an earlier `now` is treated as the current time.
+    pub fn advance_to(&mut self, now: Time) -> Vec<Output> {
+        while self.running {
+            let Some(entry) = self.timers.first_entry() else { break };
+            let (due, _) = *entry.key();
+            if due > now {
+                break;
+            }
+            let pending = entry.remove();
+            self.now = self.now.max(due);
+            self.deliver(pending.event, pending.dest);
+            self.run_macrostep();
+            self.drain_external();
+        }
+        self.now = self.now.max(now);
+        std::mem::take(&mut self.outputs)
+    }
+
+    /// When the next delayed `<send>` is due, if any is pending.
+    pub fn next_timer(&self) -> Option<Time> {
+        if !self.running {
+            return None;
+        }
+        self.timers.keys().next().map(|(t, _)| *t)
+    }
+
+    /// The current logical time.
+    pub fn now(&self) -> Time {
+        self.now
+    }
+
+    /// Ids of the active states in document order (compound and parallel ancestors included).
+    /// After the chart halts this is the configuration it halted in.
+    pub fn configuration(&self) -> Vec<String> {
+        self.config.iter().filter_map(|&s| self.chart.state(s)).map(|s| s.id.clone()).collect()
+    }
+
+    /// True if state `id` is active.
+    pub fn is_in(&self, id: &str) -> bool {
+        self.chart.ids.get(id).is_some_and(|s| self.config.contains(s))
+    }
+
+    /// True once the chart has reached a top-level `<final>` and halted.
+    pub fn is_in_final(&self) -> bool {
+        self.started
+            && !self.running
+            && self.config.iter().any(|&s| {
+                self.chart.state(s).is_some_and(|n| n.kind == StateKind::Final && n.parent == Some(0))
+            })
+    }
+
+    /// False before `start` and after the chart halted.
+    pub fn is_running(&self) -> bool {
+        self.running
+    }
+
+    /// A datamodel variable (also `_event`, `_sessionid`, `_name`).
+    pub fn get_var(&self, name: &str) -> Option<&Value> {
+        self.vars.get(name)
+    }
+
+    /// Sets (or declares) a datamodel variable, e.g. a parameter such as `OperationalAltitude`.
+    pub fn set_var(&mut self, name: impl Into<String>, value: Value) {
+        self.vars.insert(name.into(), value);
+    }
+
+    /// Every transition taken so far.
+    pub fn state_log(&self) -> &[TransitionRecord] {
+        &self.log
+    }
+
+    /// Takes the transitions logged so far, leaving the log empty (for hosts that stream it).
+    pub fn take_state_log(&mut self) -> Vec<TransitionRecord> {
+        std::mem::take(&mut self.log)
+    }
+
+    fn deliver(&mut self, event: QueuedEvent, dest: Dest) {
+        match dest {
+            Dest::External => self.external.push_back(event),
+            Dest::Internal => self.internal.push_back(event),
+            Dest::Host(target) => {
+                self.outputs.push(Output::Send { event: event.name, target, data: event.data });
+            }
+        }
+    }
+
+    fn drain_external(&mut self) {
+        while self.running {
+            let Some(event) = self.external.pop_front() else { break };
+            self.process_event(event);
+            self.run_macrostep();
+        }
+    }
+
+    fn raise_error(&mut self, message: String) {
+        self.outputs.push(Output::Log { label: Some("error.execution".into()), message: message.clone() });
+        self.internal.push_back(QueuedEvent {
+            name: "error.execution".into(),
+            data: Value::object([("message", Value::String(message))]),
+            kind: "platform",
+            sendid: None,
+        });
+    }
+}

@@ -1,0 +1,539 @@
+//! Element tree → validated [`Chart`]: states, transitions, datamodel, and the consistency
+//! checks that must fail at load rather than in flight.
+
+use std::collections::HashMap;
+use std::path::PathBuf;
+
+use super::xml::Element;
+use crate::Value;
+use crate::error::{LoadError, Problem};
+use crate::expr::{Expr, Location, in_literals, parse_expr, parse_location};
+use crate::model::{Chart, DataDecl, DataInit, Guard, Pos, StateKind, StateNode, Transition};
+
+pub(super) struct Builder<'a> {
+    origin: &'a str,
+    states: Vec<StateNode>,
+    transitions: Vec<Transition>,
+    ids: HashMap<String, usize>,
+    /// Target ids of each transition, resolved once every state is known.
+    pending: Vec<(usize, Vec<String>, Pos, &'static str)>,
+    /// Literal `In('id')` arguments, checked once every state is known.
+    in_refs: Vec<(String, Pos)>,
+}
+
+pub(super) fn build(root: &Element, origin: &str) -> Result<Chart, LoadError> {
+    let mut b = Builder {
+        origin,
+        states: Vec::new(),
+        transitions: Vec::new(),
+        ids: HashMap::new(),
+        pending: Vec::new(),
+        in_refs: Vec::new(),
+    };
+    if root.name != "scxml" {
+        return Err(b.err(root.pos, Problem::NotScxml(root.name.clone())));
+    }
+    match root.attr("datamodel") {
+        None | Some("ecmascript" | "sbed" | "null") => {}
+        Some(other) => {
+            return Err(b.err(
+                root.pos,
+                Problem::Unsupported {
+                    element: "scxml".into(),
+                    why: format!("datamodel `{other}`; use `ecmascript` (the sbed subset) or omit it"),
+                },
+            ));
+        }
+    }
+    let late_binding = match root.attr("binding") {
+        None | Some("early") => false,
+        Some("late") => true,
+        Some(other) => {
+            return Err(b.err(root.pos, bad_attr("scxml", "binding", other, "use `early` or `late`")));
+        }
+    };
+    b.state(root, None)?;
+    b.resolve()?;
+    Ok(Chart {
+        origin: origin.to_owned(),
+        name: root.attr("name").map(str::to_owned),
+        states: b.states,
+        transitions: b.transitions,
+        late_binding,
+        ids: b.ids,
+    })
+}
+
+fn bad_attr(element: &str, attr: &str, value: &str, why: &str) -> Problem {
+    Problem::BadAttr { element: element.into(), attr: attr.into(), value: value.into(), why: why.into() }
+}
+
+impl Builder<'_> {
+    pub(super) fn err(&self, pos: Pos, problem: Problem) -> LoadError {
+        LoadError::Invalid {
+            file: self.origin.to_owned(),
+            line: pos.line,
+            col: pos.col,
+            problem: Box::new(problem),
+        }
+    }
+
+    pub(super) fn required<'e>(&self, el: &'e Element, attr: &str) -> Result<&'e str, LoadError> {
+        el.attr(attr).ok_or_else(|| {
+            self.err(el.pos, Problem::MissingAttr { element: el.name.clone(), attr: attr.into() })
+        })
+    }
+
+    pub(super) fn expr(&mut self, el: &Element, attr: &str, text: &str) -> Result<Expr, LoadError> {
+        let expr = parse_expr(text).map_err(|e| {
+            self.err(
+                el.pos,
+                Problem::BadExpr {
+                    attr: attr.into(),
+                    text: text.into(),
+                    offset: e.offset,
+                    message: e.message,
+                },
+            )
+        })?;
+        let mut found = Vec::new();
+        in_literals(&expr, &mut |id| found.push(id.to_owned()));
+        self.in_refs.extend(found.into_iter().map(|id| (id, el.pos)));
+        Ok(expr)
+    }
+
+    pub(super) fn location(&self, el: &Element, attr: &str, text: &str) -> Result<Location, LoadError> {
+        parse_location(text).map_err(|e| {
+            self.err(
+                el.pos,
+                Problem::BadExpr {
+                    attr: attr.into(),
+                    text: text.into(),
+                    offset: e.offset,
+                    message: e.message,
+                },
+            )
+        })
+    }
+
+    /// Inline content (`<data>` body, `<assign>` body, `<content>`): JSON if it parses as JSON,
+    /// otherwise an expression.
+    pub(super) fn content_expr(&mut self, el: &Element, text: &str) -> Result<Expr, LoadError> {
+        match serde_json::from_str::<serde_json::Value>(text) {
+            Ok(json) => Ok(Expr::Literal(Value::from_json(&json))),
+            Err(_) => self.expr(el, "content", text),
+        }
+    }
+
+    fn register_id(&mut self, id: &str, index: usize, pos: Pos) -> Result<(), LoadError> {
+        if let Some(&first) = self.ids.get(id) {
+            let first_line = self.states.get(first).map_or(0, |s| s.pos.line);
+            return Err(self.err(pos, Problem::DuplicateId { id: id.into(), first_line }));
+        }
+        self.ids.insert(id.to_owned(), index);
+        Ok(())
+    }
+
+    /// Builds the state for `el` (and, recursively, its children); returns its index.
+    fn state(&mut self, el: &Element, parent: Option<usize>) -> Result<usize, LoadError> {
+        let index = self.states.len();
+        let kind = match el.name.as_str() {
+            "scxml" => StateKind::Root,
+            "state" => StateKind::Atomic,
+            "parallel" => StateKind::Parallel,
+            "final" => StateKind::Final,
+            "history" => match el.attr("type") {
+                None | Some("shallow") => StateKind::History { deep: false },
+                Some("deep") => StateKind::History { deep: true },
+                Some(other) => {
+                    return Err(
+                        self.err(el.pos, bad_attr("history", "type", other, "use `shallow` or `deep`"))
+                    );
+                }
+            },
+            other => {
+                return Err(self
+                    .err(el.pos, Problem::UnexpectedChild { child: other.into(), parent: "scxml".into() }));
+            }
+        };
+        let id = match (kind, el.attr("id")) {
+            (StateKind::Root, _) => el.attr("name").unwrap_or("scxml").to_owned(),
+            (_, Some(id)) if !id.trim().is_empty() => id.to_owned(),
+            (StateKind::History { .. }, _) => {
+                return Err(
+                    self.err(el.pos, Problem::MissingAttr { element: "history".into(), attr: "id".into() })
+                );
+            }
+            _ => format!("_{}_{}", el.name, index),
+        };
+        if kind != StateKind::Root {
+            self.register_id(&id, index, el.pos)?;
+        }
+        self.states.push(StateNode {
+            id,
+            kind,
+            parent,
+            children: Vec::new(),
+            initial: None,
+            transitions: Vec::new(),
+            onentry: Vec::new(),
+            onexit: Vec::new(),
+            data: Vec::new(),
+            pos: el.pos,
+        });
+        let mut initial_element: Option<&Element> = None;
+        let mut history_default: Option<&Element> = None;
+        for child in &el.children {
+            let name = child.name.as_str();
+            let allowed = match kind {
+                StateKind::History { .. } => name == "transition",
+                StateKind::Final => matches!(name, "onentry" | "onexit"),
+                StateKind::Root => matches!(name, "state" | "parallel" | "final" | "datamodel"),
+                StateKind::Parallel => {
+                    matches!(
+                        name,
+                        "state" | "parallel" | "history" | "transition" | "onentry" | "onexit" | "datamodel"
+                    )
+                }
+                _ => true,
+            };
+            let unsupported = matches!(name, "invoke" | "donedata" | "script");
+            if unsupported {
+                return Err(self.err(
+                    child.pos,
+                    Problem::Unsupported {
+                        element: name.into(),
+                        why: "not implemented by the sbed interpreter".into(),
+                    },
+                ));
+            }
+            if !allowed {
+                return Err(self.err(
+                    child.pos,
+                    Problem::UnexpectedChild { child: name.into(), parent: el.name.clone() },
+                ));
+            }
+            match name {
+                "state" | "parallel" | "final" | "history" => {
+                    let c = self.state(child, Some(index))?;
+                    self.node_mut(index).children.push(c);
+                }
+                "initial" => {
+                    if initial_element.is_some() || el.attr("initial").is_some() {
+                        return Err(self.err(
+                            child.pos,
+                            Problem::Inconsistent(
+                                "a state may have one `initial` attribute or one <initial> child, not both"
+                                    .into(),
+                            ),
+                        ));
+                    }
+                    initial_element = Some(child);
+                }
+                "transition" if matches!(kind, StateKind::History { .. }) => {
+                    if history_default.is_some() {
+                        return Err(self.err(
+                            child.pos,
+                            Problem::Inconsistent("a <history> has exactly one default <transition>".into()),
+                        ));
+                    }
+                    history_default = Some(child);
+                }
+                "transition" => {
+                    let t = self.transition(child, index, false)?;
+                    self.node_mut(index).transitions.push(t);
+                }
+                "onentry" => {
+                    let block = self.block(child)?;
+                    self.node_mut(index).onentry.push(block);
+                }
+                "onexit" => {
+                    let block = self.block(child)?;
+                    self.node_mut(index).onexit.push(block);
+                }
+                "datamodel" => {
+                    let data = self.datamodel(child)?;
+                    self.node_mut(index).data.extend(data);
+                }
+                other => {
+                    return Err(self.err(
+                        child.pos,
+                        Problem::UnexpectedChild { child: other.into(), parent: el.name.clone() },
+                    ));
+                }
+            }
+        }
+        let has_child_states = self
+            .node(index)
+            .children
+            .iter()
+            .any(|&c| !matches!(self.states.get(c).map(|s| s.kind), Some(StateKind::History { .. })));
+        if kind == StateKind::Atomic && has_child_states {
+            self.node_mut(index).kind = StateKind::Compound;
+        }
+        let kind = self.node(index).kind;
+        match kind {
+            StateKind::History { .. } => {
+                let Some(t) = history_default else {
+                    return Err(self.err(
+                        el.pos,
+                        Problem::Inconsistent(format!(
+                            "<history id=\"{}\"> has no default <transition>",
+                            self.node(index).id
+                        )),
+                    ));
+                };
+                let tx = self.default_transition(t, parent.unwrap_or(0))?;
+                self.node_mut(index).initial = Some(tx);
+            }
+            StateKind::Compound | StateKind::Root => {
+                if let Some(init) = initial_element {
+                    let [t] = init.children.as_slice() else {
+                        return Err(self.err(
+                            init.pos,
+                            Problem::Inconsistent("<initial> must contain exactly one <transition>".into()),
+                        ));
+                    };
+                    if t.name != "transition" {
+                        return Err(self.err(
+                            t.pos,
+                            Problem::UnexpectedChild { child: t.name.clone(), parent: "initial".into() },
+                        ));
+                    }
+                    let tx = self.default_transition(t, index)?;
+                    self.node_mut(index).initial = Some(tx);
+                } else if let Some(ids) = el.attr("initial") {
+                    let tx = self.synthetic_transition(
+                        index,
+                        ids.split_whitespace().map(str::to_owned).collect(),
+                        el.pos,
+                        "initial",
+                    );
+                    self.node_mut(index).initial = Some(tx);
+                } else {
+                    let first = self.node(index).children.iter().copied().find(|&c| {
+                        !matches!(self.states.get(c).map(|s| s.kind), Some(StateKind::History { .. }))
+                    });
+                    let Some(first) = first else {
+                        return Err(self.err(
+                            el.pos,
+                            Problem::Inconsistent("<scxml> must contain at least one state".into()),
+                        ));
+                    };
+                    let first_id = self.node(first).id.clone();
+                    let tx = self.synthetic_transition(index, vec![first_id], el.pos, "initial");
+                    self.node_mut(index).initial = Some(tx);
+                }
+            }
+            StateKind::Atomic | StateKind::Parallel | StateKind::Final => {
+                if let Some(ids) = el.attr("initial") {
+                    let why = if kind == StateKind::Parallel {
+                        "a <parallel> enters all its children; it takes no initial state"
+                    } else {
+                        "this state has no child states to start in"
+                    };
+                    return Err(self.err(el.pos, bad_attr(&el.name, "initial", ids, why)));
+                }
+                if let Some(init) = initial_element {
+                    return Err(self.err(
+                        init.pos,
+                        Problem::Inconsistent("<initial> inside a state without child states".into()),
+                    ));
+                }
+            }
+        }
+        Ok(index)
+    }
+
+    fn node(&self, i: usize) -> &StateNode {
+        // Indices handed out by `state()` always exist; index 0 is never absent once pushed.
+        &self.states[i.min(self.states.len().saturating_sub(1))]
+    }
+    fn node_mut(&mut self, i: usize) -> &mut StateNode {
+        let last = self.states.len().saturating_sub(1);
+        &mut self.states[i.min(last)]
+    }
+
+    fn synthetic_transition(
+        &mut self,
+        source: usize,
+        targets: Vec<String>,
+        pos: Pos,
+        attr: &'static str,
+    ) -> usize {
+        let index = self.transitions.len();
+        self.transitions.push(Transition {
+            source,
+            events: Vec::new(),
+            event_text: None,
+            cond: None,
+            targets: Vec::new(),
+            internal: true,
+            content: Vec::new(),
+            is_default: true,
+        });
+        self.pending.push((index, targets, pos, attr));
+        index
+    }
+
+    /// The transition inside `<initial>` or `<history>`: a target, content, no event or guard.
+    fn default_transition(&mut self, el: &Element, source: usize) -> Result<usize, LoadError> {
+        if el.attr("event").is_some() || el.attr("cond").is_some() {
+            return Err(self.err(
+                el.pos,
+                Problem::Inconsistent("a default transition may not have `event` or `cond`".into()),
+            ));
+        }
+        let Some(targets) = el.attr("target").filter(|t| !t.trim().is_empty()) else {
+            return Err(self
+                .err(el.pos, Problem::MissingAttr { element: "transition".into(), attr: "target".into() }));
+        };
+        let targets = targets.split_whitespace().map(str::to_owned).collect();
+        let index = self.synthetic_transition(source, targets, el.pos, "target");
+        let content = self.block(el)?;
+        if let Some(t) = self.transitions.get_mut(index) {
+            t.content = content;
+        }
+        Ok(index)
+    }
+
+    fn transition(&mut self, el: &Element, source: usize, is_default: bool) -> Result<usize, LoadError> {
+        let event_text = el.attr("event").map(str::to_owned);
+        let mut events = Vec::new();
+        for d in event_text.as_deref().unwrap_or("").split_whitespace() {
+            let d = d.strip_suffix(".*").unwrap_or(d);
+            let d = d.strip_suffix('.').unwrap_or(d);
+            if d.is_empty() || d.split('.').any(str::is_empty) {
+                return Err(self.err(el.pos, bad_attr("transition", "event", d, "not an event descriptor")));
+            }
+            events.push(d.to_owned());
+        }
+        if event_text.is_some() && events.is_empty() {
+            return Err(self.err(
+                el.pos,
+                bad_attr(
+                    "transition",
+                    "event",
+                    "",
+                    "an empty event list; omit `event` for an eventless transition",
+                ),
+            ));
+        }
+        let cond = match el.attr("cond") {
+            Some(text) => Some(Guard { text: text.to_owned(), expr: self.expr(el, "cond", text)? }),
+            None => None,
+        };
+        let internal = match el.attr("type") {
+            None | Some("external") => false,
+            Some("internal") => true,
+            Some(other) => {
+                return Err(
+                    self.err(el.pos, bad_attr("transition", "type", other, "use `internal` or `external`"))
+                );
+            }
+        };
+        let content = self.block(el)?;
+        let index = self.transitions.len();
+        self.transitions.push(Transition {
+            source,
+            events,
+            event_text,
+            cond,
+            targets: Vec::new(),
+            internal,
+            content,
+            is_default,
+        });
+        let targets: Vec<String> =
+            el.attr("target").unwrap_or("").split_whitespace().map(str::to_owned).collect();
+        self.pending.push((index, targets, el.pos, "target"));
+        Ok(index)
+    }
+
+    fn datamodel(&mut self, el: &Element) -> Result<Vec<DataDecl>, LoadError> {
+        let mut out = Vec::new();
+        for d in &el.children {
+            if d.name != "data" {
+                return Err(self.err(
+                    d.pos,
+                    Problem::UnexpectedChild { child: d.name.clone(), parent: "datamodel".into() },
+                ));
+            }
+            let id = self.required(d, "id")?.to_owned();
+            let body = d.text.trim();
+            let init = match (d.attr("expr"), d.attr("src"), body.is_empty()) {
+                (Some(text), None, true) => DataInit::Expr(self.expr(d, "expr", text)?),
+                (None, Some(src), true) => DataInit::Expr(self.data_src(d, src)?),
+                (None, None, false) => DataInit::Expr(self.content_expr(d, body)?),
+                (None, None, true) => DataInit::Undefined,
+                _ => {
+                    return Err(self.err(
+                        d.pos,
+                        Problem::Inconsistent("<data> takes at most one of `expr`, `src` or content".into()),
+                    ));
+                }
+            };
+            if let DataInit::Expr(Expr::Literal(v)) = init {
+                out.push(DataDecl { id, init: DataInit::Value(v), pos: d.pos });
+            } else {
+                out.push(DataDecl { id, init, pos: d.pos });
+            }
+        }
+        Ok(out)
+    }
+
+    /// `<data src="file:x.txt">`: read at load, relative to the document's directory.
+    fn data_src(&mut self, el: &Element, src: &str) -> Result<Expr, LoadError> {
+        let rel = src.strip_prefix("file:").unwrap_or(src);
+        let base = std::path::Path::new(self.origin).parent().map(PathBuf::from).unwrap_or_default();
+        let path = base.join(rel);
+        let text = std::fs::read_to_string(&path).map_err(|e| {
+            self.err(el.pos, bad_attr("data", "src", src, &format!("cannot read {}: {e}", path.display())))
+        })?;
+        self.content_expr(el, text.trim())
+    }
+
+    /// Turns every pending target list into state indices and checks default transitions.
+    fn resolve(&mut self) -> Result<(), LoadError> {
+        let pending = std::mem::take(&mut self.pending);
+        for (tx, ids, pos, attr) in pending {
+            let mut targets = Vec::new();
+            for id in &ids {
+                let Some(&s) = self.ids.get(id) else {
+                    return Err(self.err(pos, Problem::UnknownState { attr: attr.into(), id: id.clone() }));
+                };
+                targets.push(s);
+            }
+            let Some(t) = self.transitions.get_mut(tx) else { continue };
+            t.targets = targets.clone();
+            let (is_default, source) = (t.is_default, t.source);
+            if is_default && let Some(&bad) = targets.iter().find(|&&s| !self.descends(s, source)) {
+                return Err(self.err(
+                    pos,
+                    Problem::Inconsistent(format!(
+                        "default target `{}` is not a descendant of `{}`",
+                        self.node(bad).id,
+                        self.node(source).id
+                    )),
+                ));
+            }
+        }
+        for (id, pos) in std::mem::take(&mut self.in_refs) {
+            if !self.ids.contains_key(&id) {
+                return Err(self.err(pos, Problem::UnknownState { attr: "In()".into(), id }));
+            }
+        }
+        Ok(())
+    }
+
+    fn descends(&self, s: usize, ancestor: usize) -> bool {
+        let mut cur = self.states.get(s).and_then(|n| n.parent);
+        while let Some(p) = cur {
+            if p == ancestor {
+                return true;
+            }
+            cur = self.states.get(p).and_then(|n| n.parent);
+        }
+        false
+    }
+}

@@ -1,0 +1,188 @@
+//! Executable content (`<onentry>`, `<onexit>`, transition bodies) → [`Exec`] items.
+
+use super::build::Builder;
+use super::xml::Element;
+use crate::error::{LoadError, Problem};
+use crate::model::{Attr, Block, Delay, Exec, ExecKind, SendSpec};
+use crate::time::parse_delay;
+
+impl Builder<'_> {
+    /// Reads the element's children as a block of executable content.
+    pub(super) fn block(&mut self, parent: &Element) -> Result<Block, LoadError> {
+        let mut out = Vec::new();
+        for child in &parent.children {
+            out.push(self.exec(child, &parent.name)?);
+        }
+        Ok(out)
+    }
+
+    fn exec(&mut self, el: &Element, parent: &str) -> Result<Exec, LoadError> {
+        let kind = match el.name.as_str() {
+            "raise" => ExecKind::Raise(self.required(el, "event")?.to_owned()),
+            "send" => ExecKind::Send(Box::new(self.send(el)?)),
+            "cancel" => match self.either(el, "sendid", "sendidexpr")? {
+                Some(a) => ExecKind::Cancel(a),
+                None => return Err(self.err(el.pos, missing(el, "sendid"))),
+            },
+            "log" => ExecKind::Log {
+                label: el.attr("label").map(str::to_owned),
+                expr: el.attr("expr").map(|t| self.expr(el, "expr", t)).transpose()?,
+            },
+            "assign" => {
+                let loc_text = self.required(el, "location")?;
+                let location = self.location(el, "location", loc_text)?;
+                let expr = match (el.attr("expr"), el.text.trim()) {
+                    (Some(text), "") => self.expr(el, "expr", text)?,
+                    (None, text) if !text.is_empty() => self.content_expr(el, text)?,
+                    (Some(_), _) => {
+                        return Err(self.err(
+                            el.pos,
+                            Problem::Inconsistent("<assign> has both `expr` and child content".into()),
+                        ));
+                    }
+                    (None, _) => return Err(self.err(el.pos, missing(el, "expr"))),
+                };
+                ExecKind::Assign { location, expr }
+            }
+            "if" => self.if_chain(el)?,
+            "script" => {
+                return Err(self.err(
+                    el.pos,
+                    Problem::Unsupported {
+                        element: "script".into(),
+                        why: "the sbed datamodel has no scripting; use <assign> and expressions".into(),
+                    },
+                ));
+            }
+            "foreach" => {
+                return Err(self.err(
+                    el.pos,
+                    Problem::Unsupported { element: "foreach".into(), why: "not implemented".into() },
+                ));
+            }
+            other => {
+                return Err(
+                    self.err(el.pos, Problem::UnexpectedChild { child: other.into(), parent: parent.into() })
+                );
+            }
+        };
+        Ok(Exec { pos: el.pos, kind })
+    }
+
+    fn if_chain(&mut self, el: &Element) -> Result<ExecKind, LoadError> {
+        let first = self.required(el, "cond")?;
+        let mut branches = vec![(Some(self.expr(el, "cond", first)?), Vec::new())];
+        let mut seen_else = false;
+        for child in &el.children {
+            match child.name.as_str() {
+                "elseif" | "else" if seen_else => {
+                    return Err(self.err(
+                        child.pos,
+                        Problem::Inconsistent(format!("<{}> after <else> in the same <if>", child.name)),
+                    ));
+                }
+                "elseif" => {
+                    let cond = self.required(child, "cond")?;
+                    branches.push((Some(self.expr(child, "cond", cond)?), Vec::new()));
+                }
+                "else" => {
+                    seen_else = true;
+                    branches.push((None, Vec::new()));
+                }
+                _ => {
+                    let item = self.exec(child, "if")?;
+                    if let Some((_, block)) = branches.last_mut() {
+                        block.push(item);
+                    }
+                }
+            }
+        }
+        Ok(ExecKind::If(branches))
+    }
+
+    fn send(&mut self, el: &Element) -> Result<SendSpec, LoadError> {
+        let event = self.either(el, "event", "eventexpr")?;
+        let target = self.either(el, "target", "targetexpr")?;
+        let kind = self.either(el, "type", "typeexpr")?;
+        if el.attr("id").is_some() && el.attr("idlocation").is_some() {
+            return Err(self.err(el.pos, exclusive("send", "id", "idlocation")));
+        }
+        let idlocation = el.attr("idlocation").map(|t| self.location(el, "idlocation", t)).transpose()?;
+        let delay = match self.either(el, "delay", "delayexpr")? {
+            None => None,
+            Some(Attr::Expr(e)) => Some(Delay::Expr(e)),
+            Some(Attr::Static(text)) => Some(Delay::Static(parse_delay(&text).map_err(|why| {
+                self.err(
+                    el.pos,
+                    Problem::BadAttr { element: "send".into(), attr: "delay".into(), value: text, why },
+                )
+            })?)),
+        };
+        let mut namelist = Vec::new();
+        for name in el.attr("namelist").unwrap_or("").split_whitespace() {
+            namelist.push(self.location(el, "namelist", name)?);
+        }
+        let mut params = Vec::new();
+        let mut content = None;
+        for child in &el.children {
+            match child.name.as_str() {
+                "param" => {
+                    let name = self.required(child, "name")?.to_owned();
+                    let expr = match (child.attr("expr"), child.attr("location")) {
+                        (Some(t), None) => self.expr(child, "expr", t)?,
+                        (None, Some(t)) => self.expr(child, "location", t)?,
+                        (Some(_), Some(_)) => {
+                            return Err(self.err(child.pos, exclusive("param", "expr", "location")));
+                        }
+                        (None, None) => return Err(self.err(child.pos, missing(child, "expr"))),
+                    };
+                    params.push((name, expr));
+                }
+                "content" => {
+                    content = Some(match child.attr("expr") {
+                        Some(t) => self.expr(child, "expr", t)?,
+                        None => self.content_expr(child, child.text.trim())?,
+                    });
+                }
+                other => {
+                    return Err(self.err(
+                        child.pos,
+                        Problem::UnexpectedChild { child: other.into(), parent: "send".into() },
+                    ));
+                }
+            }
+        }
+        if event.is_none() && content.is_none() {
+            return Err(self.err(el.pos, missing(el, "event")));
+        }
+        Ok(SendSpec {
+            event,
+            target,
+            kind,
+            id: el.attr("id").map(str::to_owned),
+            idlocation,
+            delay,
+            params,
+            namelist,
+            content,
+        })
+    }
+
+    /// `name="literal"` or `nameexpr="expression"`, never both.
+    fn either(&mut self, el: &Element, name: &str, expr_name: &str) -> Result<Option<Attr>, LoadError> {
+        match (el.attr(name), el.attr(expr_name)) {
+            (Some(_), Some(_)) => Err(self.err(el.pos, exclusive(&el.name, name, expr_name))),
+            (Some(v), None) => Ok(Some(Attr::Static(v.to_owned()))),
+            (None, Some(t)) => Ok(Some(Attr::Expr(self.expr(el, expr_name, t)?))),
+            (None, None) => Ok(None),
+        }
+    }
+}
+
+fn missing(el: &Element, attr: &str) -> Problem {
+    Problem::MissingAttr { element: el.name.clone(), attr: attr.into() }
+}
+
+fn exclusive(element: &str, a: &str, b: &str) -> Problem {
+    Problem::Inconsistent(format!("<{element}> may have `{a}` or `{b}`, not both"))
+}

@@ -1,0 +1,161 @@
+//! A minimal element tree over quick-xml, keeping the source position of every element.
+
+use quick_xml::Reader;
+use quick_xml::events::{BytesStart, Event};
+
+use crate::error::Problem;
+use crate::model::Pos;
+
+#[derive(Debug)]
+pub(crate) struct Element {
+    /// Local name (namespace prefix, if any, kept as written: `conf:pass`).
+    pub(crate) name: String,
+    pub(crate) attrs: Vec<(String, String)>,
+    pub(crate) children: Vec<Element>,
+    /// Concatenated character data directly inside this element.
+    pub(crate) text: String,
+    pub(crate) pos: Pos,
+}
+
+impl Element {
+    pub(crate) fn attr(&self, name: &str) -> Option<&str> {
+        self.attrs.iter().find(|(k, _)| k == name).map(|(_, v)| v.as_str())
+    }
+}
+
+/// Converts byte offsets to 1-based line/column.
+pub(crate) struct LineIndex {
+    starts: Vec<usize>,
+}
+
+impl LineIndex {
+    pub(crate) fn new(text: &str) -> LineIndex {
+        let mut starts = vec![0];
+        starts.extend(text.match_indices('\n').map(|(i, _)| i + 1));
+        LineIndex { starts }
+    }
+    pub(crate) fn pos(&self, text: &str, offset: usize) -> Pos {
+        let line = self.starts.partition_point(|&s| s <= offset);
+        let start = self.starts.get(line.saturating_sub(1)).copied().unwrap_or(0);
+        let col = text.get(start..offset.min(text.len())).map_or(1, |s| s.chars().count() + 1);
+        Pos { line: line.max(1), col }
+    }
+}
+
+fn start_element(e: &BytesStart<'_>, pos: Pos) -> Result<Element, (Pos, Problem)> {
+    let name = String::from_utf8_lossy(e.name().as_ref()).into_owned();
+    let mut attrs = Vec::new();
+    for attr in e.attributes() {
+        let attr = attr.map_err(|err| (pos, Problem::Xml(format!("bad attribute in <{name}>: {err}"))))?;
+        let key = String::from_utf8_lossy(attr.key.as_ref()).into_owned();
+        if key == "xmlns" || key.starts_with("xmlns:") {
+            continue;
+        }
+        let value = attr
+            .unescape_value()
+            .map_err(|err| (pos, Problem::Xml(format!("bad value of `{key}` in <{name}>: {err}"))))?;
+        attrs.push((key, value.into_owned()));
+    }
+    Ok(Element { name, attrs, children: Vec::new(), text: String::new(), pos })
+}
+
+fn named_entity(name: &str) -> Option<char> {
+    Some(match name {
+        "lt" => '<',
+        "gt" => '>',
+        "amp" => '&',
+        "quot" => '"',
+        "apos" => '\'',
+        _ => return None,
+    })
+}
+
+/// Parses the whole document into its root element.
+pub(crate) fn parse(text: &str) -> Result<Element, (Pos, Problem)> {
+    let lines = LineIndex::new(text);
+    let mut reader = Reader::from_str(text);
+    reader.config_mut().check_end_names = true;
+    let mut stack: Vec<Element> = Vec::new();
+    let mut root: Option<Element> = None;
+    loop {
+        let before = reader.buffer_position() as usize;
+        let event = reader.read_event().map_err(|err| {
+            (lines.pos(text, reader.error_position() as usize), Problem::Xml(err.to_string()))
+        })?;
+        // `before` may sit on whitespace preceding the tag; point at the `<` itself.
+        let tag_at = text.get(before..).and_then(|rest| rest.find('<')).map_or(before, |d| before + d);
+        let pos = lines.pos(text, tag_at);
+        match event {
+            Event::Start(e) => stack.push(start_element(&e, pos)?),
+            Event::Empty(e) => {
+                let el = start_element(&e, pos)?;
+                match stack.last_mut() {
+                    Some(parent) => parent.children.push(el),
+                    None if root.is_none() => root = Some(el),
+                    None => return Err((pos, Problem::Xml("more than one root element".into()))),
+                }
+            }
+            Event::End(_) => {
+                let Some(el) = stack.pop() else {
+                    return Err((pos, Problem::Xml("unexpected end tag".into())));
+                };
+                match stack.last_mut() {
+                    Some(parent) => parent.children.push(el),
+                    None if root.is_none() => root = Some(el),
+                    None => return Err((pos, Problem::Xml("more than one root element".into()))),
+                }
+            }
+            Event::Text(t) => {
+                let raw = t.decode().map_err(|err| (pos, Problem::Xml(err.to_string())))?;
+                match stack.last_mut() {
+                    Some(el) => el.text.push_str(&raw),
+                    None if raw.trim().is_empty() => {}
+                    None => return Err((pos, Problem::Xml("text outside the root element".into()))),
+                }
+            }
+            Event::CData(t) => {
+                let raw = t.decode().map_err(|err| (pos, Problem::Xml(err.to_string())))?;
+                if let Some(el) = stack.last_mut() {
+                    el.text.push_str(&raw);
+                }
+            }
+            Event::GeneralRef(r) => {
+                let ch = if r.is_char_ref() {
+                    r.resolve_char_ref().map_err(|err| (pos, Problem::Xml(err.to_string())))?
+                } else {
+                    let name = r.decode().map_err(|err| (pos, Problem::Xml(err.to_string())))?;
+                    named_entity(&name)
+                };
+                let Some(ch) = ch else {
+                    return Err((pos, Problem::Xml("unknown entity reference".into())));
+                };
+                if let Some(el) = stack.last_mut() {
+                    el.text.push(ch);
+                }
+            }
+            Event::Eof => break,
+            Event::Comment(_) | Event::Decl(_) | Event::PI(_) | Event::DocType(_) => {}
+        }
+    }
+    if let Some(open) = stack.last() {
+        return Err((open.pos, Problem::Xml(format!("<{}> is never closed", open.name))));
+    }
+    root.ok_or((Pos { line: 1, col: 1 }, Problem::Xml("the document has no root element".into())))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn positions_and_errors() {
+        let doc = "<a>\n  <b x='1'/>\n  <c>t&amp;u</c>\n</a>";
+        let root = parse(doc).unwrap();
+        assert_eq!(root.children[0].pos, Pos { line: 2, col: 3 });
+        assert_eq!(root.children[1].text, "t&u");
+        let (pos, problem) = parse("<a>\n<b>\n</a>").unwrap_err();
+        assert!(matches!(problem, Problem::Xml(_)));
+        assert_eq!(pos.line, 3);
+        assert!(parse("<a>").is_err());
+    }
+}

@@ -1,0 +1,185 @@
+//! The chart model a loaded SCXML document becomes: an arena of states in document order.
+//!
+//! State index order IS document order (the loader numbers states in a pre-order walk), so the
+//! algorithm's "sort by document order" is a plain sort of indices.
+
+use std::collections::HashMap;
+
+use crate::Value;
+use crate::expr::{Expr, Location};
+use crate::time::Time;
+
+/// A position in the source document (1-based line and column).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub(crate) struct Pos {
+    pub(crate) line: usize,
+    pub(crate) col: usize,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum StateKind {
+    /// The `<scxml>` element itself: never part of the configuration.
+    Root,
+    Atomic,
+    Compound,
+    Parallel,
+    Final,
+    History {
+        deep: bool,
+    },
+}
+
+#[derive(Debug)]
+pub(crate) struct StateNode {
+    pub(crate) id: String,
+    pub(crate) kind: StateKind,
+    pub(crate) parent: Option<usize>,
+    /// Child states (including history pseudo-states) in document order.
+    pub(crate) children: Vec<usize>,
+    /// The initial transition of a compound state, or the default transition of a history state.
+    pub(crate) initial: Option<usize>,
+    pub(crate) transitions: Vec<usize>,
+    pub(crate) onentry: Vec<Block>,
+    pub(crate) onexit: Vec<Block>,
+    pub(crate) data: Vec<DataDecl>,
+    /// The `<donedata>` is not supported; `<final>` carries nothing here.
+    pub(crate) pos: Pos,
+}
+
+/// Source text kept next to a parsed expression, for logs and diagrams.
+#[derive(Debug, Clone)]
+pub(crate) struct Guard {
+    pub(crate) text: String,
+    pub(crate) expr: Expr,
+}
+
+#[derive(Debug)]
+pub(crate) struct Transition {
+    pub(crate) source: usize,
+    /// Normalised descriptors (`error.*` → `error`); empty for eventless transitions.
+    pub(crate) events: Vec<String>,
+    pub(crate) event_text: Option<String>,
+    pub(crate) cond: Option<Guard>,
+    pub(crate) targets: Vec<usize>,
+    pub(crate) internal: bool,
+    pub(crate) content: Block,
+    /// Synthesised from an `initial` attribute or a `<initial>` / `<history>` child.
+    pub(crate) is_default: bool,
+}
+
+pub(crate) type Block = Vec<Exec>;
+
+/// An attribute given either literally (`event="x"`) or as an expression (`eventexpr="v"`).
+#[derive(Debug, Clone)]
+pub(crate) enum Attr {
+    Static(String),
+    Expr(Expr),
+}
+
+#[derive(Debug, Clone)]
+pub(crate) enum Delay {
+    Static(Time),
+    Expr(Expr),
+}
+
+#[derive(Debug)]
+pub(crate) struct SendSpec {
+    pub(crate) event: Option<Attr>,
+    pub(crate) target: Option<Attr>,
+    pub(crate) kind: Option<Attr>,
+    pub(crate) id: Option<String>,
+    pub(crate) idlocation: Option<Location>,
+    pub(crate) delay: Option<Delay>,
+    pub(crate) params: Vec<(String, Expr)>,
+    pub(crate) namelist: Vec<Location>,
+    pub(crate) content: Option<Expr>,
+}
+
+#[derive(Debug)]
+pub(crate) enum ExecKind {
+    Raise(String),
+    Send(Box<SendSpec>),
+    Cancel(Attr),
+    Log {
+        label: Option<String>,
+        expr: Option<Expr>,
+    },
+    /// `<if>`/`<elseif>`/`<else>`: the first branch whose condition holds (None = else) runs.
+    If(Vec<(Option<Expr>, Block)>),
+    Assign {
+        location: Location,
+        expr: Expr,
+    },
+}
+
+#[derive(Debug)]
+pub(crate) struct Exec {
+    pub(crate) pos: Pos,
+    pub(crate) kind: ExecKind,
+}
+
+#[derive(Debug)]
+pub(crate) enum DataInit {
+    Undefined,
+    Value(Value),
+    Expr(Expr),
+}
+
+#[derive(Debug)]
+pub(crate) struct DataDecl {
+    pub(crate) id: String,
+    pub(crate) init: DataInit,
+    pub(crate) pos: Pos,
+}
+
+/// A loaded, validated statechart. Build one with [`crate::load_file`] or [`crate::load_str`].
+#[derive(Debug)]
+pub struct Chart {
+    pub(crate) origin: String,
+    pub(crate) name: Option<String>,
+    pub(crate) states: Vec<StateNode>,
+    pub(crate) transitions: Vec<Transition>,
+    pub(crate) late_binding: bool,
+    pub(crate) ids: HashMap<String, usize>,
+}
+
+impl Chart {
+    /// The `name` attribute of `<scxml>`, if any.
+    pub fn name(&self) -> Option<&str> {
+        self.name.as_deref()
+    }
+
+    /// Where the chart came from (the file path or the origin given to `load_str`).
+    pub fn origin(&self) -> &str {
+        &self.origin
+    }
+
+    /// Ids of all states (not the `<scxml>` root) in document order.
+    pub fn state_ids(&self) -> Vec<&str> {
+        self.states.iter().skip(1).map(|s| s.id.as_str()).collect()
+    }
+
+    /// True if the chart has a state (or history pseudo-state) with this id.
+    pub fn has_state(&self, id: &str) -> bool {
+        self.ids.contains_key(id)
+    }
+
+    pub(crate) fn state(&self, i: usize) -> Option<&StateNode> {
+        self.states.get(i)
+    }
+
+    pub(crate) fn is_descendant(&self, s: usize, ancestor: usize) -> bool {
+        let mut cur = self.states.get(s).and_then(|n| n.parent);
+        while let Some(p) = cur {
+            if p == ancestor {
+                return true;
+            }
+            cur = self.states.get(p).and_then(|n| n.parent);
+        }
+        false
+    }
+
+    pub(crate) fn kind(&self, s: usize) -> Option<StateKind> {
+        self.states.get(s).map(|n| n.kind)
+    }
+}

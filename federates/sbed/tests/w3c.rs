@@ -1,0 +1,81 @@
+//! The W3C SCXML 1.0 conformance subset in `$SCXML_W3C` (CI: `SCXML_W3C=../shared/scxml-w3c`,
+//! relative to the workspace root). Every test must end in the top-level final state `pass`.
+#![allow(clippy::unwrap_used)]
+
+use std::path::PathBuf;
+
+use cb3a_sbed::{Interpreter, Output, Time, load_file};
+
+/// Tests this interpreter cannot pass, with the reason. Each is asserted to still fail, so the
+/// table is corrected the day one starts passing.
+const KNOWN_FAILURES: &[(&str, &str)] = &[];
+
+fn corpus() -> Option<PathBuf> {
+    let raw = std::env::var_os("SCXML_W3C")?;
+    let path = PathBuf::from(raw);
+    if path.is_absolute() {
+        return Some(path);
+    }
+    // Relative paths are relative to the workspace root, two levels above this crate.
+    Some(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..").join(path))
+}
+
+/// Runs a test to completion on logical time; returns (reached `pass`, why not).
+fn run(path: &std::path::Path) -> Result<(), String> {
+    let chart = load_file(path).map_err(|e| format!("load: {e}"))?;
+    let mut sbed = Interpreter::new(chart);
+    let mut logs = Vec::new();
+    let mut collect = |out: Vec<Output>| {
+        for o in out {
+            if let Output::Log { label, message } = o {
+                logs.push(format!("{}: {message}", label.unwrap_or_default()));
+            }
+        }
+    };
+    collect(sbed.start(Time::ZERO));
+    let mut steps = 0;
+    while sbed.is_running() {
+        let Some(t) = sbed.next_timer() else { break };
+        collect(sbed.advance_to(t));
+        steps += 1;
+        if steps > 1000 {
+            return Err("more than 1000 timer firings".into());
+        }
+    }
+    if sbed.is_in_final() && sbed.is_in("pass") {
+        Ok(())
+    } else {
+        Err(format!("ended in {:?}, running={}, logs {logs:?}", sbed.configuration(), sbed.is_running()))
+    }
+}
+
+#[test]
+fn w3c_conformance_subset() {
+    let Some(dir) = corpus() else {
+        eprintln!("SCXML_W3C is not set: skipping the W3C conformance tests");
+        return;
+    };
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "scxml"))
+        .collect();
+    files.sort();
+    assert_eq!(files.len(), 59, "expected the 59-test subset in {}", dir.display());
+    let mut failures = Vec::new();
+    let mut passed = 0;
+    for file in &files {
+        let name = file.file_stem().unwrap().to_string_lossy().into_owned();
+        let known = KNOWN_FAILURES.iter().find(|(n, _)| *n == name);
+        match (run(file), known) {
+            (Ok(()), None) => passed += 1,
+            (Ok(()), Some((_, why))) => {
+                failures.push(format!("{name} passes now; remove it from KNOWN_FAILURES ({why})"))
+            }
+            (Err(e), None) => failures.push(format!("{name}: {e}")),
+            (Err(e), Some((_, why))) => assert!(e.contains(why), "{name} fails differently: {e}"),
+        }
+    }
+    eprintln!("W3C: {passed} of {} pass", files.len());
+    assert!(failures.is_empty(), "{} failing:\n{}", failures.len(), failures.join("\n"));
+}
