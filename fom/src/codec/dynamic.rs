@@ -17,6 +17,8 @@ use crate::ObjectModel;
 /// count cannot be checked against the bytes left, and garbage must not make us loop 2^31 times.
 pub const MAX_ZERO_SIZE_ELEMENTS: usize = 1 << 16;
 
+const BOM: char = '\u{feff}';
+
 /// The codec of one datatype of a model: compiled once, then used for every value.
 ///
 /// ```
@@ -272,7 +274,13 @@ fn encode(node: &Node, value: &Value, enc: &mut Encoder) -> Result<(), EncodeErr
             }
         }
         (Kind::Unicode(count), Value::String(s)) => {
-            put_count(node, *count, s.encode_utf16().count(), enc)?;
+            // Receivers (this one included) drop a leading U+FEFF as Portico's byte-order mark,
+            // so a string that really starts with U+FEFF is sent with one more in front.
+            let escape = s.starts_with(BOM);
+            put_count(node, *count, s.encode_utf16().count() + usize::from(escape), enc)?;
+            if escape {
+                enc.put_u16_be(0xFEFF);
+            }
             for unit in s.encode_utf16() {
                 enc.put_u16_be(unit);
             }

@@ -68,14 +68,15 @@ pub fn decode_fixed_array<T>(
     Ok(out)
 }
 
-/// HLAASCIIstring: a variable array of HLAoctet. Characters outside ASCII are sent as `?`
-/// (the type cannot carry them); received octets above 0x7F are read as Latin-1.
+/// HLAASCIIstring: a variable array of HLAoctet. Received octets above 0x7F are read as
+/// Latin-1, so characters up to U+00FF are sent as that octet (and survive a round trip);
+/// characters beyond, which the type cannot carry, are sent as `?`.
 pub fn encode_ascii_string(s: &str, enc: &mut Encoder) {
     enc.align(4);
     let len = s.chars().count();
     enc.put_i32_be(i32::try_from(len).unwrap_or(i32::MAX));
     for c in s.chars() {
-        enc.put_u8(if c.is_ascii() { c as u8 } else { b'?' });
+        enc.put_u8(u8::try_from(u32::from(c)).unwrap_or(b'?'));
     }
 }
 
@@ -86,13 +87,15 @@ pub fn decode_ascii_string(dec: &mut Decoder<'_>) -> Result<String, DecodeError>
 }
 
 /// HLAunicodeString: a variable array of HLAunicodeChar (UTF-16 code units, big-endian,
-/// count = code units, no byte-order mark).
+/// count = code units, no byte-order mark). Receivers drop a leading U+FEFF as a Portico
+/// byte-order mark, so a string that really starts with U+FEFF is sent with one more.
 pub fn encode_unicode_string(s: &str, enc: &mut Encoder) {
     enc.align(4);
     let at = enc.position();
     enc.put_i32_be(0);
     let mut n: u32 = 0;
-    for unit in s.encode_utf16() {
+    let escape = s.starts_with('\u{feff}').then_some(0xFEFF);
+    for unit in escape.into_iter().chain(s.encode_utf16()) {
         enc.put_u16_be(unit);
         n = n.saturating_add(1);
     }
@@ -105,15 +108,12 @@ pub fn decode_unicode_string(dec: &mut Decoder<'_>) -> Result<String, DecodeErro
     dec.align(4)?;
     let at = dec.position();
     let n = dec.get_count(2)?;
-    let mut units = Vec::with_capacity(n);
-    for _ in 0..n {
-        units.push(dec.get_u16_be()?);
-    }
-    let body = match units.first() {
-        Some(0xFEFF) => &units[1..],
-        _ => &units[..],
-    };
-    String::from_utf16(body).map_err(|e| DecodeError::BadString { at, reason: e.to_string() })
+    let raw = dec.take(n.saturating_mul(2))?;
+    let mut units = raw.chunks_exact(2).map(|c| u16::from_be_bytes([c[0], c[1]])).peekable();
+    units.next_if_eq(&0xFEFF);
+    char::decode_utf16(units)
+        .collect::<Result<String, _>>()
+        .map_err(|e| DecodeError::BadString { at, reason: e.to_string() })
 }
 
 /// HLAboolean: HLAinteger32BE 0/1 on the wire; any non-zero value reads as true
@@ -126,4 +126,103 @@ pub fn encode_boolean(v: bool, enc: &mut Encoder) {
 pub fn decode_boolean(dec: &mut Decoder<'_>) -> Result<bool, DecodeError> {
     dec.align(4)?;
     Ok(dec.get_i32_be()? != 0)
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+
+    fn unicode_round_trip(s: &str) -> (Vec<u8>, String) {
+        let mut enc = Encoder::new();
+        encode_unicode_string(s, &mut enc);
+        let bytes = enc.into_bytes();
+        let mut dec = Decoder::new(&bytes);
+        let back = decode_unicode_string(&mut dec).unwrap();
+        dec.finish().unwrap();
+        (bytes, back)
+    }
+
+    #[test]
+    fn non_bmp_characters_are_two_code_units() {
+        let (bytes, back) = unicode_round_trip("\u{1F600}x");
+        assert_eq!(bytes, [0, 0, 0, 3, 0xd8, 0x3d, 0xde, 0x00, 0, b'x']);
+        assert_eq!(back, "\u{1F600}x");
+    }
+
+    #[test]
+    fn portico_byte_order_mark_is_dropped_and_a_real_one_survives() {
+        // Portico's "hi": count 3 including the BOM.
+        let portico = [0, 0, 0, 3, 0xfe, 0xff, 0, b'h', 0, b'i'];
+        assert_eq!(decode_unicode_string(&mut Decoder::new(&portico)).unwrap(), "hi");
+        let (bytes, back) = unicode_round_trip("\u{feff}z");
+        assert_eq!(bytes, [0, 0, 0, 3, 0xfe, 0xff, 0xfe, 0xff, 0, b'z']);
+        assert_eq!(back, "\u{feff}z");
+    }
+
+    #[test]
+    fn unpaired_surrogates_are_rejected() {
+        let bytes = [0, 0, 0, 1, 0xdc, 0x00];
+        assert!(matches!(
+            decode_unicode_string(&mut Decoder::new(&bytes)),
+            Err(DecodeError::BadString { at: 0, .. })
+        ));
+    }
+
+    #[test]
+    fn counts_are_bounded_by_the_bytes_left() {
+        // 2 code units announced, 1 present: refused before reading.
+        let bytes = [0, 0, 0, 2, 0, b'a'];
+        assert!(matches!(
+            decode_unicode_string(&mut Decoder::new(&bytes)),
+            Err(DecodeError::BadCount { at: 0, count: 2 })
+        ));
+        let bytes = [0x7f, 0xff, 0xff, 0xff, b'a'];
+        assert!(matches!(decode_ascii_string(&mut Decoder::new(&bytes)), Err(DecodeError::BadCount { .. })));
+        let bytes = [0xff, 0xff, 0xff, 0xff];
+        let got = decode_variable_array(&mut Decoder::new(&bytes), 1, 1, |d| d.get_u8());
+        assert!(matches!(got, Err(DecodeError::BadCount { count: -1, .. })));
+    }
+
+    #[test]
+    fn ascii_strings_carry_latin1_and_replace_the_rest() {
+        let mut enc = Encoder::new();
+        encode_ascii_string("a\u{e9}\u{20ac}", &mut enc);
+        assert_eq!(enc.as_bytes(), [0, 0, 0, 3, b'a', 0xe9, b'?']);
+        let back = decode_ascii_string(&mut Decoder::new(enc.as_bytes())).unwrap();
+        assert_eq!(back, "a\u{e9}?");
+    }
+
+    #[test]
+    fn arrays_pad_between_elements_not_after() {
+        let mut enc = Encoder::new();
+        enc.put_u8(7);
+        encode_variable_array(&[1.0f64, 2.0], 8, &mut enc, |v, e| {
+            e.align(8);
+            e.put_f64_be(*v);
+        });
+        let b = enc.into_bytes();
+        // octet, pad to the array's boundary max(4, 8), count, pad to 8, two doubles: 32
+        // octets, nothing after the last.
+        assert_eq!(b.len(), 32);
+        assert_eq!(&b[8..12], [0, 0, 0, 2]);
+        let mut dec = Decoder::new(&b);
+        dec.get_u8().unwrap();
+        let got = decode_variable_array(&mut dec, 8, 8, |d| {
+            d.align(8)?;
+            d.get_f64_be()
+        })
+        .unwrap();
+        assert_eq!(got, [1.0, 2.0]);
+        dec.finish().unwrap();
+    }
+
+    #[test]
+    fn booleans_read_any_non_zero_as_true() {
+        let mut enc = Encoder::new();
+        encode_boolean(true, &mut enc);
+        assert_eq!(enc.as_bytes(), [0, 0, 0, 1]);
+        assert!(decode_boolean(&mut Decoder::new(&[0, 0, 0, 9])).unwrap());
+        assert!(!decode_boolean(&mut Decoder::new(&[0, 0, 0, 0])).unwrap());
+    }
 }
