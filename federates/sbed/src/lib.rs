@@ -8,12 +8,12 @@
 //! ```
 //! use cb3a_sbed::{load_str, Event, Interpreter, Output, Time, Value};
 //!
-//! let chart = load_str(r#"<scxml xmlns="http://www.w3.org/2005/07/scxml" initial="idle">
+//! let chart = load_str(r##"<scxml xmlns="http://www.w3.org/2005/07/scxml" initial="idle">
 //!     <state id="idle"><transition event="go" target="busy"/></state>
 //!     <state id="busy">
 //!       <onentry><send event="ping" target="#autopilot" delay="1s"/></onentry>
 //!     </state>
-//!   </scxml>"#, "example.scxml").unwrap();
+//!   </scxml>"##, "example.scxml").unwrap();
 //! let mut sbed = Interpreter::new(chart);
 //! sbed.start(Time::ZERO);
 //! sbed.send_external(Event::named("go"), Time::ZERO);

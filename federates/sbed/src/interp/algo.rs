@@ -138,7 +138,10 @@ impl Interpreter {
                 return;
             }
             let mut enabled = self.select_transitions(None);
-            if enabled.is_empty() {
+            if !enabled.is_empty() {
+                // The log names no event for eventless steps (`_event` keeps the last one).
+                self.current_event = None;
+            } else {
                 let Some(event) = self.internal.pop_front() else { return };
                 self.set_event(&event);
                 enabled = self.select_transitions(Some(&event.name));
