@@ -9,8 +9,13 @@
 
 mod aircraft;
 mod autopilot;
+mod detector;
 mod geo;
+mod gps;
 mod obstacle;
+mod planner;
+mod recovery;
+mod rrt;
 mod terrain;
 mod wind;
 mod world;
@@ -20,8 +25,13 @@ pub use aircraft::{
     min_turn_radius,
 };
 pub use autopilot::{Autopilot, AutopilotError, AutopilotOutput, AutopilotParams, Mode, OrbitDirection, Waypoint};
+pub use detector::{Detection, Detector, DetectorConfig, DetectorError};
 pub use geo::{GeoError, GeoFrame, Geodetic};
+pub use gps::{Gps, GpsConfig, GpsError, GpsNoise, GpsSample};
 pub use obstacle::{Obstacle, ObstacleConfig, ObstacleShape};
+pub use planner::{KnownObstacle, PlannerParams, RouteKind, RoutePlanner, RouteUpdate};
+pub use recovery::{Recovery, RecoveryAction, RecoveryError, RecoveryParams, RecoveryState};
+pub use rrt::{PlanError, RrtParams};
 pub use terrain::{HeightFieldConfig, Terrain, TerrainConfig};
 pub use wind::{GustConfig, Wind, WindConfig};
 pub use world::{Clearance, Hit, HitTarget, RayHit, World, WorldConfig, WorldError};
