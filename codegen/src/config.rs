@@ -1,0 +1,130 @@
+//! The `build.rs` driver: read modules, generate, write into `OUT_DIR` only on change,
+//! and talk to cargo (`rerun-if-changed`, `warning`). The only part of the crate that
+//! does I/O.
+
+use std::path::{Path, PathBuf};
+
+use crate::{CodegenError, Options, generate};
+
+/// Builder used from `build.rs`; see the crate docs.
+#[derive(Debug, Clone, Default)]
+pub struct Config {
+    modules: Vec<PathBuf>,
+    out_name: Option<String>,
+    out_dir: Option<PathBuf>,
+    options: Options,
+    cargo_messages: bool,
+}
+
+impl Config {
+    /// A builder that prints cargo directives (as `build.rs` needs).
+    pub fn new() -> Self {
+        Config { cargo_messages: true, ..Config::default() }
+    }
+
+    /// Adds a FOM module; modules merge in the order given, after the standard MIM.
+    pub fn fom_module(mut self, path: impl AsRef<Path>) -> Self {
+        self.modules.push(path.as_ref().to_path_buf());
+        self
+    }
+
+    /// Adds several FOM modules.
+    pub fn fom_modules<P: AsRef<Path>>(mut self, paths: impl IntoIterator<Item = P>) -> Self {
+        self.modules.extend(paths.into_iter().map(|p| p.as_ref().to_path_buf()));
+        self
+    }
+
+    /// The output is `<OUT_DIR>/<name>.rs`, pulled in by `cb3a_fom::include_fom!("<name>")`.
+    /// Default: the first module's file stem.
+    pub fn out_name(mut self, name: impl Into<String>) -> Self {
+        self.out_name = Some(name.into());
+        self
+    }
+
+    /// Writes somewhere other than `$OUT_DIR` (tests, tools).
+    pub fn out_dir(mut self, dir: impl AsRef<Path>) -> Self {
+        self.out_dir = Some(dir.as_ref().to_path_buf());
+        self
+    }
+
+    /// Generation options (docs on or off).
+    pub fn options(mut self, options: Options) -> Self {
+        self.options = options;
+        self
+    }
+
+    /// Whether to print `cargo:` directives on stdout (on by default; off for tools).
+    pub fn cargo_messages(mut self, on: bool) -> Self {
+        self.cargo_messages = on;
+        self
+    }
+
+    /// Reads the modules, generates the code and writes it if it changed. Returns the
+    /// path of the generated file.
+    pub fn generate(&self) -> Result<PathBuf, CodegenError> {
+        let first = self.modules.first().ok_or(CodegenError::NoModules)?;
+        for m in &self.modules {
+            self.say(&format!("cargo:rerun-if-changed={}", m.display()));
+        }
+        let name = match &self.out_name {
+            Some(n) => n.clone(),
+            None => first.file_stem().and_then(|s| s.to_str()).map(str::to_string).unwrap_or_default(),
+        };
+        if name.is_empty() || name.contains(['/', '\\']) || name == "." || name == ".." {
+            return Err(CodegenError::BadOutName(name));
+        }
+        let dir = match &self.out_dir {
+            Some(d) => d.clone(),
+            None => std::env::var_os("OUT_DIR").map(PathBuf::from).ok_or(CodegenError::NoOutDir)?,
+        };
+        let model = cb3a_fom::load_modules(&self.modules).map_err(Box::new)?;
+        let generated = generate(&model, &self.options)?;
+        for w in &generated.warnings {
+            self.say(&format!("cargo:warning=cb3a-codegen ({name}): {w}"));
+        }
+        let path = dir.join(format!("{name}.rs"));
+        write_if_changed(&path, &generated.source)?;
+        Ok(path)
+    }
+
+    fn say(&self, line: &str) {
+        if self.cargo_messages {
+            // One directive per line: a newline inside would end it early.
+            println!("{}", line.replace(['\n', '\r'], " "));
+        }
+    }
+}
+
+/// Leaves the file (and its mtime) alone when the content is the same, so an unchanged
+/// FOM does not make cargo rebuild the user's crate.
+fn write_if_changed(path: &Path, content: &str) -> Result<(), CodegenError> {
+    if std::fs::read(path).is_ok_and(|old| old == content.as_bytes()) {
+        return Ok(());
+    }
+    std::fs::write(path, content).map_err(|source| CodegenError::Write { path: path.to_path_buf(), source })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn unchanged_content_is_not_rewritten() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("x.rs");
+        write_if_changed(&path, "a").unwrap();
+        let before = std::fs::metadata(&path).unwrap().modified().unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        write_if_changed(&path, "a").unwrap();
+        assert_eq!(std::fs::metadata(&path).unwrap().modified().unwrap(), before);
+        write_if_changed(&path, "b").unwrap();
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "b");
+    }
+
+    #[test]
+    fn missing_modules_and_bad_names_are_typed_errors() {
+        assert!(matches!(Config::new().cargo_messages(false).generate(), Err(CodegenError::NoModules)));
+        let c = Config::new().cargo_messages(false).fom_module("x.xml").out_name("a/b").out_dir(".");
+        assert!(matches!(c.generate(), Err(CodegenError::BadOutName(_))));
+    }
+}
