@@ -20,6 +20,26 @@ mod model;
 mod parse;
 
 pub mod codec;
+pub mod typed;
+
+/// What generated code (`cb3a-codegen` output) reaches the runtime through; not an API.
+#[doc(hidden)]
+pub mod __codegen {
+    pub use crate::codec::{DecodeError, Decoder, Encoder, HlaCodec, support};
+    pub use crate::typed::{
+        HlaAttributeUpdate, HlaInteractionClass, HlaObjectClass, decode_extendable_body, decode_rest, decode_value,
+        encode_extendable_body, encode_rest, encode_value, unknown_index,
+    };
+}
+
+/// Pulls in the code `cb3a_codegen::Config` generated into `OUT_DIR` under that name:
+/// `cb3a_fom::include_fom!("uavsim");` defines modules `types`, `objects`, `interactions`.
+#[macro_export]
+macro_rules! include_fom {
+    ($name:literal) => {
+        include!(concat!(env!("OUT_DIR"), "/", $name, ".rs"));
+    };
+}
 
 pub use error::{FomError, FomErrorKind};
 pub use merge::{load_modules, merge};
