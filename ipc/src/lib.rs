@@ -1,1 +1,27 @@
-//! placeholder
+//! A CMU IPC 3.9.1 wire-compatible publish/subscribe middleware.
+//!
+//! - [`wire`]: frame header and incremental decoder;
+//! - [`format`] and [`value`]: format strings and the packed marshaller;
+//! - [`central::CentralCore`]: central as a sans-IO state machine, driven over TCP by
+//!   [`central::start`];
+//! - [`client::Module`]: the blocking client (connect, define, subscribe, publish, listen);
+//! - [`embedded`]: the `"inproc"` address that runs central inside the process;
+//! - [`bench`]: the routed round-trip and throughput benchmark.
+#![cfg_attr(test, allow(clippy::unwrap_used))]
+
+pub mod bench;
+pub mod central;
+pub mod client;
+pub mod embedded;
+pub mod error;
+pub mod format;
+pub mod protocol;
+pub mod value;
+pub mod wire;
+
+pub use central::{CentralConfig, CentralHandle, start as start_central};
+pub use client::{Message, Module, ModuleOptions};
+pub use error::{FormatError, IpcError, MarshalError, ProtocolError, WireError};
+pub use format::{Format, FormatRegistry, Prim, parse_format};
+pub use value::{Value, marshal, marshal_to_vec, unmarshal};
+pub use wire::ByteOrder;

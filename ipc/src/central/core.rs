@@ -1,0 +1,536 @@
+//! Central's state machine. Bytes in, bytes out: no sockets and no clock, so every test
+//! (including the replay of the real capture) drives it directly in memory.
+
+use std::collections::{HashMap, HashSet};
+use std::sync::Arc;
+
+use tracing::{debug, warn};
+
+use super::dispatch::{DispatchPool, ModuleQueue, Pending};
+use crate::error::{MarshalError, ProtocolError};
+use crate::format::{Format, serialize_formatter};
+use crate::protocol::{self, BUILTINS, CLASS_BROADCAST, CLASS_INFO, names};
+use crate::value::{Value, marshal, unmarshal, unmarshal_prefix};
+use crate::wire::{
+    ByteOrder, ClassId, Frame, FrameDecoder, Header, NO_REF, QUERY_REPLY_INTENT, class, encode_parts,
+};
+
+/// Identifies one client connection to the core; the driver picks them.
+pub type ConnId = u64;
+
+/// What the driver must do after feeding the core.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Output {
+    /// Write these bytes to the connection.
+    Send { conn: ConnId, bytes: Vec<u8> },
+    /// Close the connection: `None` after an orderly `x_ipc_CloseMsg`, `Some` when the
+    /// client broke the protocol (already logged).
+    Close { conn: ConnId, error: Option<ProtocolError> },
+}
+
+#[derive(Debug)]
+struct MsgDef {
+    id: i32,
+    name: Arc<str>,
+    class: i32,
+    msg_format: Option<Format>,
+    res_format: Option<Format>,
+}
+
+#[derive(Debug)]
+struct Conn {
+    decoder: FrameDecoder,
+    module: Option<String>,
+    /// message name -> handler id the module asked deliveries to carry as intent
+    handlers: HashMap<Arc<str>, i32>,
+    /// messages whose name was already sent to this module as class data
+    named: HashSet<Arc<str>>,
+    limits: HashMap<String, usize>,
+    queue: ModuleQueue,
+}
+
+/// The central server's routing state.
+#[derive(Debug)]
+pub struct CentralCore {
+    msgs: HashMap<Arc<str>, MsgDef>,
+    by_id: HashMap<i32, Arc<str>>,
+    next_user_id: i32,
+    conns: HashMap<ConnId, Conn>,
+    next_conn: ConnId,
+    pool: DispatchPool,
+    /// `X_IPC_BROADCAST_MSG_VAR`: broadcast messages that have at least one handler.
+    broadcast_names: Vec<String>,
+    broadcast_capacity: usize,
+    max_section: usize,
+    bootstrap: Vec<u8>,
+    class_info: HashMap<i32, Format>,
+    fmt_string_pair: Format,
+    fmt_handler: Format,
+    fmt_limit: Format,
+    fmt_register: Format,
+    fmt_int: Format,
+}
+
+impl Default for CentralCore {
+    fn default() -> Self {
+        Self::new(crate::wire::DEFAULT_MAX_SECTION)
+    }
+}
+
+fn prim_body_order(f: &Frame) -> ByteOrder {
+    f.header.class_id.data_order
+}
+
+impl CentralCore {
+    /// A central with no modules; `max_section` bounds frame sections (bytes).
+    pub fn new(max_section: usize) -> Self {
+        let bf = protocol::builtin_format;
+        let mut core = CentralCore {
+            msgs: HashMap::new(),
+            by_id: HashMap::new(),
+            next_user_id: protocol::FIRST_USER_MSG_ID,
+            conns: HashMap::new(),
+            next_conn: 1,
+            pool: DispatchPool::default(),
+            broadcast_names: Vec::new(),
+            broadcast_capacity: 0,
+            max_section,
+            bootstrap: protocol::bootstrap_blob(),
+            class_info: CLASS_INFO.iter().map(|(c, f)| (*c, bf(f))).collect(),
+            fmt_string_pair: bf("{string, string}"),
+            fmt_handler: bf("{int, string, string}"),
+            fmt_limit: bf("{string, string, int}"),
+            fmt_register: bf("{string, int, string, string}"),
+            fmt_int: bf("int"),
+        };
+        for b in BUILTINS {
+            let name: Arc<str> = b.name.into();
+            core.by_id.insert(b.id, name.clone());
+            core.msgs.insert(
+                name.clone(),
+                MsgDef {
+                    id: b.id,
+                    name,
+                    class: b.class,
+                    msg_format: b.msg_format.map(bf),
+                    res_format: b.res_format.map(bf),
+                },
+            );
+        }
+        core
+    }
+
+    /// Registers a new connection and returns its id and the bootstrap blob to write first.
+    pub fn open(&mut self) -> (ConnId, Vec<u8>) {
+        let id = self.next_conn;
+        self.next_conn += 1;
+        self.conns.insert(
+            id,
+            Conn {
+                decoder: FrameDecoder::new(self.max_section),
+                module: None,
+                handlers: HashMap::new(),
+                named: HashSet::new(),
+                limits: HashMap::new(),
+                queue: ModuleQueue::default(),
+            },
+        );
+        (id, self.bootstrap.clone())
+    }
+
+    /// Number of connections currently open.
+    pub fn connection_count(&self) -> usize {
+        self.conns.len()
+    }
+
+    /// Feeds bytes received from `conn`. Outputs (replies, deliveries to other modules,
+    /// closes) are appended to `out`. A protocol violation closes only this connection.
+    pub fn receive(&mut self, conn: ConnId, bytes: &[u8], out: &mut Vec<Output>) {
+        let Some(c) = self.conns.get_mut(&conn) else { return };
+        c.decoder.push(bytes);
+        loop {
+            let Some(c) = self.conns.get_mut(&conn) else { return };
+            match c.decoder.next_frame() {
+                Ok(Some(frame)) => {
+                    if let Err(e) = self.handle_frame(conn, &frame, out) {
+                        self.fail(conn, e, out);
+                        return;
+                    }
+                }
+                Ok(None) => return,
+                Err(e) => {
+                    self.fail(conn, e.into(), out);
+                    return;
+                }
+            }
+        }
+    }
+
+    /// The connection's stream ended (or the driver dropped it). A frame cut short is
+    /// logged; the module's subscriptions go away either way.
+    pub fn closed(&mut self, conn: ConnId, out: &mut Vec<Output>) {
+        if let Some(c) = self.conns.get(&conn)
+            && let Err(e) = c.decoder.finish()
+        {
+            warn!(conn, module = ?c.module, error = %e, "connection ended inside a frame");
+        }
+        self.remove_conn(conn, out);
+    }
+
+    fn fail(&mut self, conn: ConnId, e: ProtocolError, out: &mut Vec<Output>) {
+        let module = self.conns.get(&conn).and_then(|c| c.module.clone());
+        warn!(conn, module = ?module, error = %e, "protocol violation; closing this connection");
+        self.remove_conn(conn, out);
+        out.push(Output::Close { conn, error: Some(e) });
+    }
+
+    fn remove_conn(&mut self, conn: ConnId, out: &mut Vec<Output>) {
+        let Some(c) = self.conns.remove(&conn) else { return };
+        if let Some(d) = c.queue.outstanding {
+            self.pool.release(d);
+        }
+        for p in c.queue.waiting {
+            self.pool.release(p.dispatch);
+        }
+        self.refresh_broadcast_var(out);
+    }
+
+    fn handle_frame(&mut self, conn: ConnId, f: &Frame, out: &mut Vec<Output>) -> Result<(), ProtocolError> {
+        let h = &f.header;
+        let cls = h.class_id.class;
+        if cls == class::SUCCESS {
+            return self.ack(conn, h.dispatch_ref, out);
+        }
+        let Some(name) = self.by_id.get(&h.intent).cloned() else {
+            return Err(ProtocolError::UnknownMessageId { intent: h.intent, class: cls });
+        };
+        let order = prim_body_order(f);
+        let d = self.pool.alloc();
+        let r = match (cls, &*name) {
+            (class::QUERY, _) => self.query(conn, &name, f, order, out),
+            (class::INFORM, names::REGISTER_HANDLER) => self.register_handler(conn, &f.msg_data, order, out),
+            (class::INFORM, names::LIMIT_PENDING) => self.limit_pending(conn, &f.msg_data, order),
+            (class::INFORM, names::REGISTER_MESSAGE) => self.register_message(&f.msg_data, order),
+            (class::INFORM, names::CLOSE) => {
+                self.remove_conn(conn, out);
+                out.push(Output::Close { conn, error: None });
+                Ok(())
+            }
+            (class::BROADCAST, _) if !protocol::BUILTINS.iter().any(|b| *b.name == *name) => {
+                // Deliveries take their own dispatch ids; this one only stands for the
+                // handling of the publish itself.
+                self.pool.release(d);
+                return self.route(&name, f, out);
+            }
+            _ => Err(ProtocolError::UnsupportedClass { class: cls, name: name.to_string() }),
+        };
+        self.pool.release(d);
+        r
+    }
+
+    fn reply(conn: ConnId, query: &Header, body: &[u8], out: &mut Vec<Output>) {
+        let h = Header {
+            parent_ref: 0,
+            intent: QUERY_REPLY_INTENT,
+            class_id: ClassId::little(class::REPLY_TO_QUERY),
+            dispatch_ref: 0,
+            msg_ref: query.msg_ref,
+        };
+        let mut bytes = Vec::new();
+        encode_parts(&h, &[], body, &mut bytes);
+        out.push(Output::Send { conn, bytes });
+    }
+
+    fn decode(&self, name: &str, fmt: &Format, f: &Frame, order: ByteOrder) -> Result<Value, ProtocolError> {
+        unmarshal(fmt, &f.msg_data, order).map_err(|source| ProtocolError::FormatMismatch {
+            name: name.to_string(),
+            intent: f.header.intent,
+            source,
+        })
+    }
+
+    fn query(
+        &mut self,
+        conn: ConnId,
+        name: &str,
+        f: &Frame,
+        order: ByteOrder,
+        out: &mut Vec<Output>,
+    ) -> Result<(), ProtocolError> {
+        let le = ByteOrder::Little;
+        let mut body = Vec::new();
+        let value = match name {
+            names::MSG_INFO => {
+                let v = self.decode(name, &self.fmt_string_pair, f, order)?;
+                let asked = match &v {
+                    Value::Struct(fs) => match fs.first() {
+                        Some(Value::String(s)) => s.clone(),
+                        _ => String::new(),
+                    },
+                    _ => String::new(),
+                };
+                let found = self.msgs.get(asked.as_str()).map(|m| {
+                    (m.id, &*m.name, m.class, m.msg_format.as_ref(), m.res_format.as_ref())
+                });
+                body = protocol::msg_info_reply(found, le);
+                None
+            }
+            names::CLASS_INFO => {
+                let v = self.decode(name, &self.fmt_int, f, order)?;
+                let Value::Int(c) = v else { return Err(self.mismatch(name, f, "int")) };
+                match i32::try_from(c).ok().and_then(|c| self.class_info.get(&c).map(|fm| (c, fm))) {
+                    Some((c, fm)) => {
+                        body.push(b'Z');
+                        body.extend_from_slice(&c.to_le_bytes());
+                        serialize_formatter(Some(fm), le, &mut body);
+                    }
+                    None => body.push(0),
+                }
+                None
+            }
+            names::MODULE_CONNECT => {
+                let v = self.decode(name, &self.fmt_string_pair, f, order)?;
+                if let (Value::Struct(fs), Some(c)) = (&v, self.conns.get_mut(&conn)) {
+                    if let Some(Value::String(m)) = fs.first() {
+                        c.module = Some(m.clone());
+                    }
+                    debug!(conn, module = ?c.module, host = ?fs.get(1), "module connected");
+                }
+                let (major, minor) = protocol::VERSION;
+                // {{major, minor}, direct}: routed mode only, so direct = false.
+                Some(Value::Struct(vec![
+                    Value::Struct(vec![Value::Int(major.into()), Value::Int(minor.into())]),
+                    Value::Bool(false),
+                ]))
+            }
+            names::GET_TERMINAL_LOG => Some(protocol::terminal_log_var()),
+            names::GET_FILE_LOG => Some(protocol::file_log_var()),
+            names::GET_TAPPED => Some(protocol::string_list(&[], 0)),
+            names::GET_BROADCAST => Some(protocol::string_list(&self.broadcast_names, self.broadcast_capacity)),
+            // Routed pub/sub needs no module count: every module may go as soon as it asks.
+            names::WAIT => Some(Value::Int(1)),
+            _ => return Err(ProtocolError::UnsupportedClass { class: class::QUERY, name: name.to_string() }),
+        };
+        if let Some(v) = value {
+            let res = self.msgs.get(name).and_then(|m| m.res_format.as_ref());
+            if let Some(fm) = res {
+                marshal(fm, &v, le, &mut body).map_err(|source| ProtocolError::FormatMismatch {
+                    name: name.to_string(),
+                    intent: f.header.intent,
+                    source,
+                })?;
+            }
+        }
+        Self::reply(conn, &f.header, &body, out);
+        Ok(())
+    }
+
+    fn mismatch(&self, name: &str, f: &Frame, expected: &str) -> ProtocolError {
+        ProtocolError::FormatMismatch {
+            name: name.to_string(),
+            intent: f.header.intent,
+            source: MarshalError::Mismatch { path: "$".into(), expected: expected.into(), found: "other".into() },
+        }
+    }
+
+    fn fields(&self, name: &str, fmt: &Format, data: &[u8], order: ByteOrder) -> Result<Vec<Value>, ProtocolError> {
+        match unmarshal(fmt, data, order) {
+            Ok(Value::Struct(fs)) => Ok(fs),
+            Ok(_) => Ok(Vec::new()),
+            Err(source) => Err(ProtocolError::FormatMismatch {
+                name: name.to_string(),
+                intent: self.msgs.get(name).map_or(NO_REF, |m| m.id),
+                source,
+            }),
+        }
+    }
+
+    fn register_handler(
+        &mut self,
+        conn: ConnId,
+        data: &[u8],
+        order: ByteOrder,
+        out: &mut Vec<Output>,
+    ) -> Result<(), ProtocolError> {
+        let fs = self.fields(names::REGISTER_HANDLER, &self.fmt_handler, data, order)?;
+        let (Some(Value::Int(hid)), Some(Value::String(msg))) = (fs.first(), fs.get(1)) else {
+            return Ok(());
+        };
+        let hid = i32::try_from(*hid).unwrap_or(NO_REF);
+        let msg: Arc<str> = msg.as_str().into();
+        // The real central updates the broadcast variable before the new handler is in
+        // place, so a module registering the watch handler is not told about itself.
+        if !self.broadcast_names.iter().any(|n| **n == *msg) {
+            if self.broadcast_names.len() == self.broadcast_capacity {
+                self.broadcast_capacity = (self.broadcast_capacity * 2).max(4);
+            }
+            self.broadcast_names.push(msg.to_string());
+            self.publish_broadcast_var(out);
+        }
+        if let Some(c) = self.conns.get_mut(&conn) {
+            c.handlers.insert(msg, hid);
+        }
+        Ok(())
+    }
+
+    fn limit_pending(&mut self, conn: ConnId, data: &[u8], order: ByteOrder) -> Result<(), ProtocolError> {
+        let fs = self.fields(names::LIMIT_PENDING, &self.fmt_limit, data, order)?;
+        if let (Some(Value::String(msg)), Some(Value::Int(limit)), Some(c)) =
+            (fs.first(), fs.get(2), self.conns.get_mut(&conn))
+        {
+            c.limits.insert(msg.clone(), usize::try_from(*limit).unwrap_or(1).max(1));
+        }
+        Ok(())
+    }
+
+    fn register_message(&mut self, data: &[u8], order: ByteOrder) -> Result<(), ProtocolError> {
+        let fs = self.fields(names::REGISTER_MESSAGE, &self.fmt_register, data, order)?;
+        let (Some(Value::String(name)), Some(Value::Int(cls))) = (fs.first(), fs.get(1)) else {
+            return Ok(());
+        };
+        let parse = |i: usize| -> Result<Option<Format>, ProtocolError> {
+            match fs.get(i) {
+                Some(Value::String(s)) if !s.is_empty() => crate::format::parse_format(s)
+                    .map(Some)
+                    .map_err(|source| ProtocolError::BadFormat { name: name.clone(), source }),
+                _ => Ok(None),
+            }
+        };
+        let (msg_format, res_format) = (parse(2)?, parse(3)?);
+        let class = i32::try_from(*cls).unwrap_or(CLASS_BROADCAST);
+        if let Some(m) = self.msgs.get_mut(name.as_str()) {
+            // Redefinition keeps the id (modules may already use it) and takes the formats.
+            m.class = class;
+            m.msg_format = msg_format;
+            m.res_format = res_format;
+            return Ok(());
+        }
+        let id = self.next_user_id;
+        self.next_user_id += 1;
+        let key: Arc<str> = name.as_str().into();
+        debug!(name = %name, id, "message registered");
+        self.by_id.insert(id, key.clone());
+        self.msgs.insert(key.clone(), MsgDef { id, name: key, class, msg_format, res_format });
+        Ok(())
+    }
+
+    /// Checks a published body against the message's transport envelope and user format.
+    fn validate(&self, m: &MsgDef, f: &Frame) -> Result<(), ProtocolError> {
+        let order = f.header.class_id.data_order;
+        let err = |source| ProtocolError::FormatMismatch { name: m.name.to_string(), intent: m.id, source };
+        let inner = match &m.msg_format {
+            Some(t) if *t == Format::varcontent() => {
+                let (_, used) = unmarshal_prefix(t, &f.msg_data, order).map_err(err)?;
+                if used != f.msg_data.len() {
+                    return Err(err(MarshalError::Trailing { trailing: f.msg_data.len() - used }));
+                }
+                f.msg_data.get(8..).unwrap_or_default()
+            }
+            Some(t) => {
+                unmarshal(t, &f.msg_data, order).map_err(err)?;
+                &f.msg_data[..]
+            }
+            None => &f.msg_data[..],
+        };
+        if let Some(user) = &m.res_format {
+            unmarshal(user, inner, order).map_err(err)?;
+        }
+        Ok(())
+    }
+
+    fn route(&mut self, name: &Arc<str>, f: &Frame, out: &mut Vec<Output>) -> Result<(), ProtocolError> {
+        if let Some(m) = self.msgs.get(name) {
+            self.validate(m, f)?;
+        }
+        // Bodies are routed untouched in the sender's byte order; our class data is LE.
+        let class_id = ClassId { class: class::BROADCAST, class_order: ByteOrder::Little, ..f.header.class_id };
+        self.fan_out(name, class_id, &f.msg_data, out);
+        Ok(())
+    }
+
+    fn deliver(&mut self, conn: ConnId, p: Pending, out: &mut Vec<Output>) {
+        let Some(c) = self.conns.get_mut(&conn) else {
+            self.pool.release(p.dispatch);
+            return;
+        };
+        if c.queue.outstanding.is_some() {
+            let limit = c
+                .limits
+                .get(&*p.name)
+                .or_else(|| p.name.strip_prefix("V_watch_").and_then(|n| c.limits.get(n)))
+                .copied();
+            if let Some(dropped) = c.queue.enqueue(p, limit) {
+                self.pool.release(dropped);
+            }
+            return;
+        }
+        c.queue.outstanding = Some(p.dispatch);
+        let first = c.named.insert(p.name.clone());
+        let mut class_data = Vec::new();
+        if first {
+            // Class data is the message name, sent the first time a module gets it.
+            class_data.extend_from_slice(&(p.name.len() as i32).to_le_bytes());
+            class_data.extend_from_slice(p.name.as_bytes());
+        }
+        let h = Header {
+            parent_ref: NO_REF,
+            intent: p.handler_id,
+            class_id: p.class_id,
+            dispatch_ref: NO_REF,
+            msg_ref: p.dispatch,
+        };
+        let mut bytes = Vec::new();
+        encode_parts(&h, &class_data, &p.body, &mut bytes);
+        out.push(Output::Send { conn, bytes });
+    }
+
+    fn ack(&mut self, conn: ConnId, dispatch: i32, out: &mut Vec<Output>) -> Result<(), ProtocolError> {
+        let Some(c) = self.conns.get_mut(&conn) else { return Ok(()) };
+        if c.queue.outstanding != Some(dispatch) {
+            return Err(ProtocolError::BadAck { dispatch });
+        }
+        c.queue.outstanding = None;
+        let next = c.queue.waiting.pop_front();
+        self.pool.release(dispatch);
+        if let Some(p) = next {
+            self.deliver(conn, p, out);
+        }
+        Ok(())
+    }
+
+    /// Drops names whose last handler went away and tells the watchers if that changed.
+    fn refresh_broadcast_var(&mut self, out: &mut Vec<Output>) {
+        let before = self.broadcast_names.len();
+        let conns = &self.conns;
+        self.broadcast_names.retain(|n| conns.values().any(|c| c.handlers.contains_key(n.as_str())));
+        if self.broadcast_names.len() != before {
+            self.publish_broadcast_var(out);
+        }
+    }
+
+    fn publish_broadcast_var(&mut self, out: &mut Vec<Output>) {
+        // Setting the variable is itself a message handled by central (one dispatch id).
+        let set = self.pool.alloc();
+        let value = protocol::string_list(&self.broadcast_names, self.broadcast_capacity);
+        let mut body = Vec::new();
+        if let Some(m) = self.msgs.get(names::WATCH_BROADCAST)
+            && let Some(fm) = &m.msg_format
+            && marshal(fm, &value, ByteOrder::Little, &mut body).is_ok()
+        {
+            let name = m.name.clone();
+            self.fan_out(&name, ClassId::little(class::BROADCAST), &body, out);
+        }
+        self.pool.release(set);
+    }
+
+    fn fan_out(&mut self, name: &Arc<str>, class_id: ClassId, body: &[u8], out: &mut Vec<Output>) {
+        let body: Arc<[u8]> = body.into();
+        let mut targets: Vec<(ConnId, i32)> =
+            self.conns.iter().filter_map(|(id, c)| c.handlers.get(name).map(|h| (*id, *h))).collect();
+        targets.sort_unstable();
+        for (conn, hid) in targets {
+            let p = Pending { dispatch: self.pool.alloc(), name: name.clone(), handler_id: hid, class_id, body: body.clone() };
+            self.deliver(conn, p, out);
+        }
+    }
+}

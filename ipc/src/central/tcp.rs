@@ -1,0 +1,223 @@
+//! The TCP driver for [`CentralCore`]: one thread running a single-threaded tokio
+//! runtime, one task per connection reading and one writing. All protocol decisions stay
+//! in the core; this file only moves bytes and closes sockets the core gives up on.
+
+use std::collections::HashMap;
+use std::net::{Ipv4Addr, SocketAddr, SocketAddrV4};
+use std::sync::{Arc, Mutex, PoisonError};
+use std::thread::JoinHandle;
+
+use tokio::io::{AsyncReadExt, AsyncWriteExt};
+use tokio::net::{TcpListener, TcpStream};
+use tokio::sync::{Notify, mpsc, oneshot};
+use tracing::{debug, info, warn};
+
+use super::core::{CentralCore, ConnId, Output};
+
+/// IPC's reserved port (`SERVER_PORT` in `tcaInternal.h`).
+pub const DEFAULT_PORT: u16 = 1381;
+
+/// Where and how central listens.
+#[derive(Debug, Clone)]
+pub struct CentralConfig {
+    /// Default `127.0.0.1:1381`; port 0 picks a free port (see [`CentralHandle::addr`]).
+    pub addr: SocketAddr,
+    /// Largest class-data or message-data section accepted from a client.
+    pub max_section: usize,
+}
+
+impl Default for CentralConfig {
+    fn default() -> Self {
+        CentralConfig {
+            addr: SocketAddr::V4(SocketAddrV4::new(Ipv4Addr::LOCALHOST, DEFAULT_PORT)),
+            max_section: crate::wire::DEFAULT_MAX_SECTION,
+        }
+    }
+}
+
+impl CentralConfig {
+    /// Loopback on `port`.
+    pub fn on_port(port: u16) -> Self {
+        CentralConfig { addr: SocketAddr::V4(SocketAddrV4::new(Ipv4Addr::LOCALHOST, port)), ..Self::default() }
+    }
+}
+
+/// A running central. Dropping it stops central and closes every connection.
+#[derive(Debug)]
+pub struct CentralHandle {
+    addr: SocketAddr,
+    stop: Option<oneshot::Sender<()>>,
+    thread: Option<JoinHandle<()>>,
+}
+
+impl CentralHandle {
+    /// The address actually bound.
+    pub fn addr(&self) -> SocketAddr {
+        self.addr
+    }
+
+    /// Stops central and waits for its thread.
+    pub fn stop(mut self) {
+        self.shutdown();
+    }
+
+    /// Blocks until central stops (it only stops through [`CentralHandle::stop`] from a
+    /// clone-free owner, so this is for a foreground `cb3a ipc central`).
+    pub fn wait(mut self) {
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+    }
+
+    fn shutdown(&mut self) {
+        if let Some(s) = self.stop.take() {
+            let _ = s.send(());
+        }
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+    }
+}
+
+impl Drop for CentralHandle {
+    fn drop(&mut self) {
+        self.shutdown();
+    }
+}
+
+/// Binds `config.addr` and serves CMU IPC clients on a background thread.
+/// `cb3a ipc central --port N` calls `start(&CentralConfig::on_port(N))` then `wait()`.
+pub fn start(config: &CentralConfig) -> std::io::Result<CentralHandle> {
+    let std_listener = std::net::TcpListener::bind(config.addr)?;
+    std_listener.set_nonblocking(true)?;
+    let addr = std_listener.local_addr()?;
+    let runtime = tokio::runtime::Builder::new_current_thread().enable_io().build()?;
+    let (stop_tx, stop_rx) = oneshot::channel();
+    let max_section = config.max_section;
+    let thread = std::thread::Builder::new().name(format!("ipc-central-{}", addr.port())).spawn(move || {
+        runtime.block_on(async move {
+            let listener = match TcpListener::from_std(std_listener) {
+                Ok(l) => l,
+                Err(e) => {
+                    warn!(error = %e, "central cannot register its listener");
+                    return;
+                }
+            };
+            info!(%addr, "IPC central listening");
+            let shared = Arc::new(Mutex::new(Shared { core: CentralCore::new(max_section), writers: HashMap::new() }));
+            accept_loop(listener, shared, stop_rx).await;
+            info!(%addr, "IPC central stopped");
+        });
+    })?;
+    Ok(CentralHandle { addr, stop: Some(stop_tx), thread: Some(thread) })
+}
+
+struct Shared {
+    core: CentralCore,
+    writers: HashMap<ConnId, mpsc::UnboundedSender<Option<Vec<u8>>>>,
+}
+
+impl Shared {
+    fn dispatch(&mut self, outs: &mut Vec<Output>) {
+        for o in outs.drain(..) {
+            match o {
+                Output::Send { conn, bytes } => {
+                    if let Some(w) = self.writers.get(&conn) {
+                        let _ = w.send(Some(bytes));
+                    }
+                }
+                Output::Close { conn, error } => {
+                    debug!(conn, ?error, "closing connection");
+                    if let Some(w) = self.writers.remove(&conn) {
+                        let _ = w.send(None);
+                    }
+                }
+            }
+        }
+    }
+}
+
+fn lock(shared: &Mutex<Shared>) -> std::sync::MutexGuard<'_, Shared> {
+    // A panic while holding the lock cannot leave the core half-updated in a way that
+    // matters more than refusing all further service, so keep serving.
+    shared.lock().unwrap_or_else(PoisonError::into_inner)
+}
+
+async fn accept_loop(listener: TcpListener, shared: Arc<Mutex<Shared>>, mut stop: oneshot::Receiver<()>) {
+    loop {
+        tokio::select! {
+            _ = &mut stop => return,
+            r = listener.accept() => match r {
+                Ok((stream, peer)) => {
+                    tokio::spawn(serve(stream, peer, shared.clone()));
+                }
+                Err(e) => warn!(error = %e, "accept failed"),
+            },
+        }
+    }
+}
+
+async fn serve(stream: TcpStream, peer: SocketAddr, shared: Arc<Mutex<Shared>>) {
+    let _ = stream.set_nodelay(true);
+    let (mut rd, mut wr) = stream.into_split();
+    let (tx, mut rx) = mpsc::unbounded_channel::<Option<Vec<u8>>>();
+    let conn = {
+        let mut s = lock(&shared);
+        let (conn, boot) = s.core.open();
+        let _ = tx.send(Some(boot));
+        s.writers.insert(conn, tx);
+        conn
+    };
+    debug!(conn, %peer, "accepted");
+    let done = Arc::new(Notify::new());
+    let writer_done = done.clone();
+    tokio::spawn(async move {
+        let mut batch = Vec::new();
+        'outer: while let Some(first) = rx.recv().await {
+            let Some(bytes) = first else { break };
+            batch.clear();
+            batch.extend_from_slice(&bytes);
+            // Coalesce whatever else is already queued into one write.
+            let mut closing = false;
+            while let Ok(more) = rx.try_recv() {
+                match more {
+                    Some(b) => batch.extend_from_slice(&b),
+                    None => {
+                        closing = true;
+                        break;
+                    }
+                }
+            }
+            if wr.write_all(&batch).await.is_err() {
+                break 'outer;
+            }
+            if closing {
+                break;
+            }
+        }
+        let _ = wr.shutdown().await;
+        writer_done.notify_one();
+    });
+    let mut buf = vec![0u8; 64 * 1024];
+    let mut outs = Vec::new();
+    loop {
+        tokio::select! {
+            _ = done.notified() => break,
+            r = rd.read(&mut buf) => match r {
+                Ok(0) | Err(_) => break,
+                Ok(n) => {
+                    let mut s = lock(&shared);
+                    s.core.receive(conn, buf.get(..n).unwrap_or_default(), &mut outs);
+                    s.dispatch(&mut outs);
+                }
+            },
+        }
+    }
+    let mut s = lock(&shared);
+    s.core.closed(conn, &mut outs);
+    s.dispatch(&mut outs);
+    if let Some(w) = s.writers.remove(&conn) {
+        let _ = w.send(None);
+    }
+    debug!(conn, %peer, "connection finished");
+}

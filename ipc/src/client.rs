@@ -1,0 +1,562 @@
+//! The blocking client module: `IPC_connectModule`, `IPC_defineMsg`, `IPC_subscribe`,
+//! `IPC_publishData`, `IPC_listen`, `IPC_disconnect`, speaking the same frames, in the same
+//! order, as the real 3.9.1 C library (see the replay tests).
+
+use std::collections::{HashMap, VecDeque};
+use std::io::{ErrorKind, Read, Write};
+use std::net::{Shutdown, TcpStream, ToSocketAddrs};
+use std::time::{Duration, Instant};
+
+use crate::error::IpcError;
+use crate::format::{Format, FormatRegistry};
+use crate::protocol::{self, CLASS_BROADCAST, CLASS_INFO_ORDER, VARCONTENT_FORMAT, names};
+use crate::value::{Value, marshal, unmarshal, unmarshal_prefix};
+use crate::wire::{ByteOrder, ClassId, Frame, FrameDecoder, Header, NO_REF, QUERY_REPLY_INTENT, class, encode_parts};
+
+/// Handler id our client gives the broadcast-variable watch handler; user handlers count
+/// down from 198. Central treats handler ids as opaque; these are the values the captured
+/// C client happened to use, so our frames match the capture.
+const WATCH_HANDLER_ID: i32 = 199;
+const FIRST_USER_HANDLER_ID: i32 = 198;
+
+/// Connection options; the defaults are what a real module would send.
+#[derive(Debug, Clone)]
+pub struct ModuleOptions {
+    /// Host name sent in newModuleConnect (default: `$HOSTNAME`, else "localhost").
+    pub host_name: Option<String>,
+    /// Number appended to handler names (`HND-<msg><n>`; the C library uses the handler's
+    /// address). Default: derived from the process id.
+    pub handler_tag: Option<u64>,
+    /// Largest frame section accepted from central.
+    pub max_section: usize,
+}
+
+impl Default for ModuleOptions {
+    fn default() -> Self {
+        ModuleOptions { host_name: None, handler_tag: None, max_section: crate::wire::DEFAULT_MAX_SECTION }
+    }
+}
+
+/// A delivered message: the user data (inside the VARCONTENT envelope) in the sender's
+/// byte order, plus the format this module defined for it, if any.
+#[derive(Debug, Clone)]
+pub struct Message {
+    pub name: String,
+    pub data: Vec<u8>,
+    pub byte_order: ByteOrder,
+    format: Option<Format>,
+}
+
+impl Message {
+    /// Unmarshals the data with the message's format (`IPC_subscribeData`).
+    pub fn value(&self) -> Result<Value, IpcError> {
+        let f = self.format.as_ref().ok_or_else(|| IpcError::UndefinedMessage(self.name.clone()))?;
+        Ok(unmarshal(f, &self.data, self.byte_order)?)
+    }
+}
+
+/// What [`Module::listen`] did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Listen {
+    /// This many messages were handled.
+    Handled(usize),
+    /// Nothing arrived within the timeout (`IPC_Timeout`).
+    Timeout,
+}
+
+type Callback = Box<dyn FnMut(&Message) + Send>;
+
+enum Sink {
+    Callback(Callback),
+    Queue,
+    Watch,
+}
+
+struct Subscription {
+    msg: String,
+    handler_name: String,
+    sink: Sink,
+    asked_info: bool,
+}
+
+/// A connected IPC module.
+pub struct Module {
+    stream: TcpStream,
+    decoder: FrameDecoder,
+    name: String,
+    msg_ref: i32,
+    ids: HashMap<String, i32>,
+    defined: HashMap<String, (String, Format)>,
+    formats: FormatRegistry,
+    subs: HashMap<i32, Subscription>,
+    next_handler: i32,
+    handler_tag: u64,
+    stash: VecDeque<Frame>,
+    queued: VecDeque<Message>,
+    with_subscribers: Vec<String>,
+    read_buf: Vec<u8>,
+    write_buf: Vec<u8>,
+}
+
+impl std::fmt::Debug for Module {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Module").field("name", &self.name).field("msg_ref", &self.msg_ref).finish()
+    }
+}
+
+impl Module {
+    /// Connects module `name` to central at `central` (`"host:port"`, or `"inproc"` for
+    /// the in-process central, see [`crate::embedded`]).
+    pub fn connect(name: &str, central: &str) -> Result<Module, IpcError> {
+        Self::connect_with(name, central, &ModuleOptions::default())
+    }
+
+    pub fn connect_with(name: &str, central: &str, opts: &ModuleOptions) -> Result<Module, IpcError> {
+        let addr = crate::embedded::resolve(central)?;
+        let sock = addr
+            .to_socket_addrs()
+            .map_err(|e| IpcError::Connect { addr: addr.clone(), source: e })?
+            .next()
+            .ok_or_else(|| IpcError::BadAddress { addr: addr.clone(), reason: "resolves to nothing".into() })?;
+        let stream = TcpStream::connect(sock).map_err(|e| IpcError::Connect { addr: addr.clone(), source: e })?;
+        stream.set_nodelay(true)?;
+        let mut m = Module {
+            stream,
+            decoder: FrameDecoder::new(opts.max_section),
+            name: name.to_string(),
+            msg_ref: 0,
+            ids: HashMap::new(),
+            defined: HashMap::new(),
+            formats: FormatRegistry::new(),
+            subs: HashMap::new(),
+            next_handler: 0,
+            handler_tag: opts.handler_tag.unwrap_or_else(|| 0x5600_0000_0000 + u64::from(std::process::id()) * 4096),
+            stash: VecDeque::new(),
+            queued: VecDeque::new(),
+            with_subscribers: Vec::new(),
+            read_buf: vec![0; 64 * 1024],
+            write_buf: Vec::new(),
+        };
+        let host = opts
+            .host_name
+            .clone()
+            .or_else(|| std::env::var("HOSTNAME").ok())
+            .unwrap_or_else(|| "localhost".to_string());
+        m.handshake(&host)?;
+        Ok(m)
+    }
+
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn handshake(&mut self, host: &str) -> Result<(), IpcError> {
+        // Unframed bootstrap: msgInfo's id and its two formats.
+        let mut boot = Vec::new();
+        let info_id = loop {
+            match protocol::parse_bootstrap(&boot) {
+                Ok(Some((id, used))) => {
+                    self.decoder.push(boot.get(used..).unwrap_or_default());
+                    break id;
+                }
+                Ok(None) => {
+                    let n = self.read_some(None)?;
+                    boot.extend_from_slice(self.read_buf.get(..n).unwrap_or_default());
+                }
+                Err(reason) => return Err(crate::error::WireError::BadBootstrap { reason }.into()),
+            }
+        };
+        self.ids.insert(names::MSG_INFO.to_string(), info_id);
+        let class_info = self.msg_id(names::CLASS_INFO, "")?;
+        for c in CLASS_INFO_ORDER {
+            self.query_id(class_info, &c.to_le_bytes())?;
+        }
+        let connect = self.msg_id(names::MODULE_CONNECT, "")?;
+        let body = self.encode("{string, string}", &[Value::String(self.name.clone()), Value::String(host.into())])?;
+        self.query_id(connect, &body)?;
+        for var in [names::GET_TERMINAL_LOG, names::GET_FILE_LOG, names::GET_TAPPED, names::GET_BROADCAST] {
+            let id = self.msg_id(var, "")?;
+            let reply = self.query_id(id, &[])?;
+            if var == names::GET_BROADCAST {
+                self.with_subscribers = decode_string_list(&reply.msg_data, reply.header.class_id.data_order);
+            }
+        }
+        self.subs.insert(
+            WATCH_HANDLER_ID,
+            Subscription {
+                msg: names::WATCH_BROADCAST.into(),
+                handler_name: names::WATCH_BROADCAST.into(),
+                sink: Sink::Watch,
+                asked_info: false,
+            },
+        );
+        let reg = self.msg_id(names::REGISTER_HANDLER, "")?;
+        let body = self.encode(
+            "{int, string, string}",
+            &[
+                Value::Int(WATCH_HANDLER_ID.into()),
+                Value::String(names::WATCH_BROADCAST.into()),
+                Value::String(names::WATCH_BROADCAST.into()),
+            ],
+        )?;
+        self.send(reg, class::INFORM, &body)?;
+        let limit = self.msg_id(names::LIMIT_PENDING, "")?;
+        let body = self.encode(
+            "{string, string, int}",
+            &[Value::String(names::BROADCAST_VAR.into()), Value::String(self.name.clone()), Value::Int(1)],
+        )?;
+        self.send(limit, class::INFORM, &body)?;
+        let wait = self.msg_id(names::WAIT, "")?;
+        self.query_id(wait, &[])?;
+        Ok(())
+    }
+
+    fn encode(&self, fmt: &str, fields: &[Value]) -> Result<Vec<u8>, IpcError> {
+        let f = protocol::builtin_format(fmt);
+        let mut out = Vec::new();
+        marshal(&f, &Value::Struct(fields.to_vec()), ByteOrder::Little, &mut out)?;
+        Ok(out)
+    }
+
+    /// `IPC_defineFormat`: a named format later format strings may use.
+    pub fn define_format(&mut self, name: &str, format: &str) -> Result<(), IpcError> {
+        self.formats.define(name, format)?;
+        Ok(())
+    }
+
+    /// `IPC_defineMsg(name, IPC_VARIABLE_LENGTH, format)`. Defining the same message again
+    /// with the same format is a no-op, with another format an error.
+    pub fn define_msg(&mut self, name: &str, format: &str) -> Result<(), IpcError> {
+        let parsed = self.formats.parse(format)?;
+        if let Some((existing, _)) = self.defined.get(name) {
+            if *existing == format {
+                return Ok(());
+            }
+            return Err(IpcError::Redefined {
+                name: name.into(),
+                existing: existing.clone(),
+                requested: format.into(),
+            });
+        }
+        // Central parses formats without our named ones, so send the expanded spelling
+        // when names were used.
+        let wire_text =
+            if crate::format::parse_format(format).is_ok() { format.to_string() } else { parsed.to_string() };
+        let reg = self.msg_id(names::REGISTER_MESSAGE, "")?;
+        let body = self.encode(
+            "{string, int, string, string}",
+            &[
+                Value::String(name.into()),
+                Value::Int(CLASS_BROADCAST.into()),
+                Value::String(VARCONTENT_FORMAT.into()),
+                Value::String(wire_text),
+            ],
+        )?;
+        self.send(reg, class::INFORM, &body)?;
+        self.defined.insert(name.to_string(), (format.to_string(), parsed));
+        Ok(())
+    }
+
+    /// `IPC_subscribeData`: `handler` runs inside [`Module::listen`] for each message.
+    pub fn subscribe<F>(&mut self, name: &str, handler: F) -> Result<(), IpcError>
+    where
+        F: FnMut(&Message) + Send + 'static,
+    {
+        self.add_subscription(name, Sink::Callback(Box::new(handler)))
+    }
+
+    /// Subscribes with queued delivery: messages handled by [`Module::listen`] wait for
+    /// [`Module::take_message`].
+    pub fn subscribe_queued(&mut self, name: &str) -> Result<(), IpcError> {
+        self.add_subscription(name, Sink::Queue)
+    }
+
+    fn add_subscription(&mut self, name: &str, sink: Sink) -> Result<(), IpcError> {
+        let n = self.next_handler;
+        self.next_handler += 1;
+        // 198, 197, ... 0, then 200, 201, ...: never the watch id 199 nor the -1 "none".
+        let hid = if n <= FIRST_USER_HANDLER_ID { FIRST_USER_HANDLER_ID - n } else { n + 1 };
+        let handler_name = format!("HND-{name}{}", self.handler_tag.wrapping_add(n as u64));
+        let reg = self.msg_id(names::REGISTER_HANDLER, "")?;
+        let body = self.encode(
+            "{int, string, string}",
+            &[Value::Int(hid.into()), Value::String(name.into()), Value::String(handler_name.clone())],
+        )?;
+        self.send(reg, class::INFORM, &body)?;
+        self.subs.insert(hid, Subscription { msg: name.into(), handler_name, sink, asked_info: false });
+        Ok(())
+    }
+
+    /// `IPC_publishData`: marshals `value` with the format given to [`Module::define_msg`].
+    pub fn publish(&mut self, name: &str, value: &Value) -> Result<(), IpcError> {
+        let (_, f) = self.defined.get(name).ok_or_else(|| IpcError::UndefinedMessage(name.into()))?;
+        let mut body = vec![0u8; 8];
+        marshal(f, value, ByteOrder::Little, &mut body)?;
+        self.publish_envelope(name, body)
+    }
+
+    /// `IPC_publish(name, len, bytes)`: `data` is already marshalled (little-endian, as
+    /// the header will say); it is wrapped in the VARCONTENT envelope.
+    pub fn publish_raw(&mut self, name: &str, data: &[u8]) -> Result<(), IpcError> {
+        let mut body = vec![0u8; 8];
+        body.extend_from_slice(data);
+        self.publish_envelope(name, body)
+    }
+
+    fn publish_envelope(&mut self, name: &str, mut body: Vec<u8>) -> Result<(), IpcError> {
+        let len = i32::try_from(body.len() - 8).map_err(|_| IpcError::Unexpected("message over 2 GiB".into()))?;
+        body[..4].copy_from_slice(&len.to_le_bytes());
+        body[4..8].copy_from_slice(&len.to_le_bytes());
+        let id = self.msg_id(name, "")?;
+        self.send(id, class::BROADCAST, &body)
+    }
+
+    /// Message names central reports as having subscribers (`X_IPC_BROADCAST_MSG_VAR`).
+    pub fn messages_with_subscribers(&self) -> &[String] {
+        &self.with_subscribers
+    }
+
+    /// `IPC_listen(timeout)`: handles every message already waiting, or the first to
+    /// arrive within `timeout`; returns [`Listen::Timeout`] if none did.
+    pub fn listen(&mut self, timeout: Duration) -> Result<Listen, IpcError> {
+        let deadline = Instant::now() + timeout;
+        let mut handled = 0;
+        loop {
+            handled += self.handle_ready()?;
+            if handled > 0 {
+                // Also take whatever is already in the socket, without waiting.
+                match self.read_some(Some(Duration::ZERO)) {
+                    Ok(n) if n > 0 => {
+                        let b = self.read_buf.get(..n).unwrap_or_default().to_vec();
+                        self.decoder.push(&b);
+                        continue;
+                    }
+                    Ok(_) => return Ok(Listen::Handled(handled)),
+                    Err(e) => return Err(e),
+                }
+            }
+            let left = deadline.saturating_duration_since(Instant::now());
+            let n = self.read_some(Some(left))?;
+            if n == 0 {
+                if left.is_zero() || Instant::now() >= deadline {
+                    return Ok(Listen::Timeout);
+                }
+                continue;
+            }
+            let b = self.read_buf.get(..n).unwrap_or_default().to_vec();
+            self.decoder.push(&b);
+        }
+    }
+
+    /// The oldest message delivered to a [`Module::subscribe_queued`] subscription.
+    pub fn take_message(&mut self) -> Option<Message> {
+        self.queued.pop_front()
+    }
+
+    /// `IPC_disconnect`: tells central, then closes the socket.
+    pub fn disconnect(mut self) -> Result<(), IpcError> {
+        let close = self.msg_id(names::CLOSE, "")?;
+        self.send(close, class::INFORM, &[])?;
+        let _ = self.stream.shutdown(Shutdown::Write);
+        Ok(())
+    }
+
+    fn handle_ready(&mut self) -> Result<usize, IpcError> {
+        let mut n = 0;
+        loop {
+            let frame = match self.stash.pop_front() {
+                Some(f) => f,
+                None => match self.decoder.next_frame()? {
+                    Some(f) => f,
+                    None => return Ok(n),
+                },
+            };
+            if self.handle_delivery(frame)? {
+                n += 1;
+            }
+        }
+    }
+
+    fn handle_delivery(&mut self, f: Frame) -> Result<bool, IpcError> {
+        if f.header.class_id.class != class::BROADCAST {
+            return Err(IpcError::Unexpected(format!(
+                "frame of class {} intent {} outside a query",
+                f.header.class_id.class, f.header.intent
+            )));
+        }
+        let hid = f.header.intent;
+        let dispatch = f.header.msg_ref;
+        let Some(sub) = self.subs.get(&hid) else {
+            return Err(IpcError::Unexpected(format!("delivery for unknown handler id {hid}")));
+        };
+        let (msg, handler_name, asked) = (sub.msg.clone(), sub.handler_name.clone(), sub.asked_info);
+        if !asked {
+            // Like the C library: look the message up (with our handler name) on its first
+            // delivery to this handler.
+            self.msg_id_query(&msg, &handler_name)?;
+            if let Some(s) = self.subs.get_mut(&hid) {
+                s.asked_info = true;
+            }
+        }
+        let order = f.header.class_id.data_order;
+        let data = if msg == names::WATCH_BROADCAST {
+            f.msg_data
+        } else {
+            let env = protocol::builtin_format(VARCONTENT_FORMAT);
+            let (_, used) = unmarshal_prefix(&env, &f.msg_data, order)?;
+            if used != f.msg_data.len() {
+                return Err(crate::error::MarshalError::Trailing { trailing: f.msg_data.len() - used }.into());
+            }
+            f.msg_data.get(8..).unwrap_or_default().to_vec()
+        };
+        let message = Message {
+            format: self.defined.get(&msg).map(|(_, f)| f.clone()),
+            name: msg,
+            data,
+            byte_order: order,
+        };
+        match self.subs.get_mut(&hid).map(|s| &mut s.sink) {
+            Some(Sink::Callback(cb)) => cb(&message),
+            Some(Sink::Queue) => self.queued.push_back(message),
+            Some(Sink::Watch) => self.with_subscribers = decode_string_list(&message.data, order),
+            None => {}
+        }
+        self.ack(dispatch)?;
+        Ok(true)
+    }
+
+    fn ack(&mut self, dispatch: i32) -> Result<(), IpcError> {
+        let h = Header {
+            parent_ref: dispatch,
+            intent: NO_REF,
+            class_id: ClassId::little(class::SUCCESS),
+            dispatch_ref: dispatch,
+            msg_ref: NO_REF,
+        };
+        self.write_frame(&h, &[])
+    }
+
+    /// The id of `name`, asking central the first time.
+    fn msg_id(&mut self, name: &str, handler: &str) -> Result<i32, IpcError> {
+        if let Some(id) = self.ids.get(name) {
+            return Ok(*id);
+        }
+        self.msg_id_query(name, handler)
+    }
+
+    fn msg_id_query(&mut self, name: &str, handler: &str) -> Result<i32, IpcError> {
+        let info = self.ids.get(names::MSG_INFO).copied().unwrap_or(NO_REF);
+        let body = self.encode("{string, string}", &[Value::String(name.into()), Value::String(handler.into())])?;
+        let reply = self.query_id(info, &body)?;
+        let order = reply.header.class_id.data_order;
+        // Only the leading {int id, string name, int class} matters; formats follow.
+        let head = protocol::builtin_format("{int, string, int}");
+        match reply.msg_data.first() {
+            Some(b'Z') => {
+                let (v, _) = unmarshal_prefix(&head, reply.msg_data.get(1..).unwrap_or_default(), order)?;
+                match v {
+                    Value::Struct(fs) => match fs.first() {
+                        Some(Value::Int(id)) => {
+                            let id = i32::try_from(*id).map_err(|_| IpcError::Unexpected(format!("id {id}")))?;
+                            self.ids.insert(name.to_string(), id);
+                            Ok(id)
+                        }
+                        _ => Err(IpcError::Unexpected("msgInfo reply without id".into())),
+                    },
+                    _ => Err(IpcError::Unexpected("msgInfo reply not a struct".into())),
+                }
+            }
+            _ => Err(IpcError::UnknownToCentral(name.into())),
+        }
+    }
+
+    fn next_ref(&mut self) -> i32 {
+        self.msg_ref += 1;
+        self.msg_ref
+    }
+
+    fn send(&mut self, intent: i32, cls: u16, body: &[u8]) -> Result<(), IpcError> {
+        let msg_ref = self.next_ref();
+        let h = Header { parent_ref: NO_REF, intent, class_id: ClassId::little(cls), dispatch_ref: NO_REF, msg_ref };
+        self.write_frame(&h, body)
+    }
+
+    fn write_frame(&mut self, h: &Header, body: &[u8]) -> Result<(), IpcError> {
+        self.write_buf.clear();
+        encode_parts(h, &[], body, &mut self.write_buf);
+        self.stream.write_all(&self.write_buf).map_err(|e| match e.kind() {
+            ErrorKind::BrokenPipe | ErrorKind::ConnectionReset => IpcError::Disconnected,
+            _ => IpcError::Io(e),
+        })
+    }
+
+    /// Sends a query and waits for its reply; deliveries arriving meanwhile are kept for
+    /// the next [`Module::listen`].
+    fn query_id(&mut self, intent: i32, body: &[u8]) -> Result<Frame, IpcError> {
+        self.send(intent, class::QUERY, body)?;
+        let want = self.msg_ref;
+        loop {
+            while let Some(f) = self.decoder.next_frame()? {
+                if f.header.intent == QUERY_REPLY_INTENT && f.header.msg_ref == want {
+                    return Ok(f);
+                }
+                self.stash.push_back(f);
+            }
+            let n = self.read_some(None)?;
+            if n == 0 {
+                continue;
+            }
+            let b = self.read_buf.get(..n).unwrap_or_default().to_vec();
+            self.decoder.push(&b);
+        }
+    }
+
+    /// Reads once. `None` blocks; `Some(d)` waits at most `d` and returns 0 on timeout.
+    fn read_some(&mut self, timeout: Option<Duration>) -> Result<usize, IpcError> {
+        match timeout {
+            Some(d) if d.is_zero() => self.stream.set_nonblocking(true)?,
+            Some(d) => {
+                self.stream.set_nonblocking(false)?;
+                self.stream.set_read_timeout(Some(d))?;
+            }
+            None => {
+                self.stream.set_nonblocking(false)?;
+                self.stream.set_read_timeout(None)?;
+            }
+        }
+        match self.stream.read(&mut self.read_buf) {
+            Ok(0) => {
+                self.decoder.finish()?;
+                Err(IpcError::Disconnected)
+            }
+            Ok(n) => Ok(n),
+            Err(e) if matches!(e.kind(), ErrorKind::WouldBlock | ErrorKind::TimedOut) => Ok(0),
+            Err(e) if e.kind() == ErrorKind::ConnectionReset => Err(IpcError::Disconnected),
+            Err(e) => Err(IpcError::Io(e)),
+        }
+    }
+}
+
+fn decode_string_list(data: &[u8], order: ByteOrder) -> Vec<String> {
+    let f = protocol::builtin_format("{int, int, <string:2>}");
+    match unmarshal(&f, data, order) {
+        Ok(Value::Struct(fs)) => {
+            let count = match fs.first() {
+                Some(Value::Int(c)) => usize::try_from(*c).unwrap_or(0),
+                _ => 0,
+            };
+            match fs.get(2) {
+                Some(Value::Array(items)) => items
+                    .iter()
+                    .take(count)
+                    .filter_map(|v| match v {
+                        Value::String(s) => Some(s.clone()),
+                        _ => None,
+                    })
+                    .collect(),
+                _ => Vec::new(),
+            }
+        }
+        _ => Vec::new(),
+    }
+}
