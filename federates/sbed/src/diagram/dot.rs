@@ -37,10 +37,10 @@ pub fn diagram_dot(chart: &Chart) -> String {
         }
         for &target in &t.targets {
             let mut attrs = vec![format!("label={}", quote(&trigger_label(t)))];
-            if is_cluster(chart, t.source) {
+            if is_cluster(chart, t.source) && !chart.is_descendant(target, t.source) {
                 attrs.push(format!("ltail={}", quote(&format!("cluster_{}", id_of(chart, t.source)))));
             }
-            if is_cluster(chart, target) && target != t.source {
+            if is_cluster(chart, target) && target != t.source && !chart.is_descendant(t.source, target) {
                 attrs.push(format!("lhead={}", quote(&format!("cluster_{}", id_of(chart, target)))));
             }
             if t.internal {

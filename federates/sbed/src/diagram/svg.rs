@@ -9,7 +9,9 @@ use super::{internal_reactions, trigger_label};
 use crate::model::{Chart, StateKind};
 
 const PAD: f64 = 16.0;
-const GAP: f64 = 64.0;
+const GAP: f64 = 96.0;
+/// Longer labels are cut (the full text stays in a `<title>` tooltip) so they do not bury boxes.
+const MAX_LABEL: usize = 44;
 const HEADER: f64 = 24.0;
 const LINE: f64 = 14.0;
 /// Rough advance of one character at the 11 px font, to size boxes around their text.
@@ -44,6 +46,15 @@ fn text_width(s: &str) -> f64 {
     s.chars().count() as f64 * CHAR
 }
 
+fn shorten(s: &str) -> String {
+    if s.chars().count() <= MAX_LABEL {
+        return s.to_owned();
+    }
+    let mut cut: String = s.chars().take(MAX_LABEL - 1).collect();
+    cut.push('…');
+    cut
+}
+
 fn esc(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
@@ -70,7 +81,7 @@ impl Layout<'_> {
 
     fn measure(&mut self, s: usize) -> (f64, f64) {
         let Some(node) = self.chart.state(s) else { return (0.0, 0.0) };
-        let reactions = internal_reactions(self.chart, s);
+        let reactions: Vec<String> = internal_reactions(self.chart, s).iter().map(|r| shorten(r)).collect();
         let widest = reactions.iter().map(|r| text_width(r)).fold(text_width(&node.id), f64::max);
         let size = match node.kind {
             StateKind::Atomic => ((widest + 24.0).max(90.0), 34.0 + LINE * reactions.len() as f64),
@@ -165,21 +176,24 @@ pub fn diagram_svg(chart: &Chart) -> String {
         r#"<rect width="100%" height="100%" fill="white"/>"#,
         "\n"
     ));
+    let mut names = String::new();
     for s in 0..n {
-        draw_state(&layout, s, &mut out);
+        draw_state(&layout, s, &mut out, &mut names);
     }
     let mut labels = String::new();
     draw_transitions(&layout, &mut out, &mut labels);
     out.push_str(&labels);
+    out.push_str(&names);
     out.push_str("</svg>\n");
     out
 }
 
-fn draw_state(l: &Layout<'_>, s: usize, out: &mut String) {
+/// Boxes go to `out`; state names go to `names`, drawn last so no arrow label hides them.
+fn draw_state(l: &Layout<'_>, s: usize, out: &mut String, names: &mut String) {
     let Some(node) = l.chart.state(s) else { return };
     let r = l.rect(s);
     let (cx, cy) = r.center();
-    let reactions = internal_reactions(l.chart, s);
+    let reactions: Vec<String> = internal_reactions(l.chart, s).iter().map(|r| shorten(r)).collect();
     match node.kind {
         StateKind::Root => {
             if let Some(name) = l.chart.name() {
@@ -199,7 +213,7 @@ fn draw_state(l: &Layout<'_>, s: usize, out: &mut String) {
                 r.x, r.y, r.w, r.h
             );
             let _ = writeln!(
-                out,
+                names,
                 r#"<text x="{cx:.1}" y="{:.1}" text-anchor="middle">{}</text>"#,
                 r.y + 21.0,
                 esc(&node.id)
@@ -220,7 +234,7 @@ fn draw_state(l: &Layout<'_>, s: usize, out: &mut String) {
                 r##"<circle cx="{cx:.1}" cy="{cy:.1}" r="11" fill="white" stroke="#333"/><circle cx="{cx:.1}" cy="{cy:.1}" r="7" fill="#333"/>"##
             );
             let _ = writeln!(
-                out,
+                names,
                 r#"<text x="{cx:.1}" y="{:.1}" text-anchor="middle" font-size="10">{}</text>"#,
                 r.y + 36.0,
                 esc(&node.id)
@@ -244,7 +258,7 @@ fn draw_state(l: &Layout<'_>, s: usize, out: &mut String) {
                 r.x, r.y, r.w, r.h
             );
             let _ = writeln!(
-                out,
+                names,
                 r#"<text x="{:.1}" y="{:.1}" font-weight="bold">{}</text>"#,
                 r.x + 12.0,
                 r.y + 16.0,
@@ -367,14 +381,16 @@ fn write_label(out: &mut String, at: (f64, f64), label: &str, anchor: &str) {
     if label.is_empty() {
         return;
     }
-    let w = text_width(label) * 0.85 + 6.0;
+    let short = shorten(label);
+    let w = text_width(&short) * 0.85 + 6.0;
     let x = if anchor == "middle" { at.0 - w / 2.0 } else { at.0 - 3.0 };
     let _ = writeln!(
         out,
-        r##"<rect x="{x:.1}" y="{:.1}" width="{w:.1}" height="13" fill="white" fill-opacity="0.85"/><text x="{:.1}" y="{:.1}" text-anchor="{anchor}" font-size="9" fill="#003">{}</text>"##,
+        r##"<g><title>{}</title><rect x="{x:.1}" y="{:.1}" width="{w:.1}" height="13" fill="white" fill-opacity="0.7"/><text x="{:.1}" y="{:.1}" text-anchor="{anchor}" font-size="9" fill="#003">{}</text></g>"##,
+        esc(label),
         at.1 - 9.0,
         at.0,
         at.1 + 1.0,
-        esc(label)
+        esc(&short)
     );
 }

@@ -82,6 +82,9 @@ impl Interpreter {
         }
         let Some(state) = chart.state(s) else { return };
         for d in &state.data {
+            if self.preset.contains(&d.id) {
+                continue;
+            }
             let value = match &d.init {
                 DataInit::Undefined => Ok(Value::Undefined),
                 DataInit::Value(v) => Ok(v.clone()),

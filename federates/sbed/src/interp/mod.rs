@@ -95,6 +95,8 @@ pub struct Interpreter {
     log: Vec<TransitionRecord>,
     /// Name of the event being processed, for the state log.
     current_event: Option<String>,
+    /// Variables the host set before `start`; their `<data>` initialisers are skipped.
+    preset: BTreeSet<String>,
 }
 
 impl std::fmt::Debug for Interpreter {
@@ -140,6 +142,7 @@ impl Interpreter {
             outputs: Vec::new(),
             log: Vec::new(),
             current_event: None,
+            preset: BTreeSet::new(),
         }
     }
 
@@ -253,8 +256,14 @@ impl Interpreter {
     }
 
     /// Sets (or declares) a datamodel variable, e.g. a parameter such as `OperationalAltitude`.
+    /// Set before `start`, the value overrides the `<data>` initial value of the same name, so a
+    /// scenario can configure a chart without editing it.
     pub fn set_var(&mut self, name: impl Into<String>, value: Value) {
-        self.vars.insert(name.into(), value);
+        let name = name.into();
+        if !self.started {
+            self.preset.insert(name.clone());
+        }
+        self.vars.insert(name, value);
     }
 
     /// Every transition taken so far.
