@@ -317,7 +317,8 @@ impl Module {
     }
 
     /// `IPC_listen(timeout)`: handles every message already waiting, or the first to
-    /// arrive within `timeout`; returns [`Listen::Timeout`] if none did.
+    /// arrive within `timeout`; returns [`Listen::Timeout`] if none did. Central's own
+    /// watch broadcasts are handled too but not counted.
     pub fn listen(&mut self, timeout: Duration) -> Result<Listen, IpcError> {
         let deadline = Instant::now() + timeout;
         let mut handled = 0;
@@ -415,14 +416,25 @@ impl Module {
             data,
             byte_order: order,
         };
-        match self.subs.get_mut(&hid).map(|s| &mut s.sink) {
-            Some(Sink::Callback(cb)) => cb(&message),
-            Some(Sink::Queue) => self.queued.push_back(message),
-            Some(Sink::Watch) => self.with_subscribers = decode_string_list(&message.data, order),
-            None => {}
-        }
+        // The watch message is central's bookkeeping, handled but not counted as one of
+        // the user's messages.
+        let user = match self.subs.get_mut(&hid).map(|s| &mut s.sink) {
+            Some(Sink::Callback(cb)) => {
+                cb(&message);
+                true
+            }
+            Some(Sink::Queue) => {
+                self.queued.push_back(message);
+                true
+            }
+            Some(Sink::Watch) => {
+                self.with_subscribers = decode_string_list(&message.data, order);
+                false
+            }
+            None => false,
+        };
         self.ack(dispatch)?;
-        Ok(true)
+        Ok(user)
     }
 
     fn ack(&mut self, dispatch: i32) -> Result<(), IpcError> {

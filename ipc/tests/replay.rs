@@ -179,8 +179,9 @@ fn our_client_sends_what_the_real_one_sent() {
         blast.publish("BULK", &v).unwrap();
     }
     assert_eq!(blast.messages_with_subscribers(), ["V_watch_X_IPC_BROADCAST_MSG_VAR", "BULK"]);
-    // Central then tells it that BULK lost its subscriber.
-    assert_eq!(blast.listen(Duration::from_secs(5)).unwrap(), Listen::Handled(1));
+    // Central then tells it that BULK lost its subscriber: handled inside listen, but not
+    // a user message, so listen still reports a timeout.
+    assert_eq!(blast.listen(Duration::from_millis(300)).unwrap(), Listen::Timeout);
     assert_eq!(blast.messages_with_subscribers(), ["V_watch_X_IPC_BROADCAST_MSG_VAR"]);
     blast.disconnect().unwrap();
     let problems = server.join().unwrap();

@@ -50,3 +50,56 @@ pub fn load_capture(test: &str) -> Option<Vec<Event>> {
     }
     Some(events)
 }
+
+use std::io::{Read, Write};
+use std::net::TcpStream;
+use std::time::Duration;
+
+use cb3a_ipc::central::{self, CentralConfig, CentralHandle};
+use cb3a_ipc::wire::{ClassId, Header, encode_parts};
+
+/// A central of our own on a free loopback port.
+pub fn private_central() -> CentralHandle {
+    central::start(&CentralConfig::on_port(0)).unwrap()
+}
+
+/// A hand-driven connection for sending frames a well-behaved module never would.
+pub struct RawClient {
+    pub stream: TcpStream,
+}
+
+impl RawClient {
+    pub fn connect(addr: &str) -> RawClient {
+        let mut stream = TcpStream::connect(addr).unwrap();
+        stream.set_read_timeout(Some(Duration::from_secs(5))).unwrap();
+        let mut boot = [0u8; 137];
+        stream.read_exact(&mut boot).unwrap();
+        RawClient { stream }
+    }
+
+    pub fn send(&mut self, intent: i32, class_word: u32, body: &[u8]) {
+        let h = Header {
+            parent_ref: -1,
+            intent,
+            class_id: ClassId::from_word(class_word).unwrap(),
+            dispatch_ref: -1,
+            msg_ref: 1,
+        };
+        let mut out = Vec::new();
+        encode_parts(&h, &[], body, &mut out);
+        self.stream.write_all(&out).unwrap();
+    }
+
+    /// True once central has closed this connection (EOF or reset).
+    pub fn closed_by_central(&mut self) -> bool {
+        let mut buf = [0u8; 256];
+        loop {
+            match self.stream.read(&mut buf) {
+                Ok(0) => return true,
+                Ok(_) => continue,
+                Err(e) if e.kind() == std::io::ErrorKind::ConnectionReset => return true,
+                Err(_) => return false,
+            }
+        }
+    }
+}
