@@ -1,1 +1,241 @@
-//! placeholder until written
+//! The IPC rows of `cb3a bench wrappers`: routed round trip and subscriber throughput
+//! through our central over loopback, beside a raw TCP ping-pong measured in the same run.
+//!
+//! Messages are `{int, double, string "hello-uav"}`: 33 bytes of body, 61 on the wire with
+//! the header, as in the measurements of the real CMU IPC.
+
+use std::fmt;
+use std::io::{Read, Write};
+use std::net::{TcpListener, TcpStream};
+use std::time::{Duration, Instant};
+
+use crate::central::{self, CentralConfig};
+use crate::client::Module;
+use crate::error::IpcError;
+use crate::value::Value;
+use crate::wire::HEADER_LEN;
+
+const FORMAT: &str = "{int, double, string}";
+
+/// How much to measure. The defaults finish in a few seconds.
+#[derive(Debug, Clone)]
+pub struct BenchConfig {
+    pub round_trips: usize,
+    pub warmup: usize,
+    pub throughput_messages: usize,
+    /// Central to use: `None` starts a private one on a free loopback port.
+    pub central: Option<String>,
+}
+
+impl Default for BenchConfig {
+    fn default() -> Self {
+        BenchConfig { round_trips: 5_000, warmup: 500, throughput_messages: 50_000, central: None }
+    }
+}
+
+/// One measured row.
+#[derive(Debug, Clone)]
+pub struct BenchRow {
+    pub name: String,
+    /// Bytes of one message on the wire (header included).
+    pub wire_bytes: usize,
+    pub median: Option<Duration>,
+    pub p99: Option<Duration>,
+    pub msgs_per_sec: Option<f64>,
+}
+
+#[derive(Debug, Clone)]
+pub struct BenchReport {
+    pub rows: Vec<BenchRow>,
+    /// Raw TCP round-trip median, the floor the ratios are relative to.
+    pub floor: Duration,
+}
+
+fn sample(i: i64) -> Value {
+    Value::Struct(vec![Value::Int(i), Value::Double(i as f64), Value::String("hello-uav".into())])
+}
+
+fn percentile(sorted: &[Duration], p: f64) -> Option<Duration> {
+    if sorted.is_empty() {
+        return None;
+    }
+    let i = ((sorted.len() - 1) as f64 * p).round() as usize;
+    sorted.get(i.min(sorted.len() - 1)).copied()
+}
+
+/// Runs all IPC rows.
+pub fn run(cfg: &BenchConfig) -> Result<BenchReport, IpcError> {
+    let wire = HEADER_LEN + 33;
+    let raw = raw_tcp_round_trips(cfg.round_trips + cfg.warmup, wire)?;
+    let raw = raw.get(cfg.warmup.min(raw.len())..).unwrap_or_default().to_vec();
+    let mut raw_sorted = raw;
+    raw_sorted.sort_unstable();
+    let floor = percentile(&raw_sorted, 0.5).unwrap_or_default();
+
+    let private = match &cfg.central {
+        Some(_) => None,
+        None => Some(central::start(&CentralConfig::on_port(0))?),
+    };
+    let addr = match (&cfg.central, &private) {
+        (Some(a), _) => a.clone(),
+        (None, Some(h)) => h.addr().to_string(),
+        (None, None) => unreachable!("a private central is started when none is given"),
+    };
+    let mut rtt = ipc_round_trips(&addr, cfg.round_trips + cfg.warmup)?;
+    let mut rtt = rtt.split_off(cfg.warmup.min(rtt.len()));
+    rtt.sort_unstable();
+    let rate = ipc_throughput(&addr, cfg.throughput_messages)?;
+    Ok(BenchReport {
+        floor,
+        rows: vec![
+            BenchRow {
+                name: "raw TCP ping-pong (floor)".into(),
+                wire_bytes: wire,
+                median: Some(floor),
+                p99: percentile(&raw_sorted, 0.99),
+                msgs_per_sec: None,
+            },
+            BenchRow {
+                name: "IPC routed round trip".into(),
+                wire_bytes: wire,
+                median: percentile(&rtt, 0.5),
+                p99: percentile(&rtt, 0.99),
+                msgs_per_sec: None,
+            },
+            BenchRow {
+                name: "IPC routed to subscriber".into(),
+                wire_bytes: wire,
+                median: None,
+                p99: None,
+                msgs_per_sec: Some(rate),
+            },
+        ],
+    })
+}
+
+fn raw_tcp_round_trips(n: usize, size: usize) -> Result<Vec<Duration>, IpcError> {
+    let listener = TcpListener::bind("127.0.0.1:0")?;
+    let addr = listener.local_addr()?;
+    let echo = std::thread::spawn(move || -> std::io::Result<()> {
+        let (mut s, _) = listener.accept()?;
+        s.set_nodelay(true)?;
+        let mut buf = vec![0u8; size];
+        for _ in 0..n {
+            s.read_exact(&mut buf)?;
+            s.write_all(&buf)?;
+        }
+        Ok(())
+    });
+    let mut s = TcpStream::connect(addr)?;
+    s.set_nodelay(true)?;
+    let mut buf = vec![7u8; size];
+    let mut times = Vec::with_capacity(n);
+    for _ in 0..n {
+        let t = Instant::now();
+        s.write_all(&buf)?;
+        s.read_exact(&mut buf)?;
+        times.push(t.elapsed());
+    }
+    echo.join().map_err(|_| IpcError::Unexpected("echo thread panicked".into()))??;
+    Ok(times)
+}
+
+fn ipc_round_trips(addr: &str, n: usize) -> Result<Vec<Duration>, IpcError> {
+    let mut pinger = Module::connect("bench-ping", addr)?;
+    pinger.define_msg("BENCH_PING", FORMAT)?;
+    pinger.define_msg("BENCH_PONG", FORMAT)?;
+    pinger.subscribe_queued("BENCH_PONG")?;
+    let mut ponger = Module::connect("bench-pong", addr)?;
+    ponger.define_msg("BENCH_PING", FORMAT)?;
+    ponger.define_msg("BENCH_PONG", FORMAT)?;
+    ponger.subscribe_queued("BENCH_PING")?;
+    let echo = std::thread::spawn(move || -> Result<(), IpcError> {
+        let mut done = 0;
+        while done < n {
+            ponger.listen(Duration::from_secs(5))?;
+            while let Some(m) = ponger.take_message() {
+                ponger.publish_raw("BENCH_PONG", &m.data)?;
+                done += 1;
+            }
+        }
+        ponger.disconnect()
+    });
+    let mut times = Vec::with_capacity(n);
+    for i in 0..n {
+        let t = Instant::now();
+        pinger.publish("BENCH_PING", &sample(i as i64))?;
+        loop {
+            if pinger.take_message().is_some() {
+                break;
+            }
+            if pinger.listen(Duration::from_secs(5))? == crate::client::Listen::Timeout {
+                return Err(IpcError::Unexpected(format!("no pong for ping {i}")));
+            }
+        }
+        times.push(t.elapsed());
+    }
+    echo.join().map_err(|_| IpcError::Unexpected("pong thread panicked".into()))??;
+    pinger.disconnect()?;
+    Ok(times)
+}
+
+fn ipc_throughput(addr: &str, n: usize) -> Result<f64, IpcError> {
+    let mut sub = Module::connect("bench-sink", addr)?;
+    sub.define_msg("BENCH_BULK", FORMAT)?;
+    sub.subscribe_queued("BENCH_BULK")?;
+    let mut blast = Module::connect("bench-blast", addr)?;
+    blast.define_msg("BENCH_BULK", FORMAT)?;
+    let start = Instant::now();
+    let sender = std::thread::spawn(move || -> Result<(), IpcError> {
+        for i in 0..n {
+            blast.publish("BENCH_BULK", &sample(i as i64))?;
+        }
+        blast.disconnect()
+    });
+    let mut got = 0;
+    while got < n {
+        if sub.listen(Duration::from_secs(5))? == crate::client::Listen::Timeout {
+            return Err(IpcError::Unexpected(format!("subscriber stalled after {got} of {n}")));
+        }
+        while sub.take_message().is_some() {
+            got += 1;
+        }
+    }
+    let secs = start.elapsed().as_secs_f64();
+    sender.join().map_err(|_| IpcError::Unexpected("publisher thread panicked".into()))??;
+    sub.disconnect()?;
+    Ok(n as f64 / secs.max(1e-9))
+}
+
+fn us(d: Option<Duration>) -> String {
+    d.map_or_else(|| "-".into(), |d| format!("{:.1}", d.as_secs_f64() * 1e6))
+}
+
+impl fmt::Display for BenchReport {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(
+            f,
+            "{:<28} {:>6} {:>11} {:>9} {:>10} {:>12}",
+            "middleware", "bytes", "median µs", "p99 µs", "x floor", "msg/s"
+        )?;
+        let floor = self.floor.as_secs_f64();
+        for r in &self.rows {
+            let ratio = r
+                .median
+                .filter(|_| floor > 0.0)
+                .map_or_else(|| "-".into(), |m| format!("{:.2}", m.as_secs_f64() / floor));
+            let rate = r.msgs_per_sec.map_or_else(|| "-".into(), |v| format!("{v:.0}"));
+            writeln!(
+                f,
+                "{:<28} {:>6} {:>11} {:>9} {:>10} {:>12}",
+                r.name,
+                r.wire_bytes,
+                us(r.median),
+                us(r.p99),
+                ratio,
+                rate
+            )?;
+        }
+        Ok(())
+    }
+}

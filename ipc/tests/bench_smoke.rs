@@ -1,0 +1,19 @@
+//! The benchmark entry point the CLI calls produces its three rows (tiny counts; the
+//! figures themselves come from `cargo bench -p cb3a-ipc --bench ipc`).
+#![allow(clippy::unwrap_used)]
+
+use cb3a_ipc::bench::{BenchConfig, run};
+
+#[test]
+fn bench_runs_and_reports_every_row() {
+    let cfg = BenchConfig { round_trips: 50, warmup: 5, throughput_messages: 500, central: None };
+    let r = run(&cfg).unwrap();
+    assert_eq!(r.rows.len(), 3);
+    assert!(r.rows.iter().all(|row| row.wire_bytes == 61));
+    for row in &r.rows[..2] {
+        assert!(row.p99.unwrap() >= row.median.unwrap(), "{}: p99 below median", row.name);
+    }
+    assert!(r.rows[2].msgs_per_sec.unwrap() > 0.0);
+    let text = r.to_string();
+    assert!(text.contains("IPC routed round trip") && text.contains("raw TCP"), "{text}");
+}
