@@ -82,8 +82,13 @@ pub(crate) fn parse(text: &str) -> Result<Element, (Pos, Problem)> {
         let event = reader.read_event().map_err(|err| {
             (lines.pos(text, reader.error_position() as usize), Problem::Xml(err.to_string()))
         })?;
-        // `before` may sit on whitespace preceding the tag; point at the `<` itself.
-        let tag_at = text.get(before..).and_then(|rest| rest.find('<')).map_or(before, |d| before + d);
+        // For tags `before` may sit on whitespace preceding the `<`; point at the `<` itself.
+        let is_tag = matches!(event, Event::Start(_) | Event::Empty(_) | Event::End(_));
+        let tag_at = if is_tag {
+            text.get(before..).and_then(|rest| rest.find('<')).map_or(before, |d| before + d)
+        } else {
+            before
+        };
         let pos = lines.pos(text, tag_at);
         match event {
             Event::Start(e) => stack.push(start_element(&e, pos)?),
