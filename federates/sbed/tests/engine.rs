@@ -302,3 +302,18 @@ fn load_errors_name_the_line_and_the_problem() {
     assert!(matches!(err.problem(), Some(Problem::Xml(_))), "{err}");
     assert_eq!(err.position().map(|p| p.0), Some(3));
 }
+
+#[test]
+fn runaway_charts_return_control_to_the_host() {
+    // An eventless cycle and an undelayed self-send loop both end with error.execution.
+    let mut cycle = chart(
+        r#"<state id="A"><transition target="B"/></state><state id="B"><transition target="A"/></state>"#,
+    );
+    let out = cycle.start(Time::ZERO);
+    assert!(out.iter().any(|o| matches!(o, Output::Log { message, .. } if message.contains("microsteps"))));
+    let mut echo =
+        chart(r#"<state id="A"><transition event="ping"><send event="ping"/></transition></state>"#);
+    echo.start(Time::ZERO);
+    let out = echo.send_external(ev("ping"), Time::ZERO);
+    assert!(out.iter().any(|o| matches!(o, Output::Log { message, .. } if message.contains("send loop"))));
+}

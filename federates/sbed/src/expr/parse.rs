@@ -96,7 +96,11 @@ struct Parser {
     toks: Vec<(usize, Tok)>,
     at: usize,
     end: usize,
+    depth: usize,
 }
+
+/// Nesting bound, so a hostile document cannot overflow the stack of the recursive parser.
+const MAX_DEPTH: usize = 128;
 
 fn binop(p: &str) -> Option<(BinOp, u8)> {
     Some(match p {
@@ -156,6 +160,16 @@ impl Parser {
     }
 
     fn unary(&mut self) -> Result<Expr, SyntaxError> {
+        if self.depth >= MAX_DEPTH {
+            return self.err(format!("expression nested more than {MAX_DEPTH} deep"));
+        }
+        self.depth += 1;
+        let e = self.unary_inner();
+        self.depth -= 1;
+        e
+    }
+
+    fn unary_inner(&mut self) -> Result<Expr, SyntaxError> {
         if self.eat("-") {
             return Ok(Expr::Unary(UnOp::Neg, Box::new(self.unary()?)));
         }
@@ -263,7 +277,7 @@ fn dotted_name(e: &Expr) -> Option<String> {
 /// Parses a whole expression.
 pub(crate) fn parse_expr(text: &str) -> Result<Expr, SyntaxError> {
     let toks = lex(text)?;
-    let mut p = Parser { toks, at: 0, end: text.len() };
+    let mut p = Parser { toks, at: 0, end: text.len(), depth: 0 };
     let e = p.expr(0)?;
     if p.at < p.toks.len() {
         return p.err("unexpected text after the expression");
@@ -317,6 +331,9 @@ mod tests {
         let e = parse_expr("a # b").unwrap_err();
         assert_eq!(e.offset, 2);
         assert!(parse_expr("'open").is_err());
+        let deep = format!("{}1{}", "(".repeat(10_000), ")".repeat(10_000));
+        assert!(parse_expr(&deep).unwrap_err().message.contains("nested"));
+        assert!(parse_expr(&"!".repeat(10_000)).is_err());
         assert!(parse_location("a + 1").is_err());
         assert_eq!(parse_location("a.b").unwrap().fields, vec!["b".to_string()]);
     }

@@ -72,7 +72,9 @@ struct PendingSend {
 }
 
 /// Bound on microsteps in one macrostep: an eventless cycle in a bad chart must not hang the host.
-const MAX_MICROSTEPS: usize = 100_000;
+const MAX_MICROSTEPS: usize = 10_000;
+/// Bound on external events processed in one call (self-sends without delay can loop).
+const MAX_EXTERNAL_PER_CALL: usize = 10_000;
 
 /// A running statechart instance.
 pub struct Interpreter {
@@ -287,8 +289,19 @@ impl Interpreter {
     }
 
     fn drain_external(&mut self) {
+        let mut processed = 0;
         while self.running {
             let Some(event) = self.external.pop_front() else { break };
+            processed += 1;
+            if processed > MAX_EXTERNAL_PER_CALL {
+                // A chart that keeps sending itself undelayed events would never return.
+                self.external.clear();
+                self.raise_error(format!(
+                    "more than {MAX_EXTERNAL_PER_CALL} self-sent events at one instant: send loop? queue dropped"
+                ));
+                self.run_macrostep();
+                break;
+            }
             self.process_event(event);
             self.run_macrostep();
         }

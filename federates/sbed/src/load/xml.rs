@@ -70,6 +70,9 @@ fn named_entity(name: &str) -> Option<char> {
     })
 }
 
+/// Nesting bound: the tree is built and dropped recursively, so depth must stay modest.
+const MAX_NESTING: usize = 256;
+
 /// Parses the whole document into its root element.
 pub(crate) fn parse(text: &str) -> Result<Element, (Pos, Problem)> {
     let lines = LineIndex::new(text);
@@ -91,7 +94,12 @@ pub(crate) fn parse(text: &str) -> Result<Element, (Pos, Problem)> {
         };
         let pos = lines.pos(text, tag_at);
         match event {
-            Event::Start(e) => stack.push(start_element(&e, pos)?),
+            Event::Start(e) => {
+                if stack.len() >= MAX_NESTING {
+                    return Err((pos, Problem::Xml(format!("elements nested more than {MAX_NESTING} deep"))));
+                }
+                stack.push(start_element(&e, pos)?);
+            }
             Event::Empty(e) => {
                 let el = start_element(&e, pos)?;
                 match stack.last_mut() {
@@ -162,5 +170,7 @@ mod tests {
         assert!(matches!(problem, Problem::Xml(_)));
         assert_eq!(pos.line, 3);
         assert!(parse("<a>").is_err());
+        let deep = format!("{}{}", "<s>".repeat(5000), "</s>".repeat(5000));
+        assert!(matches!(parse(&deep), Err((_, Problem::Xml(m))) if m.contains("nested")));
     }
 }
