@@ -1,0 +1,558 @@
+//! The federate's handle on the RTI: 1516e RTIambassador services in snake_case.
+//!
+//! One type for both transports: [`RtiAmbassador::connect`] takes an [`Endpoint`], and the
+//! rest of the federate code does not change between the in-process RTI and TCP.
+
+use std::collections::VecDeque;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use cb3a_fom::ObjectModel;
+use prost::bytes::Bytes;
+
+use crate::callback::Callback;
+use crate::client::TcpLink;
+use crate::core::{AdvanceKind, FomSource, Reply, Request};
+use crate::endpoint::Endpoint;
+use crate::error::RtiError;
+use crate::inproc::InProcLink;
+use crate::types::{
+    AttributeHandle, AttributeValues, FederateHandle, FederationExecutionInformation, FederationOptions,
+    FomModule, InteractionClassHandle, LogicalTime, LogicalTimeInterval, ObjectClassHandle,
+    ObjectInstanceHandle, ParameterHandle, ParameterValues, ResignAction, TimeQueryReturn,
+};
+
+#[derive(Debug)]
+enum Link {
+    InProc(InProcLink),
+    Tcp(Box<TcpLink>),
+    Closed,
+}
+
+/// A connection to an RTI, and (after join) a federate of one federation execution.
+#[derive(Debug)]
+pub struct RtiAmbassador {
+    link: Link,
+    queue: VecDeque<Callback>,
+    federate: Option<FederateHandle>,
+}
+
+fn unexpected(service: &'static str, r: Reply) -> RtiError {
+    RtiError::RTIinternalError(format!("unexpected reply to {service}: {r:?}"))
+}
+
+macro_rules! expect_reply {
+    ($self:ident, $req:expr, $pat:pat => $val:expr) => {{
+        let req = $req;
+        let service = req.service();
+        match $self.call(req)? {
+            $pat => Ok($val),
+            other => Err(unexpected(service, other)),
+        }
+    }};
+}
+
+impl RtiAmbassador {
+    /// Connects to the RTI at `endpoint` (HLA Connect).
+    pub fn connect(endpoint: &Endpoint) -> Result<RtiAmbassador, RtiError> {
+        let link = match endpoint {
+            Endpoint::InProcess(rti) => Link::InProc(rti.connect()?),
+            Endpoint::Tcp(addr) => Link::Tcp(Box::new(TcpLink::connect(addr)?)),
+        };
+        Ok(RtiAmbassador { link, queue: VecDeque::new(), federate: None })
+    }
+
+    /// Connects to an endpoint given as text (`inproc`, `tcp://127.0.0.1:PORT`).
+    pub fn connect_str(endpoint: &str) -> Result<RtiAmbassador, RtiError> {
+        RtiAmbassador::connect(&endpoint.parse()?)
+    }
+
+    /// This federate's handle once joined.
+    pub fn federate_handle(&self) -> Option<FederateHandle> {
+        self.federate
+    }
+
+    fn call(&mut self, req: Request) -> Result<Reply, RtiError> {
+        match &mut self.link {
+            Link::InProc(l) => l.call(req),
+            Link::Tcp(l) => l.call(req),
+            Link::Closed => Err(RtiError::NotConnected { service: req.service() }),
+        }
+    }
+
+    /// Services whose failure is reported late over TCP (they are pipelined for speed).
+    fn cast(&mut self, req: Request) -> Result<(), RtiError> {
+        match &mut self.link {
+            Link::InProc(l) => l.call(req).map(|_| ()),
+            Link::Tcp(l) => l.cast(req),
+            Link::Closed => Err(RtiError::NotConnected { service: req.service() }),
+        }
+    }
+
+    fn done(&mut self, req: Request) -> Result<(), RtiError> {
+        self.call(req).map(|_| ())
+    }
+
+    /// HLA Disconnect: refused while joined.
+    pub fn disconnect(&mut self) -> Result<(), RtiError> {
+        if self.federate.is_some() {
+            return Err(RtiError::FederateIsExecutionMember);
+        }
+        match std::mem::replace(&mut self.link, Link::Closed) {
+            Link::InProc(mut l) => l.disconnect(),
+            Link::Tcp(mut l) => l.disconnect(),
+            Link::Closed => return Err(RtiError::NotConnected { service: "disconnect" }),
+        }
+        Ok(())
+    }
+
+    /// Pushes buffered outgoing messages to the RTI now (TCP batches; in-process no-op).
+    pub fn flush(&mut self) -> Result<(), RtiError> {
+        match &mut self.link {
+            Link::Tcp(l) => l.flush(),
+            _ => Ok(()),
+        }
+    }
+
+    // ---- federation management ----
+
+    /// Creates a federation execution from FOM modules given as (name, XML text).
+    pub fn create_federation_execution(&mut self, name: &str, modules: &[FomModule]) -> Result<(), RtiError> {
+        self.create_federation_execution_with(name, modules, FederationOptions::default())
+    }
+
+    /// As [`Self::create_federation_execution`], with options (e.g. the delivery log).
+    pub fn create_federation_execution_with(
+        &mut self,
+        name: &str,
+        modules: &[FomModule],
+        options: FederationOptions,
+    ) -> Result<(), RtiError> {
+        let fom = FomSource::Modules(modules.to_vec());
+        self.done(Request::CreateFederationExecution { name: name.into(), fom, options })
+    }
+
+    /// Creates a federation from an already merged model (in-process RTI only).
+    pub fn create_federation_execution_with_model(
+        &mut self,
+        name: &str,
+        model: Arc<ObjectModel>,
+        options: FederationOptions,
+    ) -> Result<(), RtiError> {
+        if matches!(self.link, Link::Tcp(_)) {
+            return Err(RtiError::RTIinternalError(
+                "a prebuilt ObjectModel cannot cross TCP; pass FOM modules as text".into(),
+            ));
+        }
+        let fom = FomSource::Model(model);
+        self.done(Request::CreateFederationExecution { name: name.into(), fom, options })
+    }
+
+    pub fn destroy_federation_execution(&mut self, name: &str) -> Result<(), RtiError> {
+        self.done(Request::DestroyFederationExecution { name: name.into() })
+    }
+
+    /// The federation executions of this RTI (HLA reports these in a callback; here directly).
+    pub fn list_federation_executions(&mut self) -> Result<Vec<FederationExecutionInformation>, RtiError> {
+        expect_reply!(self, Request::ListFederationExecutions, Reply::Federations(v) => v)
+    }
+
+    pub fn join_federation_execution(
+        &mut self,
+        federate_name: &str,
+        federate_type: &str,
+        federation: &str,
+    ) -> Result<FederateHandle, RtiError> {
+        let req = Request::JoinFederationExecution {
+            federate_name: federate_name.into(),
+            federate_type: federate_type.into(),
+            federation: federation.into(),
+        };
+        let h = expect_reply!(self, req, Reply::Joined(h) => h)?;
+        self.federate = Some(h);
+        Ok(h)
+    }
+
+    pub fn resign_federation_execution(&mut self, action: ResignAction) -> Result<(), RtiError> {
+        self.done(Request::ResignFederationExecution { action })?;
+        self.federate = None;
+        Ok(())
+    }
+
+    /// What the RTI does if this federate's connection drops (default `DeleteObjects`).
+    pub fn set_automatic_resign_directive(&mut self, action: ResignAction) -> Result<(), RtiError> {
+        self.done(Request::SetAutomaticResignDirective { action })
+    }
+
+    /// The text delivery log of a federation created with `delivery_log: true`.
+    pub fn delivery_log(&mut self, federation: &str) -> Result<String, RtiError> {
+        expect_reply!(self, Request::GetDeliveryLog { federation: federation.into() }, Reply::Log(l) => l)
+    }
+
+    // ---- synchronization points ----
+
+    /// Registers a point for the whole federation (`federates: None`) or a set.
+    pub fn register_federation_synchronization_point(
+        &mut self,
+        label: &str,
+        tag: &[u8],
+        federates: Option<&[FederateHandle]>,
+    ) -> Result<(), RtiError> {
+        let req = Request::RegisterFederationSynchronizationPoint {
+            label: label.into(),
+            tag: Bytes::copy_from_slice(tag),
+            federates: federates.map(<[FederateHandle]>::to_vec),
+        };
+        self.done(req)
+    }
+
+    pub fn synchronization_point_achieved(
+        &mut self,
+        label: &str,
+        successfully: bool,
+    ) -> Result<(), RtiError> {
+        self.done(Request::SynchronizationPointAchieved { label: label.into(), successfully })
+    }
+
+    // ---- declaration management ----
+
+    pub fn publish_object_class_attributes(
+        &mut self,
+        class: ObjectClassHandle,
+        attributes: &[AttributeHandle],
+    ) -> Result<(), RtiError> {
+        self.done(Request::PublishObjectClassAttributes { class, attributes: attributes.to_vec() })
+    }
+
+    /// Unpublishes the given attributes (all of the class when `attributes` is empty).
+    pub fn unpublish_object_class_attributes(
+        &mut self,
+        class: ObjectClassHandle,
+        attributes: &[AttributeHandle],
+    ) -> Result<(), RtiError> {
+        self.done(Request::UnpublishObjectClassAttributes { class, attributes: attributes.to_vec() })
+    }
+
+    pub fn publish_interaction_class(&mut self, class: InteractionClassHandle) -> Result<(), RtiError> {
+        self.done(Request::PublishInteractionClass { class })
+    }
+
+    pub fn unpublish_interaction_class(&mut self, class: InteractionClassHandle) -> Result<(), RtiError> {
+        self.done(Request::UnpublishInteractionClass { class })
+    }
+
+    pub fn subscribe_object_class_attributes(
+        &mut self,
+        class: ObjectClassHandle,
+        attributes: &[AttributeHandle],
+    ) -> Result<(), RtiError> {
+        self.done(Request::SubscribeObjectClassAttributes { class, attributes: attributes.to_vec() })
+    }
+
+    /// Unsubscribes the given attributes (all of the class when `attributes` is empty).
+    pub fn unsubscribe_object_class_attributes(
+        &mut self,
+        class: ObjectClassHandle,
+        attributes: &[AttributeHandle],
+    ) -> Result<(), RtiError> {
+        self.done(Request::UnsubscribeObjectClassAttributes { class, attributes: attributes.to_vec() })
+    }
+
+    pub fn subscribe_interaction_class(&mut self, class: InteractionClassHandle) -> Result<(), RtiError> {
+        self.done(Request::SubscribeInteractionClass { class })
+    }
+
+    pub fn unsubscribe_interaction_class(&mut self, class: InteractionClassHandle) -> Result<(), RtiError> {
+        self.done(Request::UnsubscribeInteractionClass { class })
+    }
+
+    // ---- object management ----
+
+    /// Asks for a name; the answer arrives as a reservation succeeded/failed callback.
+    pub fn reserve_object_instance_name(&mut self, name: &str) -> Result<(), RtiError> {
+        self.done(Request::ReserveObjectInstanceName { name: name.into() })
+    }
+
+    pub fn register_object_instance(
+        &mut self,
+        class: ObjectClassHandle,
+    ) -> Result<ObjectInstanceHandle, RtiError> {
+        expect_reply!(self, Request::RegisterObjectInstance { class, name: None }, Reply::Object(o) => o)
+    }
+
+    /// Registers with a name reserved earlier by this federate.
+    pub fn register_object_instance_with_name(
+        &mut self,
+        class: ObjectClassHandle,
+        name: &str,
+    ) -> Result<ObjectInstanceHandle, RtiError> {
+        let req = Request::RegisterObjectInstance { class, name: Some(name.into()) };
+        expect_reply!(self, req, Reply::Object(o) => o)
+    }
+
+    /// Updates attribute values (bytes already HLA-encoded). Over TCP this is pipelined:
+    /// an error the RTI finds is returned by the next call of this ambassador.
+    pub fn update_attribute_values(
+        &mut self,
+        object: ObjectInstanceHandle,
+        values: AttributeValues,
+        tag: &[u8],
+        time: Option<LogicalTime>,
+    ) -> Result<(), RtiError> {
+        let tag = if tag.is_empty() { Bytes::new() } else { Bytes::copy_from_slice(tag) };
+        self.cast(Request::UpdateAttributeValues { object, values, tag, time })
+    }
+
+    /// Sends an interaction; pipelined over TCP like updates.
+    pub fn send_interaction(
+        &mut self,
+        class: InteractionClassHandle,
+        parameters: ParameterValues,
+        tag: &[u8],
+        time: Option<LogicalTime>,
+    ) -> Result<(), RtiError> {
+        let tag = if tag.is_empty() { Bytes::new() } else { Bytes::copy_from_slice(tag) };
+        self.cast(Request::SendInteraction { class, parameters, tag, time })
+    }
+
+    pub fn delete_object_instance(
+        &mut self,
+        object: ObjectInstanceHandle,
+        tag: &[u8],
+        time: Option<LogicalTime>,
+    ) -> Result<(), RtiError> {
+        self.done(Request::DeleteObjectInstance { object, tag: Bytes::copy_from_slice(tag), time })
+    }
+
+    pub fn request_attribute_value_update(
+        &mut self,
+        object: ObjectInstanceHandle,
+        attributes: &[AttributeHandle],
+        tag: &[u8],
+    ) -> Result<(), RtiError> {
+        let req = Request::RequestObjectAttributeValueUpdate {
+            object,
+            attributes: attributes.to_vec(),
+            tag: Bytes::copy_from_slice(tag),
+        };
+        self.done(req)
+    }
+
+    /// Asks the owners of every instance of `class` (and subclasses) for fresh values.
+    pub fn request_class_attribute_value_update(
+        &mut self,
+        class: ObjectClassHandle,
+        attributes: &[AttributeHandle],
+        tag: &[u8],
+    ) -> Result<(), RtiError> {
+        let req = Request::RequestClassAttributeValueUpdate {
+            class,
+            attributes: attributes.to_vec(),
+            tag: Bytes::copy_from_slice(tag),
+        };
+        self.done(req)
+    }
+
+    // ---- support services ----
+
+    /// Object class by qualified name, with or without `HLAobjectRoot.`.
+    pub fn get_object_class_handle(&mut self, name: &str) -> Result<ObjectClassHandle, RtiError> {
+        expect_reply!(self, Request::GetObjectClassHandle { name: name.into() }, Reply::ObjectClass(c) => c)
+    }
+
+    pub fn get_object_class_name(&mut self, class: ObjectClassHandle) -> Result<String, RtiError> {
+        expect_reply!(self, Request::GetObjectClassName { class }, Reply::Name(n) => n)
+    }
+
+    pub fn get_attribute_handle(
+        &mut self,
+        class: ObjectClassHandle,
+        name: &str,
+    ) -> Result<AttributeHandle, RtiError> {
+        expect_reply!(self, Request::GetAttributeHandle { class, name: name.into() }, Reply::Attribute(a) => a)
+    }
+
+    pub fn get_attribute_name(
+        &mut self,
+        class: ObjectClassHandle,
+        attribute: AttributeHandle,
+    ) -> Result<String, RtiError> {
+        expect_reply!(self, Request::GetAttributeName { class, attribute }, Reply::Name(n) => n)
+    }
+
+    /// Interaction class by qualified name, with or without `HLAinteractionRoot.`.
+    pub fn get_interaction_class_handle(&mut self, name: &str) -> Result<InteractionClassHandle, RtiError> {
+        let req = Request::GetInteractionClassHandle { name: name.into() };
+        expect_reply!(self, req, Reply::InteractionClass(c) => c)
+    }
+
+    pub fn get_interaction_class_name(&mut self, class: InteractionClassHandle) -> Result<String, RtiError> {
+        expect_reply!(self, Request::GetInteractionClassName { class }, Reply::Name(n) => n)
+    }
+
+    pub fn get_parameter_handle(
+        &mut self,
+        class: InteractionClassHandle,
+        name: &str,
+    ) -> Result<ParameterHandle, RtiError> {
+        expect_reply!(self, Request::GetParameterHandle { class, name: name.into() }, Reply::Parameter(p) => p)
+    }
+
+    pub fn get_parameter_name(
+        &mut self,
+        class: InteractionClassHandle,
+        parameter: ParameterHandle,
+    ) -> Result<String, RtiError> {
+        expect_reply!(self, Request::GetParameterName { class, parameter }, Reply::Name(n) => n)
+    }
+
+    pub fn get_object_instance_handle(&mut self, name: &str) -> Result<ObjectInstanceHandle, RtiError> {
+        expect_reply!(self, Request::GetObjectInstanceHandle { name: name.into() }, Reply::Object(o) => o)
+    }
+
+    pub fn get_object_instance_name(&mut self, object: ObjectInstanceHandle) -> Result<String, RtiError> {
+        expect_reply!(self, Request::GetObjectInstanceName { object }, Reply::Name(n) => n)
+    }
+
+    pub fn get_known_object_class_handle(
+        &mut self,
+        object: ObjectInstanceHandle,
+    ) -> Result<ObjectClassHandle, RtiError> {
+        expect_reply!(self, Request::GetKnownObjectClassHandle { object }, Reply::ObjectClass(c) => c)
+    }
+
+    // ---- time management ----
+
+    /// Becomes time regulating; `TimeRegulationEnabled` arrives as a callback.
+    pub fn enable_time_regulation(&mut self, lookahead: LogicalTimeInterval) -> Result<(), RtiError> {
+        self.done(Request::EnableTimeRegulation { lookahead })
+    }
+
+    pub fn disable_time_regulation(&mut self) -> Result<(), RtiError> {
+        self.done(Request::DisableTimeRegulation)
+    }
+
+    /// Becomes time constrained; `TimeConstrainedEnabled` arrives as a callback.
+    pub fn enable_time_constrained(&mut self) -> Result<(), RtiError> {
+        self.done(Request::EnableTimeConstrained)
+    }
+
+    pub fn disable_time_constrained(&mut self) -> Result<(), RtiError> {
+        self.done(Request::DisableTimeConstrained)
+    }
+
+    fn advance(&mut self, kind: AdvanceKind, time: LogicalTime) -> Result<(), RtiError> {
+        self.done(Request::TimeAdvance { kind, time })
+    }
+
+    /// Returns at once; `TimeAdvanceGrant` arrives as a callback.
+    pub fn time_advance_request(&mut self, time: LogicalTime) -> Result<(), RtiError> {
+        self.advance(AdvanceKind::Tar, time)
+    }
+
+    pub fn time_advance_request_available(&mut self, time: LogicalTime) -> Result<(), RtiError> {
+        self.advance(AdvanceKind::Tara, time)
+    }
+
+    pub fn next_message_request(&mut self, time: LogicalTime) -> Result<(), RtiError> {
+        self.advance(AdvanceKind::Nmr, time)
+    }
+
+    pub fn next_message_request_available(&mut self, time: LogicalTime) -> Result<(), RtiError> {
+        self.advance(AdvanceKind::Nmra, time)
+    }
+
+    pub fn flush_queue_request(&mut self, time: LogicalTime) -> Result<(), RtiError> {
+        self.advance(AdvanceKind::Fqr, time)
+    }
+
+    /// GALT: `None` when no other regulating federate holds this one back.
+    pub fn query_galt(&mut self) -> Result<TimeQueryReturn, RtiError> {
+        expect_reply!(self, Request::QueryGalt, Reply::OptionalTime(t) => t)
+    }
+
+    /// LITS: min(GALT, first queued TSO message).
+    pub fn query_lits(&mut self) -> Result<TimeQueryReturn, RtiError> {
+        expect_reply!(self, Request::QueryLits, Reply::OptionalTime(t) => t)
+    }
+
+    pub fn query_logical_time(&mut self) -> Result<LogicalTime, RtiError> {
+        expect_reply!(self, Request::QueryLogicalTime, Reply::Time(t) => t)
+    }
+
+    pub fn query_lookahead(&mut self) -> Result<LogicalTimeInterval, RtiError> {
+        expect_reply!(self, Request::QueryLookahead, Reply::Lookahead(l) => l)
+    }
+
+    pub fn modify_lookahead(&mut self, lookahead: LogicalTimeInterval) -> Result<(), RtiError> {
+        self.done(Request::ModifyLookahead { lookahead })
+    }
+
+    // ---- callbacks ----
+
+    fn fetch(&mut self, max_wait: Duration) -> Result<(), RtiError> {
+        match &mut self.link {
+            Link::InProc(l) => l.fetch(&mut self.queue, max_wait),
+            Link::Tcp(l) => l.fetch(&mut self.queue, max_wait),
+            Link::Closed => Err(RtiError::NotConnected { service: "evoke_callbacks" }),
+        }
+    }
+
+    /// The next callback, without waiting (`None` when nothing is queued).
+    pub fn next_callback(&mut self) -> Result<Option<Callback>, RtiError> {
+        if self.queue.is_empty() {
+            self.fetch(Duration::ZERO)?;
+        }
+        Ok(self.queue.pop_front())
+    }
+
+    /// Delivers queued callbacks to `handler`, waiting up to `max_wait` for the first one
+    /// (zero = poll). Returns how many were delivered. This is the wrapper's `tick`.
+    pub fn evoke_callbacks(
+        &mut self,
+        max_wait: Duration,
+        mut handler: impl FnMut(Callback),
+    ) -> Result<usize, RtiError> {
+        self.fetch(max_wait)?;
+        let n = self.queue.len();
+        while let Some(cb) = self.queue.pop_front() {
+            handler(cb);
+        }
+        Ok(n)
+    }
+
+    /// Waits up to `max_wait` for a callback matching `pred`; every callback seen is
+    /// passed to `other` (matching included is returned, not passed).
+    pub fn wait_for(
+        &mut self,
+        max_wait: Duration,
+        mut pred: impl FnMut(&Callback) -> bool,
+        mut other: impl FnMut(Callback),
+    ) -> Result<Option<Callback>, RtiError> {
+        let deadline = Instant::now() + max_wait;
+        loop {
+            while let Some(cb) = self.queue.pop_front() {
+                if pred(&cb) {
+                    return Ok(Some(cb));
+                }
+                other(cb);
+            }
+            let now = Instant::now();
+            if now >= deadline {
+                return Ok(None);
+            }
+            self.fetch(deadline - now)?;
+        }
+    }
+}
+
+impl Drop for RtiAmbassador {
+    fn drop(&mut self) {
+        // A dropped ambassador is a dropped connection: the RTI resigns it by its directive.
+        match std::mem::replace(&mut self.link, Link::Closed) {
+            Link::InProc(mut l) => l.disconnect(),
+            Link::Tcp(mut l) => l.disconnect(),
+            Link::Closed => {}
+        }
+    }
+}

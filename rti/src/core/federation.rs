@@ -1,0 +1,382 @@
+//! One federation execution: its FOM tables, federates, declarations and sync points.
+//! Object management lives in `objects.rs`, time management in `time.rs`.
+
+use std::collections::{BTreeMap, BTreeSet};
+
+use prost::bytes::Bytes;
+
+use super::fom::FomTables;
+use super::log;
+use super::objects::ObjectInstance;
+use super::outbox::{ConnId, Outbox};
+use super::time::TimeState;
+use crate::callback::Callback;
+use crate::error::RtiError;
+use crate::types::{
+    AttributeHandle, FederateHandle, FederationOptions, InteractionClassHandle, ObjectClassHandle,
+    ResignAction,
+};
+
+/// A joined federate.
+#[derive(Debug)]
+pub(crate) struct Federate {
+    pub handle: FederateHandle,
+    pub name: String,
+    pub conn: ConnId,
+    pub resign_directive: ResignAction,
+    /// Published attributes per object class (sorted).
+    pub published: BTreeMap<u32, Vec<AttributeHandle>>,
+    /// Subscribed attributes per object class (sorted).
+    pub subscribed: BTreeMap<u32, Vec<AttributeHandle>>,
+    pub published_interactions: BTreeSet<u32>,
+    pub subscribed_interactions: BTreeSet<u32>,
+    pub reserved_names: BTreeSet<String>,
+    /// Sync point labels announced to this federate and not yet achieved.
+    pub announced: BTreeSet<String>,
+    pub time: TimeState,
+    /// Sequence number of the next message this federate sends (TSO tie-breaker).
+    pub next_seq: u64,
+}
+
+#[derive(Debug)]
+pub(crate) struct SyncPoint {
+    pub waiting: BTreeSet<FederateHandle>,
+    pub failed: Vec<FederateHandle>,
+}
+
+#[derive(Debug)]
+pub(crate) struct Federation {
+    pub name: String,
+    pub tables: FomTables,
+    /// Indexed by `FederateHandle.0 - 1`; `None` once resigned.
+    pub federates: Vec<Option<Federate>>,
+    pub joined: u32,
+    /// Indexed by `ObjectInstanceHandle.0 - 1`; `None` once deleted.
+    pub objects: Vec<Option<ObjectInstance>>,
+    pub object_names: BTreeMap<String, u64>,
+    /// Reserved instance names and who reserved them.
+    pub reservations: BTreeMap<String, FederateHandle>,
+    pub sync_points: BTreeMap<String, SyncPoint>,
+    pub log: Option<String>,
+}
+
+/// Queues a callback for a federate, recording it in the delivery log when enabled.
+pub(crate) fn deliver(log: &mut Option<String>, out: &mut Outbox, to: &Federate, cb: Callback) {
+    if let Some(l) = log.as_mut() {
+        log::append(l, to.handle, &cb);
+    }
+    out.push(to.conn, cb);
+}
+
+impl Federation {
+    pub fn new(name: String, tables: FomTables, options: FederationOptions) -> Self {
+        Federation {
+            name,
+            tables,
+            federates: Vec::new(),
+            joined: 0,
+            objects: Vec::new(),
+            object_names: BTreeMap::new(),
+            reservations: BTreeMap::new(),
+            sync_points: BTreeMap::new(),
+            log: options.delivery_log.then(String::new),
+        }
+    }
+
+    pub fn fed(&self, h: FederateHandle) -> Result<&Federate, RtiError> {
+        (h.0 as usize)
+            .checked_sub(1)
+            .and_then(|i| self.federates.get(i))
+            .and_then(Option::as_ref)
+            .ok_or(RtiError::InvalidFederateHandle { federate: h })
+    }
+
+    pub fn fed_mut(&mut self, h: FederateHandle) -> Result<&mut Federate, RtiError> {
+        (h.0 as usize)
+            .checked_sub(1)
+            .and_then(|i| self.federates.get_mut(i))
+            .and_then(Option::as_mut)
+            .ok_or(RtiError::InvalidFederateHandle { federate: h })
+    }
+
+    /// Queues a callback for federate `h` (ignored when it has resigned).
+    pub fn send_to(&mut self, out: &mut Outbox, h: FederateHandle, cb: Callback) {
+        let Federation { federates, log, .. } = self;
+        if let Some(Some(f)) = (h.0 as usize).checked_sub(1).and_then(|i| federates.get(i)) {
+            deliver(log, out, f, cb);
+        }
+    }
+
+    pub fn join(&mut self, name: String, conn: ConnId) -> Result<FederateHandle, RtiError> {
+        if self.federates.iter().flatten().any(|f| f.name == name) {
+            return Err(RtiError::FederateNameAlreadyInUse { name, federation: self.name.clone() });
+        }
+        let handle = FederateHandle(self.federates.len() as u32 + 1);
+        self.federates.push(Some(Federate {
+            handle,
+            name,
+            conn,
+            resign_directive: ResignAction::DeleteObjects,
+            published: BTreeMap::new(),
+            subscribed: BTreeMap::new(),
+            published_interactions: BTreeSet::new(),
+            subscribed_interactions: BTreeSet::new(),
+            reserved_names: BTreeSet::new(),
+            announced: BTreeSet::new(),
+            time: TimeState::default(),
+            next_seq: 0,
+        }));
+        self.joined += 1;
+        Ok(handle)
+    }
+
+    /// Resigns `h`: applies the action to its objects, then lets sync points and time
+    /// management stop waiting for it.
+    pub fn resign(
+        &mut self,
+        out: &mut Outbox,
+        h: FederateHandle,
+        action: ResignAction,
+    ) -> Result<(), RtiError> {
+        let owned: Vec<u64> =
+            self.objects.iter().flatten().filter(|o| o.owner == Some(h)).map(|o| o.handle.0).collect();
+        if action == ResignAction::NoAction && !owned.is_empty() {
+            return Err(RtiError::FederateOwnsAttributes { federate: h, objects: owned.len() as u32 });
+        }
+        for obj in owned {
+            if action.deletes() {
+                self.remove_object(out, h, obj, Bytes::new(), None);
+            } else if action.divests()
+                && let Some(Some(o)) = obj.checked_sub(1).and_then(|i| self.objects.get_mut(i as usize))
+            {
+                o.owner = None;
+            }
+        }
+        if let Some(slot) = (h.0 as usize).checked_sub(1).and_then(|i| self.federates.get_mut(i)) {
+            *slot = None;
+        }
+        self.joined = self.joined.saturating_sub(1);
+        self.reservations.retain(|_, owner| *owner != h);
+        for obj in self.objects.iter_mut().flatten() {
+            obj.known_by.retain(|(f, _)| *f != h);
+        }
+        let labels: Vec<String> = self.sync_points.keys().cloned().collect();
+        for label in labels {
+            if let Some(p) = self.sync_points.get_mut(&label) {
+                p.waiting.remove(&h);
+            }
+            self.check_synchronized(out, &label);
+        }
+        self.try_grants(out);
+        Ok(())
+    }
+
+    pub fn publish_object_class(
+        &mut self,
+        h: FederateHandle,
+        class: ObjectClassHandle,
+        attrs: &[AttributeHandle],
+        on: bool,
+    ) -> Result<(), RtiError> {
+        self.tables.check_attributes(class, attrs)?;
+        let f = self.fed_mut(h)?;
+        edit_set(&mut f.published, class.0, attrs, on);
+        Ok(())
+    }
+
+    pub fn subscribe_object_class(
+        &mut self,
+        out: &mut Outbox,
+        h: FederateHandle,
+        class: ObjectClassHandle,
+        attrs: &[AttributeHandle],
+        on: bool,
+    ) -> Result<(), RtiError> {
+        self.tables.check_attributes(class, attrs)?;
+        let f = self.fed_mut(h)?;
+        edit_set(&mut f.subscribed, class.0, attrs, on);
+        if on {
+            self.discover_existing(out, h);
+        }
+        Ok(())
+    }
+
+    pub fn publish_interaction(
+        &mut self,
+        h: FederateHandle,
+        class: InteractionClassHandle,
+        on: bool,
+    ) -> Result<(), RtiError> {
+        self.tables.interaction(class)?;
+        let f = self.fed_mut(h)?;
+        if on {
+            f.published_interactions.insert(class.0);
+        } else {
+            f.published_interactions.remove(&class.0);
+        }
+        Ok(())
+    }
+
+    pub fn subscribe_interaction(
+        &mut self,
+        h: FederateHandle,
+        class: InteractionClassHandle,
+        on: bool,
+    ) -> Result<(), RtiError> {
+        self.tables.interaction(class)?;
+        let f = self.fed_mut(h)?;
+        if on {
+            f.subscribed_interactions.insert(class.0);
+        } else {
+            f.subscribed_interactions.remove(&class.0);
+        }
+        Ok(())
+    }
+
+    pub fn register_sync_point(
+        &mut self,
+        out: &mut Outbox,
+        h: FederateHandle,
+        label: String,
+        tag: Bytes,
+        set: Option<Vec<FederateHandle>>,
+    ) -> Result<(), RtiError> {
+        self.fed(h)?;
+        if self.sync_points.contains_key(&label) {
+            let cb = Callback::SynchronizationPointRegistrationFailed {
+                label,
+                reason: "SynchronizationPointLabelNotUnique".into(),
+            };
+            self.send_to(out, h, cb);
+            return Ok(());
+        }
+        let members: BTreeSet<FederateHandle> = match set {
+            Some(list) if !list.is_empty() => {
+                for f in &list {
+                    self.fed(*f)?;
+                }
+                list.into_iter().collect()
+            }
+            _ => self.federates.iter().flatten().map(|f| f.handle).collect(),
+        };
+        self.send_to(out, h, Callback::SynchronizationPointRegistrationSucceeded { label: label.clone() });
+        for m in &members {
+            if let Some(Some(f)) = (m.0 as usize).checked_sub(1).and_then(|i| self.federates.get_mut(i)) {
+                f.announced.insert(label.clone());
+                let cb = Callback::AnnounceSynchronizationPoint { label: label.clone(), tag: tag.clone() };
+                deliver(&mut self.log, out, f, cb);
+            }
+        }
+        self.sync_points.insert(label, SyncPoint { waiting: members, failed: Vec::new() });
+        Ok(())
+    }
+
+    pub fn achieve_sync_point(
+        &mut self,
+        out: &mut Outbox,
+        h: FederateHandle,
+        label: &str,
+        ok: bool,
+    ) -> Result<(), RtiError> {
+        let f = self.fed_mut(h)?;
+        if !f.announced.remove(label) {
+            return Err(RtiError::SynchronizationPointLabelNotAnnounced { label: label.to_string() });
+        }
+        if let Some(p) = self.sync_points.get_mut(label) {
+            p.waiting.remove(&h);
+            if !ok {
+                p.failed.push(h);
+            }
+        }
+        self.check_synchronized(out, label);
+        Ok(())
+    }
+
+    fn check_synchronized(&mut self, out: &mut Outbox, label: &str) {
+        let done = self.sync_points.get(label).is_some_and(|p| p.waiting.is_empty());
+        if !done {
+            return;
+        }
+        let Some(point) = self.sync_points.remove(label) else { return };
+        // Everyone who was announced the point and is still joined has achieved it.
+        for f in self.federates.iter().flatten() {
+            let cb =
+                Callback::FederationSynchronized { label: label.to_string(), failed: point.failed.clone() };
+            deliver(&mut self.log, out, f, cb);
+        }
+    }
+
+    pub fn reserve_name(
+        &mut self,
+        out: &mut Outbox,
+        h: FederateHandle,
+        name: String,
+    ) -> Result<(), RtiError> {
+        if name.is_empty() {
+            return Err(RtiError::IllegalName { name, reason: "empty" });
+        }
+        if name.starts_with("HLA") {
+            return Err(RtiError::IllegalName { name, reason: "names starting with HLA are reserved" });
+        }
+        let taken = self.object_names.contains_key(&name) || self.reservations.contains_key(&name);
+        self.fed(h)?;
+        if taken {
+            self.send_to(out, h, Callback::ObjectInstanceNameReservationFailed { name });
+        } else {
+            self.send_to(out, h, Callback::ObjectInstanceNameReservationSucceeded { name: name.clone() });
+            self.reservations.insert(name.clone(), h);
+            self.fed_mut(h)?.reserved_names.insert(name);
+        }
+        Ok(())
+    }
+
+    /// The nearest class at or above `class` that `f` subscribes to.
+    pub fn subscribed_class_for(&self, f: &Federate, class: u32) -> Option<u32> {
+        let mut cur = Some(class);
+        let mut steps = 0;
+        while let Some(c) = cur {
+            if f.subscribed.get(&c).is_some_and(|a| !a.is_empty()) {
+                return Some(c);
+            }
+            cur = self.tables.classes.get(c as usize).and_then(|i| i.parent);
+            steps += 1;
+            if steps > self.tables.classes.len() {
+                return None;
+            }
+        }
+        None
+    }
+
+    /// The nearest interaction class at or above `class` that `f` subscribes to.
+    pub fn subscribed_interaction_for(&self, f: &Federate, class: u32) -> Option<u32> {
+        let mut cur = Some(class);
+        let mut steps = 0;
+        while let Some(c) = cur {
+            if f.subscribed_interactions.contains(&c) {
+                return Some(c);
+            }
+            cur = self.tables.interactions.get(c as usize).and_then(|i| i.parent);
+            steps += 1;
+            if steps > self.tables.interactions.len() {
+                return None;
+            }
+        }
+        None
+    }
+}
+
+fn edit_set(map: &mut BTreeMap<u32, Vec<AttributeHandle>>, class: u32, attrs: &[AttributeHandle], on: bool) {
+    let set = map.entry(class).or_default();
+    if on {
+        set.extend_from_slice(attrs);
+        set.sort_unstable();
+        set.dedup();
+    } else if attrs.is_empty() {
+        set.clear();
+    } else {
+        set.retain(|a| !attrs.contains(a));
+    }
+    if set.is_empty() {
+        map.remove(&class);
+    }
+}

@@ -1,0 +1,189 @@
+//! The merged FOM flattened into handle-indexed tables the core can look up in O(1).
+
+use cb3a_fom::{ObjectModel, Order};
+
+use crate::error::RtiError;
+use crate::types::{AttributeHandle, FomModule, InteractionClassHandle, ObjectClassHandle, ParameterHandle};
+
+#[derive(Debug)]
+pub(crate) struct ClassInfo {
+    pub qualified_name: String,
+    pub parent: Option<u32>,
+    /// Every attribute available at this class (inherited first), ascending handles.
+    pub attributes: Vec<AttributeHandle>,
+}
+
+#[derive(Debug)]
+pub(crate) struct AttributeInfo {
+    pub name: String,
+    pub timestamp_order: bool,
+}
+
+#[derive(Debug)]
+pub(crate) struct InteractionInfo {
+    pub qualified_name: String,
+    pub parent: Option<u32>,
+    pub parameters: Vec<ParameterHandle>,
+    pub timestamp_order: bool,
+}
+
+#[derive(Debug)]
+pub(crate) struct ParameterInfo {
+    pub name: String,
+}
+
+/// Handle tables of one federation.
+#[derive(Debug)]
+pub(crate) struct FomTables {
+    pub classes: Vec<ClassInfo>,
+    pub attributes: Vec<AttributeInfo>,
+    pub interactions: Vec<InteractionInfo>,
+    pub parameters: Vec<ParameterInfo>,
+}
+
+/// Parses and merges XML modules (with the standard MIM) via `cb3a_fom`.
+pub(crate) fn load_modules(modules: &[FomModule]) -> Result<ObjectModel, RtiError> {
+    let mut parsed = vec![cb3a_fom::standard_mim()];
+    for m in modules {
+        let model = cb3a_fom::parse_str(&m.content, &m.name)
+            .map_err(|e| RtiError::ErrorReadingFDD { module: m.name.clone(), message: e.to_string() })?;
+        parsed.push(model);
+    }
+    let module = modules.first().map(|m| m.name.clone()).unwrap_or_default();
+    cb3a_fom::merge(&parsed).map_err(|e| RtiError::ErrorReadingFDD { module, message: e.to_string() })
+}
+
+impl FomTables {
+    pub fn build(model: &ObjectModel) -> FomTables {
+        let mut attributes = Vec::new();
+        let mut classes: Vec<ClassInfo> = Vec::with_capacity(model.object_classes.len());
+        for c in &model.object_classes {
+            // Parents precede children in the model, so the parent's list is complete here.
+            let parent = c.parent.filter(|&p| p < classes.len());
+            let mut attrs =
+                parent.and_then(|p| classes.get(p)).map(|p| p.attributes.clone()).unwrap_or_default();
+            for a in &c.attributes {
+                attrs.push(AttributeHandle(attributes.len() as u32));
+                attributes.push(AttributeInfo {
+                    name: a.name.clone(),
+                    timestamp_order: a.order == Order::TimeStamp,
+                });
+            }
+            classes.push(ClassInfo {
+                qualified_name: c.qualified_name.clone(),
+                parent: parent.map(|p| p as u32),
+                attributes: attrs,
+            });
+        }
+        let mut parameters = Vec::new();
+        let mut interactions: Vec<InteractionInfo> = Vec::with_capacity(model.interaction_classes.len());
+        for c in &model.interaction_classes {
+            let parent = c.parent.filter(|&p| p < interactions.len());
+            let mut params =
+                parent.and_then(|p| interactions.get(p)).map(|p| p.parameters.clone()).unwrap_or_default();
+            for p in &c.parameters {
+                params.push(ParameterHandle(parameters.len() as u32));
+                parameters.push(ParameterInfo { name: p.name.clone() });
+            }
+            interactions.push(InteractionInfo {
+                qualified_name: c.qualified_name.clone(),
+                parent: parent.map(|p| p as u32),
+                parameters: params,
+                timestamp_order: c.order == Order::TimeStamp,
+            });
+        }
+        FomTables { classes, attributes, interactions, parameters }
+    }
+
+    pub fn class(&self, class: ObjectClassHandle) -> Result<&ClassInfo, RtiError> {
+        self.classes.get(class.0 as usize).ok_or(RtiError::ObjectClassNotDefined { class })
+    }
+
+    pub fn interaction(&self, class: InteractionClassHandle) -> Result<&InteractionInfo, RtiError> {
+        self.interactions.get(class.0 as usize).ok_or(RtiError::InteractionClassNotDefined { class })
+    }
+
+    /// Checks every attribute is available at `class`.
+    pub fn check_attributes(
+        &self,
+        class: ObjectClassHandle,
+        attrs: &[AttributeHandle],
+    ) -> Result<(), RtiError> {
+        let info = self.class(class)?;
+        for &a in attrs {
+            if info.attributes.binary_search(&a).is_err() {
+                return Err(RtiError::AttributeNotDefined { class, attribute: a });
+            }
+        }
+        Ok(())
+    }
+
+    pub fn is_subclass_or_same(&self, class: u32, ancestor: u32) -> bool {
+        let mut cur = Some(class);
+        let mut steps = 0;
+        while let Some(c) = cur {
+            if c == ancestor {
+                return true;
+            }
+            cur = self.classes.get(c as usize).and_then(|i| i.parent);
+            steps += 1;
+            if steps > self.classes.len() {
+                return false;
+            }
+        }
+        false
+    }
+
+    pub fn object_class_handle(&self, name: &str) -> Result<ObjectClassHandle, RtiError> {
+        find(self.classes.iter().map(|c| c.qualified_name.as_str()), name, "HLAobjectRoot")
+            .map(|i| ObjectClassHandle(i as u32))
+            .ok_or_else(|| RtiError::NameNotFound { kind: "object class", name: name.to_string() })
+    }
+
+    pub fn interaction_class_handle(&self, name: &str) -> Result<InteractionClassHandle, RtiError> {
+        find(self.interactions.iter().map(|c| c.qualified_name.as_str()), name, "HLAinteractionRoot")
+            .map(|i| InteractionClassHandle(i as u32))
+            .ok_or_else(|| RtiError::NameNotFound { kind: "interaction class", name: name.to_string() })
+    }
+
+    pub fn attribute_handle(
+        &self,
+        class: ObjectClassHandle,
+        name: &str,
+    ) -> Result<AttributeHandle, RtiError> {
+        self.class(class)?
+            .attributes
+            .iter()
+            .copied()
+            .find(|a| self.attributes.get(a.0 as usize).is_some_and(|i| i.name == name))
+            .ok_or_else(|| RtiError::NameNotFound { kind: "attribute", name: name.to_string() })
+    }
+
+    pub fn parameter_handle(
+        &self,
+        class: InteractionClassHandle,
+        name: &str,
+    ) -> Result<ParameterHandle, RtiError> {
+        self.interaction(class)?
+            .parameters
+            .iter()
+            .copied()
+            .find(|p| self.parameters.get(p.0 as usize).is_some_and(|i| i.name == name))
+            .ok_or_else(|| RtiError::NameNotFound { kind: "parameter", name: name.to_string() })
+    }
+}
+
+/// Finds a qualified name, accepting it with or without the root prefix. A bare leaf
+/// name is accepted too when it is unambiguous, as most RTIs do.
+fn find<'a>(names: impl Iterator<Item = &'a str> + Clone, wanted: &str, root: &str) -> Option<usize> {
+    let prefixed = format!("{root}.{wanted}");
+    if let Some(i) = names.clone().position(|n| n == wanted || n == prefixed) {
+        return Some(i);
+    }
+    let suffix = format!(".{wanted}");
+    let mut hits = names.enumerate().filter(|(_, n)| n.ends_with(&suffix));
+    match (hits.next(), hits.next()) {
+        (Some((i, _)), None) => Some(i),
+        _ => None,
+    }
+}

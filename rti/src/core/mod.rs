@@ -1,0 +1,307 @@
+//! The sans-IO RTI core: every federation execution of one RTI.
+//!
+//! [`Core::handle`] takes a connection id and a [`Request`] and returns the direct
+//! [`Reply`]; callbacks it produces are queued per connection and taken with
+//! [`Core::pop_callback`] / [`Core::drain_callbacks`]. No sockets, threads or clocks:
+//! logical time arrives inside requests, so drivers decide pacing.
+
+mod federation;
+mod fom;
+mod log;
+mod objects;
+mod outbox;
+mod request;
+mod time;
+
+use std::collections::{BTreeMap, VecDeque};
+use std::sync::Arc;
+
+pub use outbox::ConnId;
+pub use request::{AdvanceKind, FomSource, Reply, Request};
+
+use crate::callback::Callback;
+use crate::error::RtiError;
+use crate::types::{FederateHandle, FederationExecutionInformation, ResignAction};
+use federation::Federation;
+use fom::FomTables;
+use outbox::Outbox;
+
+#[derive(Debug, Default)]
+struct Conn {
+    open: bool,
+    /// Index into `Core::federations` and handle, once joined.
+    joined: Option<(usize, FederateHandle)>,
+}
+
+/// All federation executions and connections of one RTI.
+#[derive(Debug, Default)]
+pub struct Core {
+    conns: Vec<Conn>,
+    out: Outbox,
+    federations: Vec<Option<Federation>>,
+    names: BTreeMap<String, usize>,
+}
+
+impl Core {
+    pub fn new() -> Self {
+        Core::default()
+    }
+
+    /// A new connection (one ambassador).
+    pub fn connect(&mut self) -> ConnId {
+        let id = self.out.open();
+        self.conns.push(Conn { open: true, joined: None });
+        id
+    }
+
+    /// Closes a connection; a joined federate is resigned with its automatic resign
+    /// directive (default `DeleteObjects`), as when a TCP connection drops.
+    pub fn disconnect(&mut self, conn: ConnId) {
+        if let Some((fi, h)) = self.conns.get(conn.0 as usize).and_then(|c| c.joined) {
+            let action = self.fed_ref(fi).and_then(|f| f.fed(h).ok()).map(|f| f.resign_directive);
+            let action = match action {
+                Some(ResignAction::NoAction) => ResignAction::UnconditionallyDivestAttributes,
+                Some(a) => a,
+                None => ResignAction::DeleteObjects,
+            };
+            if let Some(Some(fed)) = self.federations.get_mut(fi) {
+                let _ = fed.resign(&mut self.out, h, action);
+            }
+        }
+        if let Some(c) = self.conns.get_mut(conn.0 as usize) {
+            c.open = false;
+            c.joined = None;
+        }
+        self.out.close(conn);
+    }
+
+    fn fed_ref(&self, fi: usize) -> Option<&Federation> {
+        self.federations.get(fi).and_then(Option::as_ref)
+    }
+
+    /// Takes the next callback queued for `conn`.
+    pub fn pop_callback(&mut self, conn: ConnId) -> Option<Callback> {
+        self.out.pop(conn)
+    }
+
+    /// Moves every callback queued for `conn` to the end of `into`.
+    pub fn drain_callbacks(&mut self, conn: ConnId, into: &mut VecDeque<Callback>) {
+        self.out.drain_into(conn, into);
+    }
+
+    /// How many callbacks wait for `conn`.
+    pub fn pending_callbacks(&self, conn: ConnId) -> usize {
+        self.out.len(conn)
+    }
+
+    /// Connections that got callbacks since the last call.
+    pub fn take_dirty(&mut self) -> Vec<ConnId> {
+        self.out.take_dirty()
+    }
+
+    /// The federate handle of a joined connection.
+    pub fn federate_of(&self, conn: ConnId) -> Option<FederateHandle> {
+        self.conns.get(conn.0 as usize).and_then(|c| c.joined).map(|(_, h)| h)
+    }
+
+    /// Performs one service for `conn`.
+    pub fn handle(&mut self, conn: ConnId, req: Request) -> Result<Reply, RtiError> {
+        let service = req.service();
+        let Some(c) = self.conns.get(conn.0 as usize).filter(|c| c.open) else {
+            return Err(RtiError::NotConnected { service });
+        };
+        let joined = c.joined;
+        match req {
+            Request::CreateFederationExecution { name, fom, options } => {
+                if self.names.contains_key(&name) {
+                    return Err(RtiError::FederationExecutionAlreadyExists { name });
+                }
+                let model = match fom {
+                    FomSource::Model(m) => m,
+                    FomSource::Modules(mods) => Arc::new(fom::load_modules(&mods)?),
+                };
+                let fed = Federation::new(name.clone(), FomTables::build(&model), options);
+                self.federations.push(Some(fed));
+                self.names.insert(name, self.federations.len() - 1);
+                Ok(Reply::Done)
+            }
+            Request::DestroyFederationExecution { name } => {
+                let Some(&fi) = self.names.get(&name) else {
+                    return Err(RtiError::FederationExecutionDoesNotExist { name });
+                };
+                let count = self.fed_ref(fi).map_or(0, |f| f.joined);
+                if count > 0 {
+                    return Err(RtiError::FederatesCurrentlyJoined { name, count });
+                }
+                self.names.remove(&name);
+                if let Some(slot) = self.federations.get_mut(fi) {
+                    *slot = None;
+                }
+                Ok(Reply::Done)
+            }
+            Request::ListFederationExecutions => Ok(Reply::Federations(
+                self.names
+                    .iter()
+                    .filter_map(|(n, &fi)| {
+                        let f = self.fed_ref(fi)?;
+                        Some(FederationExecutionInformation {
+                            name: n.clone(),
+                            time_implementation: "HLAinteger64Time".into(),
+                            federate_count: f.joined,
+                        })
+                    })
+                    .collect(),
+            )),
+            Request::GetDeliveryLog { federation } => {
+                let fed = self
+                    .names
+                    .get(&federation)
+                    .and_then(|&fi| self.fed_ref(fi))
+                    .ok_or(RtiError::FederationExecutionDoesNotExist { name: federation })?;
+                Ok(Reply::Log(fed.log.clone().unwrap_or_default()))
+            }
+            Request::JoinFederationExecution { federate_name, federation, .. } => {
+                if let Some((fi, _)) = joined {
+                    let federation = self.fed_ref(fi).map(|f| f.name.clone()).unwrap_or_default();
+                    return Err(RtiError::FederateAlreadyExecutionMember { federation });
+                }
+                let Some(&fi) = self.names.get(&federation) else {
+                    return Err(RtiError::FederationExecutionDoesNotExist { name: federation });
+                };
+                let Some(Some(fed)) = self.federations.get_mut(fi) else {
+                    return Err(RtiError::FederationExecutionDoesNotExist { name: federation });
+                };
+                let h = fed.join(federate_name, conn)?;
+                if let Some(c) = self.conns.get_mut(conn.0 as usize) {
+                    c.joined = Some((fi, h));
+                }
+                Ok(Reply::Joined(h))
+            }
+            other => {
+                let Some((fi, h)) = joined else {
+                    return Err(RtiError::FederateNotExecutionMember { service });
+                };
+                let Some(Some(fed)) = self.federations.get_mut(fi) else {
+                    return Err(RtiError::FederateNotExecutionMember { service });
+                };
+                let resigned = matches!(other, Request::ResignFederationExecution { .. });
+                let reply = member_request(fed, &mut self.out, h, other, service)?;
+                if resigned && let Some(c) = self.conns.get_mut(conn.0 as usize) {
+                    c.joined = None;
+                }
+                Ok(reply)
+            }
+        }
+    }
+}
+
+/// Services of a joined federate.
+fn member_request(
+    fed: &mut Federation,
+    out: &mut Outbox,
+    h: FederateHandle,
+    req: Request,
+    service: &'static str,
+) -> Result<Reply, RtiError> {
+    use Request as R;
+    let done = |r: Result<(), RtiError>| r.map(|()| Reply::Done);
+    match req {
+        R::UpdateAttributeValues { object, values, tag, time } => {
+            done(fed.update(out, h, object, values, tag, time))
+        }
+        R::SendInteraction { class, parameters, tag, time } => {
+            done(fed.send_interaction(out, h, class, parameters, tag, time))
+        }
+        R::ResignFederationExecution { action } => done(fed.resign(out, h, action)),
+        R::SetAutomaticResignDirective { action } => {
+            fed.fed_mut(h)?.resign_directive = action;
+            Ok(Reply::Done)
+        }
+        R::RegisterFederationSynchronizationPoint { label, tag, federates } => {
+            done(fed.register_sync_point(out, h, label, tag, federates))
+        }
+        R::SynchronizationPointAchieved { label, successfully } => {
+            done(fed.achieve_sync_point(out, h, &label, successfully))
+        }
+        R::PublishObjectClassAttributes { class, attributes } => {
+            done(fed.publish_object_class(h, class, &attributes, true))
+        }
+        R::UnpublishObjectClassAttributes { class, attributes } => {
+            done(fed.publish_object_class(h, class, &attributes, false))
+        }
+        R::PublishInteractionClass { class } => done(fed.publish_interaction(h, class, true)),
+        R::UnpublishInteractionClass { class } => done(fed.publish_interaction(h, class, false)),
+        R::SubscribeObjectClassAttributes { class, attributes } => {
+            done(fed.subscribe_object_class(out, h, class, &attributes, true))
+        }
+        R::UnsubscribeObjectClassAttributes { class, attributes } => {
+            done(fed.subscribe_object_class(out, h, class, &attributes, false))
+        }
+        R::SubscribeInteractionClass { class } => done(fed.subscribe_interaction(h, class, true)),
+        R::UnsubscribeInteractionClass { class } => done(fed.subscribe_interaction(h, class, false)),
+        R::ReserveObjectInstanceName { name } => done(fed.reserve_name(out, h, name)),
+        R::RegisterObjectInstance { class, name } => fed.register(out, h, class, name).map(Reply::Object),
+        R::DeleteObjectInstance { object, tag, time } => done(fed.delete(out, h, object, tag, time)),
+        R::RequestObjectAttributeValueUpdate { object, attributes, tag } => {
+            done(fed.request_object_update(out, h, object, attributes, tag))
+        }
+        R::RequestClassAttributeValueUpdate { class, attributes, tag } => {
+            done(fed.request_class_update(out, h, class, attributes, tag))
+        }
+        R::GetObjectClassHandle { name } => fed.tables.object_class_handle(&name).map(Reply::ObjectClass),
+        R::GetObjectClassName { class } => Ok(Reply::Name(fed.tables.class(class)?.qualified_name.clone())),
+        R::GetAttributeHandle { class, name } => {
+            fed.tables.attribute_handle(class, &name).map(Reply::Attribute)
+        }
+        R::GetAttributeName { class, attribute } => {
+            fed.tables.check_attributes(class, &[attribute])?;
+            let info = fed.tables.attributes.get(attribute.0 as usize);
+            info.map(|a| Reply::Name(a.name.clone()))
+                .ok_or(RtiError::AttributeNotDefined { class, attribute })
+        }
+        R::GetInteractionClassHandle { name } => {
+            fed.tables.interaction_class_handle(&name).map(Reply::InteractionClass)
+        }
+        R::GetInteractionClassName { class } => {
+            Ok(Reply::Name(fed.tables.interaction(class)?.qualified_name.clone()))
+        }
+        R::GetParameterHandle { class, name } => {
+            fed.tables.parameter_handle(class, &name).map(Reply::Parameter)
+        }
+        R::GetParameterName { class, parameter } => {
+            let info = fed.tables.interaction(class)?;
+            if info.parameters.binary_search(&parameter).is_err() {
+                return Err(RtiError::InteractionParameterNotDefined { class, parameter });
+            }
+            let p = fed.tables.parameters.get(parameter.0 as usize);
+            p.map(|p| Reply::Name(p.name.clone()))
+                .ok_or(RtiError::InteractionParameterNotDefined { class, parameter })
+        }
+        R::GetObjectInstanceHandle { name } => fed.object_instance_handle(h, &name).map(Reply::Object),
+        R::GetObjectInstanceName { object } => Ok(Reply::Name(fed.known_object(h, object)?.name.clone())),
+        R::GetKnownObjectClassHandle { object } => fed.known_class(h, object).map(Reply::ObjectClass),
+        R::EnableTimeRegulation { lookahead } => done(fed.enable_regulation(out, h, lookahead)),
+        R::DisableTimeRegulation => done(fed.disable_regulation(out, h)),
+        R::EnableTimeConstrained => done(fed.enable_constrained(out, h)),
+        R::DisableTimeConstrained => done(fed.disable_constrained(out, h)),
+        R::TimeAdvance { kind, time } => done(fed.advance(out, h, kind, time, service)),
+        R::QueryGalt => Ok(Reply::OptionalTime(fed.galt(h))),
+        R::QueryLits => fed.lits(h).map(Reply::OptionalTime),
+        R::QueryLogicalTime => Ok(Reply::Time(fed.fed(h)?.time.logical)),
+        R::QueryLookahead => {
+            let t = &fed.fed(h)?.time;
+            if !t.regulating {
+                return Err(RtiError::TimeRegulationIsNotEnabled { service });
+            }
+            Ok(Reply::Lookahead(t.lookahead))
+        }
+        R::ModifyLookahead { lookahead } => done(fed.modify_lookahead(out, h, lookahead)),
+        R::CreateFederationExecution { .. }
+        | R::DestroyFederationExecution { .. }
+        | R::ListFederationExecutions
+        | R::JoinFederationExecution { .. }
+        | R::GetDeliveryLog { .. } => {
+            Err(RtiError::RTIinternalError(format!("{service} routed as a member service")))
+        }
+    }
+}

@@ -1,0 +1,369 @@
+//! Object management: register/discover, update/reflect, interactions, delete/remove,
+//! and requests for attribute value updates.
+
+use prost::bytes::Bytes;
+
+use super::federation::Federation;
+use super::outbox::Outbox;
+use super::time::Message;
+use crate::callback::Callback;
+use crate::error::RtiError;
+use crate::types::{
+    AttributeHandle, AttributeValues, FederateHandle, InteractionClassHandle, LogicalTime, ObjectClassHandle,
+    ObjectInstanceHandle, OrderType, ParameterValues,
+};
+
+#[derive(Debug)]
+pub(crate) struct ObjectInstance {
+    pub handle: ObjectInstanceHandle,
+    pub class: u32,
+    pub name: String,
+    /// The registering federate owns every attribute until it resigns with a divest action.
+    pub owner: Option<FederateHandle>,
+    pub producer: FederateHandle,
+    /// Federates that discovered the object, and the class they know it as.
+    pub known_by: Vec<(FederateHandle, u32)>,
+}
+
+impl ObjectInstance {
+    fn known_to(&self, h: FederateHandle) -> bool {
+        self.producer == h || self.owner == Some(h) || self.known_by.iter().any(|(f, _)| *f == h)
+    }
+}
+
+impl Federation {
+    fn object(&self, object: ObjectInstanceHandle) -> Option<&ObjectInstance> {
+        object.0.checked_sub(1).and_then(|i| self.objects.get(i as usize)).and_then(Option::as_ref)
+    }
+
+    /// The object if `h` knows it, else `ObjectInstanceNotKnown`.
+    pub fn known_object(
+        &self,
+        h: FederateHandle,
+        object: ObjectInstanceHandle,
+    ) -> Result<&ObjectInstance, RtiError> {
+        self.object(object).filter(|o| o.known_to(h)).ok_or(RtiError::ObjectInstanceNotKnown { object })
+    }
+
+    pub fn register(
+        &mut self,
+        out: &mut Outbox,
+        h: FederateHandle,
+        class: ObjectClassHandle,
+        name: Option<String>,
+    ) -> Result<ObjectInstanceHandle, RtiError> {
+        self.tables.class(class)?;
+        let me = self.fed(h)?;
+        if !me.published.contains_key(&class.0) {
+            return Err(RtiError::ObjectClassNotPublished { class });
+        }
+        let handle = ObjectInstanceHandle(self.objects.len() as u64 + 1);
+        let name = match name {
+            Some(n) => {
+                if self.object_names.contains_key(&n) {
+                    return Err(RtiError::ObjectInstanceNameInUse { name: n });
+                }
+                if !me.reserved_names.contains(&n) {
+                    return Err(RtiError::ObjectInstanceNameNotReserved { name: n });
+                }
+                n
+            }
+            None => format!("HLAobject{}", handle.0),
+        };
+        self.reservations.remove(&name);
+        self.fed_mut(h)?.reserved_names.remove(&name);
+        self.object_names.insert(name.clone(), handle.0);
+        self.objects.push(Some(ObjectInstance {
+            handle,
+            class: class.0,
+            name,
+            owner: Some(h),
+            producer: h,
+            known_by: Vec::new(),
+        }));
+        self.discover_to_all(out, handle);
+        Ok(handle)
+    }
+
+    /// Lets every subscriber that does not know `object` yet discover it.
+    fn discover_to_all(&mut self, out: &mut Outbox, object: ObjectInstanceHandle) {
+        let Some(obj) = self.object(object) else { return };
+        let mut found = Vec::new();
+        for f in self.federates.iter().flatten() {
+            if obj.known_to(f.handle) {
+                continue;
+            }
+            if let Some(c) = self.subscribed_class_for(f, obj.class) {
+                found.push((f.handle, c));
+            }
+        }
+        let (name, producer) = (obj.name.clone(), obj.producer);
+        for (f, c) in found {
+            if let Some(Some(o)) = self.objects.get_mut((object.0 - 1) as usize) {
+                o.known_by.push((f, c));
+            }
+            let cb = Callback::DiscoverObjectInstance {
+                object,
+                class: ObjectClassHandle(c),
+                name: name.clone(),
+                producer,
+            };
+            self.send_to(out, f, cb);
+        }
+    }
+
+    /// After `h` subscribed: discover the existing objects it now sees.
+    pub fn discover_existing(&mut self, out: &mut Outbox, h: FederateHandle) {
+        let handles: Vec<ObjectInstanceHandle> =
+            self.objects.iter().flatten().filter(|o| !o.known_to(h)).map(|o| o.handle).collect();
+        for object in handles {
+            self.discover_to_all(out, object);
+        }
+    }
+
+    pub fn update(
+        &mut self,
+        out: &mut Outbox,
+        h: FederateHandle,
+        object: ObjectInstanceHandle,
+        values: AttributeValues,
+        tag: Bytes,
+        time: Option<LogicalTime>,
+    ) -> Result<(), RtiError> {
+        let obj = self.known_object(h, object)?;
+        if obj.owner != Some(h) {
+            let attribute = values.first().map_or(AttributeHandle(u32::MAX), |v| v.0);
+            return Err(RtiError::AttributeNotOwned { object, attribute });
+        }
+        let class = ObjectClassHandle(obj.class);
+        let info = self.tables.class(class)?;
+        for (a, _) in &values {
+            if info.attributes.binary_search(a).is_err() {
+                return Err(RtiError::AttributeNotDefined { class, attribute: *a });
+            }
+        }
+        let tso = self.timestamp_order(h, time)?;
+        // Split by declared order only when the message can be TSO at all.
+        let all_tso = tso
+            && values
+                .iter()
+                .all(|(a, _)| self.tables.attributes.get(a.0 as usize).is_some_and(|i| i.timestamp_order));
+        let sender = self.fed_mut(h)?;
+        let seq = sender.next_seq;
+        sender.next_seq += 1;
+        let Federation { objects, federates, tables, log, .. } = self;
+        let Some(Some(obj)) = objects.get((object.0 - 1) as usize) else {
+            return Err(RtiError::ObjectInstanceNotKnown { object });
+        };
+        for &(fh, known_as) in &obj.known_by {
+            let Some(Some(recv)) = federates.get_mut((fh.0 - 1) as usize) else { continue };
+            let Some(sub) = recv.subscribed.get(&known_as) else { continue };
+            let mut parts: [(OrderType, AttributeValues); 2] =
+                [(OrderType::TimeStamp, Vec::new()), (OrderType::Receive, Vec::new())];
+            for (a, v) in &values {
+                if sub.binary_search(a).is_err() {
+                    continue;
+                }
+                let ts = all_tso
+                    || (tso && tables.attributes.get(a.0 as usize).is_some_and(|i| i.timestamp_order));
+                parts[usize::from(!ts)].1.push((*a, v.clone()));
+            }
+            for (order, vals) in parts {
+                if vals.is_empty() {
+                    continue;
+                }
+                let cb = Callback::ReflectAttributeValues {
+                    object,
+                    values: vals,
+                    tag: tag.clone(),
+                    order,
+                    time,
+                    producer: h,
+                };
+                Message { time: time.unwrap_or_default(), sender: h, seq, cb }.route(log, out, recv, order);
+            }
+        }
+        if tso {
+            self.try_grants_after_message(out);
+        }
+        Ok(())
+    }
+
+    pub fn send_interaction(
+        &mut self,
+        out: &mut Outbox,
+        h: FederateHandle,
+        class: InteractionClassHandle,
+        parameters: ParameterValues,
+        tag: Bytes,
+        time: Option<LogicalTime>,
+    ) -> Result<(), RtiError> {
+        let info = self.tables.interaction(class)?;
+        for (p, _) in &parameters {
+            if info.parameters.binary_search(p).is_err() {
+                return Err(RtiError::InteractionParameterNotDefined { class, parameter: *p });
+            }
+        }
+        let declared_tso = info.timestamp_order;
+        let me = self.fed(h)?;
+        if !me.published_interactions.contains(&class.0) {
+            return Err(RtiError::InteractionClassNotPublished { class });
+        }
+        let tso = self.timestamp_order(h, time)? && declared_tso;
+        let sender = self.fed_mut(h)?;
+        let seq = sender.next_seq;
+        sender.next_seq += 1;
+        let mut targets = Vec::new();
+        for f in self.federates.iter().flatten() {
+            if f.handle == h {
+                continue;
+            }
+            if let Some(c) = self.subscribed_interaction_for(f, class.0) {
+                targets.push((f.handle, c));
+            }
+        }
+        let Federation { federates, tables, log, .. } = self;
+        for (fh, c) in targets {
+            let Some(Some(recv)) = federates.get_mut((fh.0 - 1) as usize) else { continue };
+            let known = tables.interactions.get(c as usize).map(|i| i.parameters.as_slice()).unwrap_or(&[]);
+            let params: ParameterValues =
+                parameters.iter().filter(|(p, _)| known.binary_search(p).is_ok()).cloned().collect();
+            let order = if tso { OrderType::TimeStamp } else { OrderType::Receive };
+            let cb = Callback::ReceiveInteraction {
+                class: InteractionClassHandle(c),
+                parameters: params,
+                tag: tag.clone(),
+                order,
+                time,
+                producer: h,
+            };
+            Message { time: time.unwrap_or_default(), sender: h, seq, cb }.route(log, out, recv, order);
+        }
+        if tso {
+            self.try_grants_after_message(out);
+        }
+        Ok(())
+    }
+
+    pub fn delete(
+        &mut self,
+        out: &mut Outbox,
+        h: FederateHandle,
+        object: ObjectInstanceHandle,
+        tag: Bytes,
+        time: Option<LogicalTime>,
+    ) -> Result<(), RtiError> {
+        let obj = self.known_object(h, object)?;
+        if obj.owner != Some(h) {
+            return Err(RtiError::DeletePrivilegeNotHeld { object });
+        }
+        let tso = self.timestamp_order(h, time)?;
+        self.remove_object(out, h, object.0, tag, time);
+        if tso {
+            self.try_grants_after_message(out);
+        }
+        Ok(())
+    }
+
+    /// Removes an object and tells everyone who knew it.
+    pub fn remove_object(
+        &mut self,
+        out: &mut Outbox,
+        h: FederateHandle,
+        object: u64,
+        tag: Bytes,
+        time: Option<LogicalTime>,
+    ) {
+        let Some(slot) = object.checked_sub(1).and_then(|i| self.objects.get_mut(i as usize)) else { return };
+        let Some(obj) = slot.take() else { return };
+        self.object_names.remove(&obj.name);
+        let tso = time.is_some() && self.fed(h).is_ok_and(|f| f.time.regulating);
+        let seq = match self.fed_mut(h) {
+            Ok(f) => {
+                f.next_seq += 1;
+                f.next_seq - 1
+            }
+            Err(_) => 0,
+        };
+        let Federation { federates, log, .. } = self;
+        for (fh, _) in obj.known_by {
+            let Some(Some(recv)) = federates.get_mut((fh.0 - 1) as usize) else { continue };
+            let order = if tso { OrderType::TimeStamp } else { OrderType::Receive };
+            let cb = Callback::RemoveObjectInstance {
+                object: obj.handle,
+                tag: tag.clone(),
+                order,
+                time,
+                producer: h,
+            };
+            Message { time: time.unwrap_or_default(), sender: h, seq, cb }.route(log, out, recv, order);
+        }
+    }
+
+    pub fn request_object_update(
+        &mut self,
+        out: &mut Outbox,
+        h: FederateHandle,
+        object: ObjectInstanceHandle,
+        attributes: Vec<AttributeHandle>,
+        tag: Bytes,
+    ) -> Result<(), RtiError> {
+        let obj = self.known_object(h, object)?;
+        self.tables.check_attributes(ObjectClassHandle(obj.class), &attributes)?;
+        if let Some(owner) = obj.owner.filter(|o| *o != h) {
+            self.send_to(out, owner, Callback::ProvideAttributeValueUpdate { object, attributes, tag });
+        }
+        Ok(())
+    }
+
+    pub fn request_class_update(
+        &mut self,
+        out: &mut Outbox,
+        h: FederateHandle,
+        class: ObjectClassHandle,
+        attributes: Vec<AttributeHandle>,
+        tag: Bytes,
+    ) -> Result<(), RtiError> {
+        self.tables.check_attributes(class, &attributes)?;
+        let mut asks = Vec::new();
+        for o in self.objects.iter().flatten() {
+            if self.tables.is_subclass_or_same(o.class, class.0)
+                && let Some(owner) = o.owner.filter(|w| *w != h)
+            {
+                asks.push((owner, o.handle));
+            }
+        }
+        for (owner, object) in asks {
+            let cb = Callback::ProvideAttributeValueUpdate {
+                object,
+                attributes: attributes.clone(),
+                tag: tag.clone(),
+            };
+            self.send_to(out, owner, cb);
+        }
+        Ok(())
+    }
+
+    pub fn object_instance_handle(
+        &self,
+        h: FederateHandle,
+        name: &str,
+    ) -> Result<ObjectInstanceHandle, RtiError> {
+        self.object_names
+            .get(name)
+            .map(|&o| ObjectInstanceHandle(o))
+            .filter(|o| self.known_object(h, *o).is_ok())
+            .ok_or_else(|| RtiError::NameNotFound { kind: "object instance", name: name.to_string() })
+    }
+
+    /// The class `h` knows the object as (its own class for the owner).
+    pub fn known_class(
+        &self,
+        h: FederateHandle,
+        object: ObjectInstanceHandle,
+    ) -> Result<ObjectClassHandle, RtiError> {
+        let o = self.known_object(h, object)?;
+        let c = o.known_by.iter().find(|(f, _)| *f == h).map_or(o.class, |(_, c)| *c);
+        Ok(ObjectClassHandle(c))
+    }
+}

@@ -1,0 +1,114 @@
+//! The in-process driver: the core behind a mutex, shared by every ambassador of the
+//! process. Calls run the core synchronously on the caller's thread, so federates driven
+//! round-robin on one thread see a fully deterministic federation.
+
+use std::collections::VecDeque;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Condvar, Mutex, MutexGuard, OnceLock};
+use std::time::{Duration, Instant};
+
+use crate::callback::Callback;
+use crate::core::{ConnId, Core, Reply, Request};
+use crate::error::RtiError;
+
+#[derive(Debug, Default)]
+struct Shared {
+    core: Mutex<Core>,
+    wake: Condvar,
+    /// Threads blocked in a wait; notifying only then keeps the hot path free of syscalls.
+    waiters: AtomicUsize,
+}
+
+/// An RTI embedded in this process. Cloning shares the same RTI.
+#[derive(Debug, Clone, Default)]
+pub struct InProcessRti {
+    shared: Arc<Shared>,
+}
+
+impl InProcessRti {
+    /// A fresh, empty RTI.
+    pub fn new() -> Self {
+        InProcessRti::default()
+    }
+
+    /// The process-wide RTI that the `inproc` endpoint designates.
+    pub fn global() -> Self {
+        static GLOBAL: OnceLock<InProcessRti> = OnceLock::new();
+        GLOBAL.get_or_init(InProcessRti::new).clone()
+    }
+
+    fn lock(&self) -> Result<MutexGuard<'_, Core>, RtiError> {
+        self.shared.core.lock().map_err(|_| RtiError::RTIinternalError("in-process RTI lock poisoned".into()))
+    }
+
+    /// Runs `f` on the core directly (for harnesses and benchmarks).
+    pub fn with_core<R>(&self, f: impl FnOnce(&mut Core) -> R) -> Result<R, RtiError> {
+        let mut core = self.lock()?;
+        let r = f(&mut core);
+        drop(core);
+        self.notify();
+        Ok(r)
+    }
+
+    fn notify(&self) {
+        if self.shared.waiters.load(Ordering::Acquire) > 0 {
+            self.shared.wake.notify_all();
+        }
+    }
+
+    pub(crate) fn connect(&self) -> Result<InProcLink, RtiError> {
+        let conn = self.lock()?.connect();
+        Ok(InProcLink { rti: self.clone(), conn })
+    }
+}
+
+/// One ambassador's connection to an [`InProcessRti`].
+#[derive(Debug)]
+pub(crate) struct InProcLink {
+    rti: InProcessRti,
+    conn: ConnId,
+}
+
+impl InProcLink {
+    pub fn call(&mut self, req: Request) -> Result<Reply, RtiError> {
+        let mut core = self.rti.lock()?;
+        let r = core.handle(self.conn, req);
+        drop(core);
+        self.rti.notify();
+        r
+    }
+
+    /// Moves queued callbacks into `into`, waiting up to `max_wait` when there are none.
+    pub fn fetch(&mut self, into: &mut VecDeque<Callback>, max_wait: Duration) -> Result<(), RtiError> {
+        let mut core = self.rti.lock()?;
+        core.drain_callbacks(self.conn, into);
+        if !into.is_empty() || max_wait.is_zero() {
+            return Ok(());
+        }
+        let deadline = Instant::now() + max_wait;
+        self.rti.shared.waiters.fetch_add(1, Ordering::AcqRel);
+        let result = loop {
+            let now = Instant::now();
+            if now >= deadline {
+                break Ok(());
+            }
+            match self.rti.shared.wake.wait_timeout(core, deadline - now) {
+                Ok((guard, _)) => core = guard,
+                Err(_) => break Err(RtiError::RTIinternalError("in-process RTI lock poisoned".into())),
+            }
+            core.drain_callbacks(self.conn, into);
+            if !into.is_empty() {
+                break Ok(());
+            }
+        };
+        self.rti.shared.waiters.fetch_sub(1, Ordering::AcqRel);
+        result
+    }
+
+    pub fn disconnect(&mut self) {
+        if let Ok(mut core) = self.rti.lock() {
+            core.disconnect(self.conn);
+        }
+        self.rti.notify();
+    }
+}

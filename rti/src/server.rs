@@ -1,0 +1,374 @@
+//! The TCP server: one actor task owns the core, so requests are applied one at a time in
+//! arrival order; per-connection reader and writer tasks only move bytes.
+
+use std::collections::BTreeMap;
+use std::net::SocketAddr;
+use std::thread::JoinHandle;
+use std::time::Duration;
+
+use tokio::io::{AsyncReadExt, AsyncWriteExt};
+use tokio::net::tcp::{OwnedReadHalf, OwnedWriteHalf};
+use tokio::net::{TcpListener, TcpStream};
+use tokio::sync::{mpsc, oneshot};
+
+use crate::core::{ConnId, Core};
+use crate::endpoint::Endpoint;
+use crate::error::RtiError;
+use crate::wire::{self, DEFAULT_MAX_FRAME, FrameReader, PROTOCOL_VERSION, encode_frame, pb};
+
+/// Server settings.
+#[derive(Debug, Clone)]
+pub struct ServerConfig {
+    /// Largest accepted frame in bytes; a bigger one closes that connection.
+    pub max_frame: usize,
+    /// How long a new connection may take to send `Hello`.
+    pub handshake_timeout: Duration,
+    /// Name sent in `Welcome`.
+    pub name: String,
+}
+
+impl Default for ServerConfig {
+    fn default() -> Self {
+        ServerConfig {
+            max_frame: DEFAULT_MAX_FRAME,
+            handshake_timeout: Duration::from_secs(10),
+            name: format!("cb3a-rti {}", env!("CARGO_PKG_VERSION")),
+        }
+    }
+}
+
+enum Event {
+    Open { writer: mpsc::UnboundedSender<Vec<u8>>, kill: oneshot::Sender<()>, reply: oneshot::Sender<ConnId> },
+    Frames(ConnId, Vec<pb::ClientFrame>),
+    Close(ConnId, String),
+}
+
+/// Serves RTI connections on `listener` until the task is dropped.
+pub async fn serve(listener: TcpListener, config: ServerConfig) -> Result<(), RtiError> {
+    let (tx, rx) = mpsc::unbounded_channel();
+    tokio::spawn(actor(rx));
+    loop {
+        let (stream, peer) = listener
+            .accept()
+            .await
+            .map_err(|e| RtiError::ConnectionFailed { reason: format!("accept: {e}") })?;
+        let tx = tx.clone();
+        let config = config.clone();
+        tokio::spawn(async move {
+            if let Err(reason) = connection(stream, tx, &config).await {
+                tracing::warn!(%peer, %reason, "closing RTI connection");
+            }
+        });
+    }
+}
+
+async fn connection(
+    stream: TcpStream,
+    tx: mpsc::UnboundedSender<Event>,
+    config: &ServerConfig,
+) -> Result<(), String> {
+    stream.set_nodelay(true).map_err(|e| format!("TCP_NODELAY: {e}"))?;
+    let (mut rd, mut wr) = stream.into_split();
+    let mut reader = FrameReader::new(config.max_frame);
+    let mut chunk = vec![0u8; 256 * 1024];
+    let hello = tokio::time::timeout(config.handshake_timeout, async {
+        loop {
+            if let Some(f) = reader.next::<pb::ClientFrame>().map_err(|e| e.to_string())? {
+                return Ok::<_, String>(f);
+            }
+            let n = rd.read(&mut chunk).await.map_err(|e| e.to_string())?;
+            if n == 0 {
+                return Err("closed before Hello".to_string());
+            }
+            reader.push(chunk.get(..n).unwrap_or(&[]));
+        }
+    })
+    .await
+    .map_err(|_| "no Hello within the handshake timeout".to_string())??;
+    let refusal = match hello.body {
+        Some(pb::client_frame::Body::Hello(h)) if h.protocol_version == PROTOCOL_VERSION => None,
+        Some(pb::client_frame::Body::Hello(h)) => Some(format!(
+            "protocol version {} not supported (server speaks {PROTOCOL_VERSION})",
+            h.protocol_version
+        )),
+        _ => Some("the first frame must be Hello".to_string()),
+    };
+    if let Some(reason) = refusal {
+        let mut buf = Vec::new();
+        let refused = pb::Refused { reason: reason.clone() };
+        encode_frame(&pb::ServerFrame { body: Some(pb::server_frame::Body::Refused(refused)) }, &mut buf);
+        let _ = wr.write_all(&buf).await;
+        let _ = wr.shutdown().await;
+        return Err(reason);
+    }
+    let mut buf = Vec::new();
+    let welcome = pb::Welcome { protocol_version: PROTOCOL_VERSION, server_name: config.name.clone() };
+    encode_frame(&pb::ServerFrame { body: Some(pb::server_frame::Body::Welcome(welcome)) }, &mut buf);
+    wr.write_all(&buf).await.map_err(|e| e.to_string())?;
+
+    let (wtx, wrx) = mpsc::unbounded_channel();
+    let (kill_tx, kill_rx) = oneshot::channel();
+    let (reply_tx, reply_rx) = oneshot::channel();
+    tx.send(Event::Open { writer: wtx, kill: kill_tx, reply: reply_tx })
+        .map_err(|_| "RTI stopped".to_string())?;
+    let conn = reply_rx.await.map_err(|_| "RTI stopped".to_string())?;
+    tokio::spawn(writer(wr, wrx));
+    let result = read_frames(rd, reader, chunk, conn, &tx, kill_rx).await;
+    let reason = match &result {
+        Ok(()) => "connection closed".to_string(),
+        Err(r) => r.clone(),
+    };
+    let _ = tx.send(Event::Close(conn, reason));
+    result
+}
+
+async fn read_frames(
+    mut rd: OwnedReadHalf,
+    mut reader: FrameReader,
+    mut chunk: Vec<u8>,
+    conn: ConnId,
+    tx: &mpsc::UnboundedSender<Event>,
+    mut kill: oneshot::Receiver<()>,
+) -> Result<(), String> {
+    loop {
+        let mut frames = Vec::new();
+        loop {
+            match reader.next::<pb::ClientFrame>() {
+                Ok(Some(f)) => frames.push(f),
+                Ok(None) => break,
+                Err(e) => {
+                    if !frames.is_empty() {
+                        let _ = tx.send(Event::Frames(conn, frames));
+                    }
+                    return Err(e.to_string());
+                }
+            }
+        }
+        if !frames.is_empty() {
+            tx.send(Event::Frames(conn, frames)).map_err(|_| "RTI stopped".to_string())?;
+        }
+        tokio::select! {
+            r = rd.read(&mut chunk) => match r {
+                Ok(0) => return Ok(()),
+                Ok(n) => reader.push(chunk.get(..n).unwrap_or(&[])),
+                Err(e) => return Err(e.to_string()),
+            },
+            _ = &mut kill => return Err("closed by the RTI after a protocol error".to_string()),
+        }
+    }
+}
+
+async fn writer(mut wr: OwnedWriteHalf, mut rx: mpsc::UnboundedReceiver<Vec<u8>>) {
+    while let Some(mut buf) = rx.recv().await {
+        // Coalesce whatever else is queued into one write.
+        while let Ok(more) = rx.try_recv() {
+            buf.extend_from_slice(&more);
+        }
+        if wr.write_all(&buf).await.is_err() {
+            return;
+        }
+    }
+    let _ = wr.shutdown().await;
+}
+
+struct Peer {
+    writer: mpsc::UnboundedSender<Vec<u8>>,
+    kill: Option<oneshot::Sender<()>>,
+    out: Vec<u8>,
+}
+
+async fn actor(mut rx: mpsc::UnboundedReceiver<Event>) {
+    let mut core = Core::new();
+    let mut peers: BTreeMap<ConnId, Peer> = BTreeMap::new();
+    while let Some(ev) = rx.recv().await {
+        let mut next = Some(ev);
+        let mut budget = 256;
+        while let Some(ev) = next.take() {
+            handle_event(&mut core, &mut peers, ev);
+            budget -= 1;
+            if budget > 0 {
+                next = rx.try_recv().ok();
+            }
+        }
+        for conn in core.take_dirty() {
+            let Some(peer) = peers.get_mut(&conn) else { continue };
+            while let Some(cb) = core.pop_callback(conn) {
+                let frame = pb::ServerFrame {
+                    body: Some(pb::server_frame::Body::Callback(wire::callback_to_pb(cb))),
+                };
+                encode_frame(&frame, &mut peer.out);
+            }
+        }
+        for peer in peers.values_mut() {
+            if !peer.out.is_empty() {
+                let _ = peer.writer.send(std::mem::take(&mut peer.out));
+            }
+        }
+    }
+}
+
+fn handle_event(core: &mut Core, peers: &mut BTreeMap<ConnId, Peer>, ev: Event) {
+    match ev {
+        Event::Open { writer, kill, reply } => {
+            let conn = core.connect();
+            peers.insert(conn, Peer { writer, kill: Some(kill), out: Vec::new() });
+            if reply.send(conn).is_err() {
+                core.disconnect(conn);
+                peers.remove(&conn);
+            }
+        }
+        Event::Close(conn, reason) => {
+            if peers.remove(&conn).is_some() {
+                tracing::info!(conn = conn.0, %reason, "RTI connection closed; resigning its federate");
+                core.disconnect(conn);
+            }
+        }
+        Event::Frames(conn, frames) => {
+            for frame in frames {
+                if !peers.contains_key(&conn) {
+                    return;
+                }
+                let id = frame.id;
+                let req = match frame.body {
+                    None => Err("frame without a body".to_string()),
+                    Some(body) => wire::request_from_pb(body),
+                };
+                let req = match req {
+                    Ok(r) => r,
+                    Err(reason) => {
+                        tracing::warn!(conn = conn.0, %reason, "protocol error; closing the connection");
+                        if let Some(mut p) = peers.remove(&conn) {
+                            if !p.out.is_empty() {
+                                let _ = p.writer.send(std::mem::take(&mut p.out));
+                            }
+                            if let Some(k) = p.kill.take() {
+                                let _ = k.send(());
+                            }
+                        }
+                        core.disconnect(conn);
+                        return;
+                    }
+                };
+                let result = core.handle(conn, req);
+                if id == 0 && result.is_ok() {
+                    continue;
+                }
+                let result = match result {
+                    Ok(r) => wire::reply_to_pb(r),
+                    Err(e) => pb::response::Result::Error(wire::error_to_pb(&e)),
+                };
+                if let Some(p) = peers.get_mut(&conn) {
+                    // Callbacks queued before this reply must go out first.
+                    while let Some(cb) = core.pop_callback(conn) {
+                        let frame = pb::ServerFrame {
+                            body: Some(pb::server_frame::Body::Callback(wire::callback_to_pb(cb))),
+                        };
+                        encode_frame(&frame, &mut p.out);
+                    }
+                    let frame = pb::ServerFrame {
+                        body: Some(pb::server_frame::Body::Response(pb::Response {
+                            id,
+                            result: Some(result),
+                        })),
+                    };
+                    encode_frame(&frame, &mut p.out);
+                }
+            }
+        }
+    }
+}
+
+/// A server running on its own thread; dropping it (or [`ServerHandle::shutdown`]) stops it.
+#[derive(Debug)]
+pub struct ServerHandle {
+    addr: SocketAddr,
+    stop: Option<oneshot::Sender<()>>,
+    thread: Option<JoinHandle<()>>,
+}
+
+impl ServerHandle {
+    /// The bound address (useful after binding port 0).
+    pub fn local_addr(&self) -> SocketAddr {
+        self.addr
+    }
+
+    /// The endpoint federates connect to.
+    pub fn endpoint(&self) -> Endpoint {
+        Endpoint::Tcp(self.addr.to_string())
+    }
+
+    /// Stops the server and waits for its thread.
+    pub fn shutdown(mut self) {
+        self.stop_now();
+    }
+
+    fn stop_now(&mut self) {
+        if let Some(s) = self.stop.take() {
+            let _ = s.send(());
+        }
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+    }
+}
+
+impl Drop for ServerHandle {
+    fn drop(&mut self) {
+        self.stop_now();
+    }
+}
+
+/// Binds `addr` (e.g. `127.0.0.1:0`) and serves on a background thread.
+pub fn spawn_server(addr: &str) -> Result<ServerHandle, RtiError> {
+    spawn_server_with(addr, ServerConfig::default())
+}
+
+/// As [`spawn_server`] with explicit settings.
+pub fn spawn_server_with(addr: &str, config: ServerConfig) -> Result<ServerHandle, RtiError> {
+    let std_listener = std::net::TcpListener::bind(addr)
+        .map_err(|e| RtiError::ConnectionFailed { reason: format!("bind {addr}: {e}") })?;
+    std_listener.set_nonblocking(true).map_err(|e| RtiError::ConnectionFailed { reason: e.to_string() })?;
+    let local =
+        std_listener.local_addr().map_err(|e| RtiError::ConnectionFailed { reason: e.to_string() })?;
+    let rt = tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .build()
+        .map_err(|e| RtiError::RTIinternalError(format!("tokio runtime: {e}")))?;
+    let (stop_tx, stop_rx) = oneshot::channel::<()>();
+    let thread = std::thread::Builder::new()
+        .name("cb3a-rti-server".into())
+        .spawn(move || {
+            rt.block_on(async move {
+                let listener = match TcpListener::from_std(std_listener) {
+                    Ok(l) => l,
+                    Err(e) => {
+                        tracing::error!(error = %e, "RTI listener");
+                        return;
+                    }
+                };
+                tokio::select! {
+                    r = serve(listener, config) => if let Err(e) = r { tracing::error!(error = %e, "RTI server stopped") },
+                    _ = stop_rx => {}
+                }
+            });
+        })
+        .map_err(|e| RtiError::RTIinternalError(format!("spawning the server thread: {e}")))?;
+    Ok(ServerHandle { addr: local, stop: Some(stop_tx), thread: Some(thread) })
+}
+
+/// Serves on `addr` on the calling thread until the process ends (`cb3a rti --listen ADDR`).
+pub fn run_server(addr: &str, config: ServerConfig) -> Result<(), RtiError> {
+    let rt = tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .build()
+        .map_err(|e| RtiError::RTIinternalError(format!("tokio runtime: {e}")))?;
+    rt.block_on(async move {
+        let listener = TcpListener::bind(addr)
+            .await
+            .map_err(|e| RtiError::ConnectionFailed { reason: format!("bind {addr}: {e}") })?;
+        if let Ok(a) = listener.local_addr() {
+            tracing::info!(addr = %a, "RTI listening");
+        }
+        serve(listener, config).await
+    })
+}

@@ -1,0 +1,542 @@
+//! Core values <-> protobuf messages.
+
+use prost::bytes::Bytes;
+
+use super::pb;
+use super::pb::client_frame::Body as B;
+use super::pb::response::Result as R;
+use crate::callback::Callback;
+use crate::core::{AdvanceKind, FomSource, Reply, Request};
+use crate::error::RtiError;
+use crate::types::{
+    AttributeHandle, FederateHandle, FederationExecutionInformation, FederationOptions, FomModule,
+    InteractionClassHandle, LogicalTime, LogicalTimeInterval, ObjectClassHandle, ObjectInstanceHandle,
+    OrderType, ParameterHandle, ResignAction,
+};
+
+fn attrs(v: &[AttributeHandle]) -> Vec<u32> {
+    v.iter().map(|a| a.0).collect()
+}
+
+fn attrs_from(v: Vec<u32>) -> Vec<AttributeHandle> {
+    v.into_iter().map(AttributeHandle).collect()
+}
+
+fn time_from(t: Option<i64>) -> Option<LogicalTime> {
+    t.map(LogicalTime)
+}
+
+fn hv<H: Copy>(v: &[(H, Bytes)], f: impl Fn(H) -> u32) -> Vec<pb::HandleValue> {
+    v.iter().map(|(h, b)| pb::HandleValue { handle: f(*h), value: b.clone() }).collect()
+}
+
+fn resign_to(a: ResignAction) -> i32 {
+    ResignAction::ALL.iter().position(|x| *x == a).unwrap_or(1) as i32
+}
+
+fn resign_from(i: i32) -> Result<ResignAction, String> {
+    usize::try_from(i)
+        .ok()
+        .and_then(|i| ResignAction::ALL.get(i).copied())
+        .ok_or_else(|| format!("unknown resign action {i}"))
+}
+
+fn order_to(o: OrderType) -> i32 {
+    match o {
+        OrderType::Receive => pb::OrderType::Receive as i32,
+        OrderType::TimeStamp => pb::OrderType::Timestamp as i32,
+    }
+}
+
+fn order_from(i: i32) -> OrderType {
+    if i == pb::OrderType::Timestamp as i32 { OrderType::TimeStamp } else { OrderType::Receive }
+}
+
+/// Encodes a request as a client frame body. Prebuilt models cannot travel.
+pub(crate) fn request_to_pb(req: Request) -> Result<B, RtiError> {
+    Ok(match req {
+        Request::CreateFederationExecution { name, fom, options } => {
+            let FomSource::Modules(mods) = fom else {
+                return Err(RtiError::RTIinternalError("a prebuilt ObjectModel cannot cross TCP".into()));
+            };
+            B::CreateFederationExecution(pb::CreateFederationExecution {
+                name,
+                modules: mods
+                    .into_iter()
+                    .map(|m| pb::FomModule { name: m.name, content: m.content })
+                    .collect(),
+                delivery_log: options.delivery_log,
+            })
+        }
+        Request::DestroyFederationExecution { name } => {
+            B::DestroyFederationExecution(pb::DestroyFederationExecution { name })
+        }
+        Request::ListFederationExecutions => B::ListFederationExecutions(pb::Empty {}),
+        Request::JoinFederationExecution { federate_name, federate_type, federation } => {
+            B::JoinFederationExecution(pb::JoinFederationExecution {
+                federate_name,
+                federate_type,
+                federation,
+            })
+        }
+        Request::ResignFederationExecution { action } => {
+            B::ResignFederationExecution(pb::ResignFederationExecution { action: resign_to(action) })
+        }
+        Request::SetAutomaticResignDirective { action } => {
+            B::SetAutomaticResignDirective(pb::ResignFederationExecution { action: resign_to(action) })
+        }
+        Request::RegisterFederationSynchronizationPoint { label, tag, federates } => {
+            B::RegisterFederationSynchronizationPoint(pb::RegisterSynchronizationPoint {
+                label,
+                tag,
+                federates: federates.unwrap_or_default().into_iter().map(|f| f.0).collect(),
+            })
+        }
+        Request::SynchronizationPointAchieved { label, successfully } => {
+            B::SynchronizationPointAchieved(pb::SynchronizationPointAchieved { label, successfully })
+        }
+        Request::PublishObjectClassAttributes { class, attributes } => {
+            B::PublishObjectClassAttributes(pb::ClassAttributes {
+                class: class.0,
+                attributes: attrs(&attributes),
+            })
+        }
+        Request::UnpublishObjectClassAttributes { class, attributes } => {
+            B::UnpublishObjectClassAttributes(pb::ClassAttributes {
+                class: class.0,
+                attributes: attrs(&attributes),
+            })
+        }
+        Request::PublishInteractionClass { class } => B::PublishInteractionClass(class.0),
+        Request::UnpublishInteractionClass { class } => B::UnpublishInteractionClass(class.0),
+        Request::SubscribeObjectClassAttributes { class, attributes } => {
+            B::SubscribeObjectClassAttributes(pb::ClassAttributes {
+                class: class.0,
+                attributes: attrs(&attributes),
+            })
+        }
+        Request::UnsubscribeObjectClassAttributes { class, attributes } => {
+            B::UnsubscribeObjectClassAttributes(pb::ClassAttributes {
+                class: class.0,
+                attributes: attrs(&attributes),
+            })
+        }
+        Request::SubscribeInteractionClass { class } => B::SubscribeInteractionClass(class.0),
+        Request::UnsubscribeInteractionClass { class } => B::UnsubscribeInteractionClass(class.0),
+        Request::ReserveObjectInstanceName { name } => B::ReserveObjectInstanceName(name),
+        Request::RegisterObjectInstance { class, name } => {
+            B::RegisterObjectInstance(pb::RegisterObjectInstance { class: class.0, name })
+        }
+        Request::UpdateAttributeValues { object, values, tag, time } => {
+            B::UpdateAttributeValues(pb::UpdateAttributeValues {
+                object: object.0,
+                values: hv(&values, |a| a.0),
+                tag,
+                time: time.map(|t| t.0),
+            })
+        }
+        Request::SendInteraction { class, parameters, tag, time } => {
+            B::SendInteraction(pb::SendInteraction {
+                class: class.0,
+                parameters: hv(&parameters, |p| p.0),
+                tag,
+                time: time.map(|t| t.0),
+            })
+        }
+        Request::DeleteObjectInstance { object, tag, time } => {
+            B::DeleteObjectInstance(pb::DeleteObjectInstance {
+                object: object.0,
+                tag,
+                time: time.map(|t| t.0),
+            })
+        }
+        Request::RequestObjectAttributeValueUpdate { object, attributes, tag } => {
+            B::RequestObjectAttributeValueUpdate(pb::RequestAttributeValueUpdate {
+                target: object.0,
+                attributes: attrs(&attributes),
+                tag,
+            })
+        }
+        Request::RequestClassAttributeValueUpdate { class, attributes, tag } => {
+            B::RequestClassAttributeValueUpdate(pb::RequestAttributeValueUpdate {
+                target: u64::from(class.0),
+                attributes: attrs(&attributes),
+                tag,
+            })
+        }
+        Request::GetObjectClassHandle { name } => B::GetObjectClassHandle(name),
+        Request::GetObjectClassName { class } => B::GetObjectClassName(class.0),
+        Request::GetAttributeHandle { class, name } => {
+            B::GetAttributeHandle(pb::NameInClass { class: class.0, name })
+        }
+        Request::GetAttributeName { class, attribute } => {
+            B::GetAttributeName(pb::HandleInClass { class: class.0, handle: attribute.0 })
+        }
+        Request::GetInteractionClassHandle { name } => B::GetInteractionClassHandle(name),
+        Request::GetInteractionClassName { class } => B::GetInteractionClassName(class.0),
+        Request::GetParameterHandle { class, name } => {
+            B::GetParameterHandle(pb::NameInClass { class: class.0, name })
+        }
+        Request::GetParameterName { class, parameter } => {
+            B::GetParameterName(pb::HandleInClass { class: class.0, handle: parameter.0 })
+        }
+        Request::GetObjectInstanceHandle { name } => B::GetObjectInstanceHandle(name),
+        Request::GetObjectInstanceName { object } => B::GetObjectInstanceName(object.0),
+        Request::GetKnownObjectClassHandle { object } => B::GetKnownObjectClassHandle(object.0),
+        Request::EnableTimeRegulation { lookahead } => B::EnableTimeRegulation(lookahead.0),
+        Request::DisableTimeRegulation => B::DisableTimeRegulation(pb::Empty {}),
+        Request::EnableTimeConstrained => B::EnableTimeConstrained(pb::Empty {}),
+        Request::DisableTimeConstrained => B::DisableTimeConstrained(pb::Empty {}),
+        Request::TimeAdvance { kind, time } => B::TimeAdvance(pb::TimeAdvance {
+            kind: match kind {
+                AdvanceKind::Tar => pb::AdvanceKind::Tar,
+                AdvanceKind::Tara => pb::AdvanceKind::Tara,
+                AdvanceKind::Nmr => pb::AdvanceKind::Nmr,
+                AdvanceKind::Nmra => pb::AdvanceKind::Nmra,
+                AdvanceKind::Fqr => pb::AdvanceKind::Fqr,
+            } as i32,
+            time: time.0,
+        }),
+        Request::QueryGalt => B::QueryGalt(pb::Empty {}),
+        Request::QueryLits => B::QueryLits(pb::Empty {}),
+        Request::QueryLogicalTime => B::QueryLogicalTime(pb::Empty {}),
+        Request::QueryLookahead => B::QueryLookahead(pb::Empty {}),
+        Request::ModifyLookahead { lookahead } => B::ModifyLookahead(lookahead.0),
+        Request::GetDeliveryLog { federation } => B::GetDeliveryLog(federation),
+    })
+}
+
+/// Decodes a client frame body into a request; `Err` names what is wrong.
+pub(crate) fn request_from_pb(body: B) -> Result<Request, String> {
+    Ok(match body {
+        B::Hello(_) => return Err("Hello after the handshake".into()),
+        B::CreateFederationExecution(m) => Request::CreateFederationExecution {
+            name: m.name,
+            fom: FomSource::Modules(
+                m.modules.into_iter().map(|x| FomModule::new(x.name, x.content)).collect(),
+            ),
+            options: FederationOptions { delivery_log: m.delivery_log },
+        },
+        B::DestroyFederationExecution(m) => Request::DestroyFederationExecution { name: m.name },
+        B::ListFederationExecutions(_) => Request::ListFederationExecutions,
+        B::JoinFederationExecution(m) => Request::JoinFederationExecution {
+            federate_name: m.federate_name,
+            federate_type: m.federate_type,
+            federation: m.federation,
+        },
+        B::ResignFederationExecution(m) => {
+            Request::ResignFederationExecution { action: resign_from(m.action)? }
+        }
+        B::SetAutomaticResignDirective(m) => {
+            Request::SetAutomaticResignDirective { action: resign_from(m.action)? }
+        }
+        B::RegisterFederationSynchronizationPoint(m) => Request::RegisterFederationSynchronizationPoint {
+            label: m.label,
+            tag: m.tag,
+            federates: (!m.federates.is_empty())
+                .then(|| m.federates.into_iter().map(FederateHandle).collect()),
+        },
+        B::SynchronizationPointAchieved(m) => {
+            Request::SynchronizationPointAchieved { label: m.label, successfully: m.successfully }
+        }
+        B::PublishObjectClassAttributes(m) => Request::PublishObjectClassAttributes {
+            class: ObjectClassHandle(m.class),
+            attributes: attrs_from(m.attributes),
+        },
+        B::UnpublishObjectClassAttributes(m) => Request::UnpublishObjectClassAttributes {
+            class: ObjectClassHandle(m.class),
+            attributes: attrs_from(m.attributes),
+        },
+        B::PublishInteractionClass(c) => {
+            Request::PublishInteractionClass { class: InteractionClassHandle(c) }
+        }
+        B::UnpublishInteractionClass(c) => {
+            Request::UnpublishInteractionClass { class: InteractionClassHandle(c) }
+        }
+        B::SubscribeObjectClassAttributes(m) => Request::SubscribeObjectClassAttributes {
+            class: ObjectClassHandle(m.class),
+            attributes: attrs_from(m.attributes),
+        },
+        B::UnsubscribeObjectClassAttributes(m) => Request::UnsubscribeObjectClassAttributes {
+            class: ObjectClassHandle(m.class),
+            attributes: attrs_from(m.attributes),
+        },
+        B::SubscribeInteractionClass(c) => {
+            Request::SubscribeInteractionClass { class: InteractionClassHandle(c) }
+        }
+        B::UnsubscribeInteractionClass(c) => {
+            Request::UnsubscribeInteractionClass { class: InteractionClassHandle(c) }
+        }
+        B::ReserveObjectInstanceName(name) => Request::ReserveObjectInstanceName { name },
+        B::RegisterObjectInstance(m) => {
+            Request::RegisterObjectInstance { class: ObjectClassHandle(m.class), name: m.name }
+        }
+        B::UpdateAttributeValues(m) => Request::UpdateAttributeValues {
+            object: ObjectInstanceHandle(m.object),
+            values: m.values.into_iter().map(|v| (AttributeHandle(v.handle), v.value)).collect(),
+            tag: m.tag,
+            time: time_from(m.time),
+        },
+        B::SendInteraction(m) => Request::SendInteraction {
+            class: InteractionClassHandle(m.class),
+            parameters: m.parameters.into_iter().map(|v| (ParameterHandle(v.handle), v.value)).collect(),
+            tag: m.tag,
+            time: time_from(m.time),
+        },
+        B::DeleteObjectInstance(m) => Request::DeleteObjectInstance {
+            object: ObjectInstanceHandle(m.object),
+            tag: m.tag,
+            time: time_from(m.time),
+        },
+        B::RequestObjectAttributeValueUpdate(m) => Request::RequestObjectAttributeValueUpdate {
+            object: ObjectInstanceHandle(m.target),
+            attributes: attrs_from(m.attributes),
+            tag: m.tag,
+        },
+        B::RequestClassAttributeValueUpdate(m) => Request::RequestClassAttributeValueUpdate {
+            class: ObjectClassHandle(u32::try_from(m.target).map_err(|_| "class handle out of range")?),
+            attributes: attrs_from(m.attributes),
+            tag: m.tag,
+        },
+        B::GetObjectClassHandle(name) => Request::GetObjectClassHandle { name },
+        B::GetObjectClassName(c) => Request::GetObjectClassName { class: ObjectClassHandle(c) },
+        B::GetAttributeHandle(m) => {
+            Request::GetAttributeHandle { class: ObjectClassHandle(m.class), name: m.name }
+        }
+        B::GetAttributeName(m) => Request::GetAttributeName {
+            class: ObjectClassHandle(m.class),
+            attribute: AttributeHandle(m.handle),
+        },
+        B::GetInteractionClassHandle(name) => Request::GetInteractionClassHandle { name },
+        B::GetInteractionClassName(c) => {
+            Request::GetInteractionClassName { class: InteractionClassHandle(c) }
+        }
+        B::GetParameterHandle(m) => {
+            Request::GetParameterHandle { class: InteractionClassHandle(m.class), name: m.name }
+        }
+        B::GetParameterName(m) => Request::GetParameterName {
+            class: InteractionClassHandle(m.class),
+            parameter: ParameterHandle(m.handle),
+        },
+        B::GetObjectInstanceHandle(name) => Request::GetObjectInstanceHandle { name },
+        B::GetObjectInstanceName(o) => Request::GetObjectInstanceName { object: ObjectInstanceHandle(o) },
+        B::GetKnownObjectClassHandle(o) => {
+            Request::GetKnownObjectClassHandle { object: ObjectInstanceHandle(o) }
+        }
+        B::EnableTimeRegulation(l) => Request::EnableTimeRegulation { lookahead: LogicalTimeInterval(l) },
+        B::DisableTimeRegulation(_) => Request::DisableTimeRegulation,
+        B::EnableTimeConstrained(_) => Request::EnableTimeConstrained,
+        B::DisableTimeConstrained(_) => Request::DisableTimeConstrained,
+        B::TimeAdvance(m) => {
+            let kind = match pb::AdvanceKind::try_from(m.kind) {
+                Ok(pb::AdvanceKind::Tar) => AdvanceKind::Tar,
+                Ok(pb::AdvanceKind::Tara) => AdvanceKind::Tara,
+                Ok(pb::AdvanceKind::Nmr) => AdvanceKind::Nmr,
+                Ok(pb::AdvanceKind::Nmra) => AdvanceKind::Nmra,
+                Ok(pb::AdvanceKind::Fqr) => AdvanceKind::Fqr,
+                Err(_) => return Err(format!("unknown time advance kind {}", m.kind)),
+            };
+            Request::TimeAdvance { kind, time: LogicalTime(m.time) }
+        }
+        B::QueryGalt(_) => Request::QueryGalt,
+        B::QueryLits(_) => Request::QueryLits,
+        B::QueryLogicalTime(_) => Request::QueryLogicalTime,
+        B::QueryLookahead(_) => Request::QueryLookahead,
+        B::ModifyLookahead(l) => Request::ModifyLookahead { lookahead: LogicalTimeInterval(l) },
+        B::GetDeliveryLog(federation) => Request::GetDeliveryLog { federation },
+    })
+}
+
+pub(crate) fn reply_to_pb(r: Reply) -> R {
+    match r {
+        Reply::Done => R::Done(pb::Empty {}),
+        Reply::Federations(v) => R::Federations(pb::FederationList {
+            federations: v
+                .into_iter()
+                .map(|f| pb::FederationInfo {
+                    name: f.name,
+                    time_implementation: f.time_implementation,
+                    federate_count: f.federate_count,
+                })
+                .collect(),
+        }),
+        Reply::Joined(h) => R::Federate(h.0),
+        Reply::Object(o) => R::Object(o.0),
+        Reply::ObjectClass(c) => R::ObjectClass(c.0),
+        Reply::Attribute(a) => R::Attribute(a.0),
+        Reply::InteractionClass(c) => R::InteractionClass(c.0),
+        Reply::Parameter(p) => R::Parameter(p.0),
+        Reply::Name(n) => R::Name(n),
+        Reply::Time(t) => R::Time(t.0),
+        Reply::OptionalTime(t) => R::OptionalTime(pb::OptionalTime { time: t.map(|t| t.0) }),
+        Reply::Lookahead(l) => R::Lookahead(l.0),
+        Reply::Log(l) => R::Log(l),
+    }
+}
+
+/// A reply from the wire; errors travel as `R::Error` and are converted by the caller.
+pub(crate) fn reply_from_pb(r: R) -> Option<Reply> {
+    Some(match r {
+        R::Error(_) => return None,
+        R::Done(_) => Reply::Done,
+        R::Federations(l) => Reply::Federations(
+            l.federations
+                .into_iter()
+                .map(|f| FederationExecutionInformation {
+                    name: f.name,
+                    time_implementation: f.time_implementation,
+                    federate_count: f.federate_count,
+                })
+                .collect(),
+        ),
+        R::Federate(h) => Reply::Joined(FederateHandle(h)),
+        R::Object(o) => Reply::Object(ObjectInstanceHandle(o)),
+        R::ObjectClass(c) => Reply::ObjectClass(ObjectClassHandle(c)),
+        R::Attribute(a) => Reply::Attribute(AttributeHandle(a)),
+        R::InteractionClass(c) => Reply::InteractionClass(InteractionClassHandle(c)),
+        R::Parameter(p) => Reply::Parameter(ParameterHandle(p)),
+        R::Name(n) => Reply::Name(n),
+        R::Time(t) => Reply::Time(LogicalTime(t)),
+        R::OptionalTime(t) => Reply::OptionalTime(time_from(t.time)),
+        R::Lookahead(l) => Reply::Lookahead(LogicalTimeInterval(l)),
+        R::Log(l) => Reply::Log(l),
+    })
+}
+
+pub(crate) fn callback_to_pb(cb: Callback) -> pb::Callback {
+    use pb::callback::Body as C;
+    let body = match cb {
+        Callback::SynchronizationPointRegistrationSucceeded { label } => {
+            C::SynchronizationPointRegistrationSucceeded(pb::Label { label, reason: String::new() })
+        }
+        Callback::SynchronizationPointRegistrationFailed { label, reason } => {
+            C::SynchronizationPointRegistrationFailed(pb::Label { label, reason })
+        }
+        Callback::AnnounceSynchronizationPoint { label, tag } => {
+            C::AnnounceSynchronizationPoint(pb::Announce { label, tag })
+        }
+        Callback::FederationSynchronized { label, failed } => C::FederationSynchronized(pb::Synchronized {
+            label,
+            failed: failed.into_iter().map(|f| f.0).collect(),
+        }),
+        Callback::ObjectInstanceNameReservationSucceeded { name } => {
+            C::ObjectInstanceNameReservationSucceeded(name)
+        }
+        Callback::ObjectInstanceNameReservationFailed { name } => {
+            C::ObjectInstanceNameReservationFailed(name)
+        }
+        Callback::DiscoverObjectInstance { object, class, name, producer } => {
+            C::DiscoverObjectInstance(pb::Discover {
+                object: object.0,
+                class: class.0,
+                name,
+                producer: producer.0,
+            })
+        }
+        Callback::ReflectAttributeValues { object, values, tag, order, time, producer } => {
+            C::ReflectAttributeValues(pb::Reflect {
+                object: object.0,
+                values: values.into_iter().map(|(a, v)| pb::HandleValue { handle: a.0, value: v }).collect(),
+                tag,
+                order: order_to(order),
+                time: time.map(|t| t.0),
+                producer: producer.0,
+            })
+        }
+        Callback::ReceiveInteraction { class, parameters, tag, order, time, producer } => {
+            C::ReceiveInteraction(pb::Receive {
+                class: class.0,
+                parameters: parameters
+                    .into_iter()
+                    .map(|(p, v)| pb::HandleValue { handle: p.0, value: v })
+                    .collect(),
+                tag,
+                order: order_to(order),
+                time: time.map(|t| t.0),
+                producer: producer.0,
+            })
+        }
+        Callback::RemoveObjectInstance { object, tag, order, time, producer } => {
+            C::RemoveObjectInstance(pb::Remove {
+                object: object.0,
+                tag,
+                order: order_to(order),
+                time: time.map(|t| t.0),
+                producer: producer.0,
+            })
+        }
+        Callback::ProvideAttributeValueUpdate { object, attributes, tag } => {
+            C::ProvideAttributeValueUpdate(pb::Provide {
+                object: object.0,
+                attributes: attrs(&attributes),
+                tag,
+            })
+        }
+        Callback::TimeRegulationEnabled { time } => C::TimeRegulationEnabled(time.0),
+        Callback::TimeConstrainedEnabled { time } => C::TimeConstrainedEnabled(time.0),
+        Callback::TimeAdvanceGrant { time } => C::TimeAdvanceGrant(time.0),
+    };
+    pb::Callback { body: Some(body) }
+}
+
+pub(crate) fn callback_from_pb(cb: pb::Callback) -> Option<Callback> {
+    use pb::callback::Body as C;
+    Some(match cb.body? {
+        C::SynchronizationPointRegistrationSucceeded(l) => {
+            Callback::SynchronizationPointRegistrationSucceeded { label: l.label }
+        }
+        C::SynchronizationPointRegistrationFailed(l) => {
+            Callback::SynchronizationPointRegistrationFailed { label: l.label, reason: l.reason }
+        }
+        C::AnnounceSynchronizationPoint(a) => {
+            Callback::AnnounceSynchronizationPoint { label: a.label, tag: a.tag }
+        }
+        C::FederationSynchronized(s) => Callback::FederationSynchronized {
+            label: s.label,
+            failed: s.failed.into_iter().map(FederateHandle).collect(),
+        },
+        C::ObjectInstanceNameReservationSucceeded(name) => {
+            Callback::ObjectInstanceNameReservationSucceeded { name }
+        }
+        C::ObjectInstanceNameReservationFailed(name) => {
+            Callback::ObjectInstanceNameReservationFailed { name }
+        }
+        C::DiscoverObjectInstance(d) => Callback::DiscoverObjectInstance {
+            object: ObjectInstanceHandle(d.object),
+            class: ObjectClassHandle(d.class),
+            name: d.name,
+            producer: FederateHandle(d.producer),
+        },
+        C::ReflectAttributeValues(r) => Callback::ReflectAttributeValues {
+            object: ObjectInstanceHandle(r.object),
+            values: r.values.into_iter().map(|v| (AttributeHandle(v.handle), v.value)).collect(),
+            tag: r.tag,
+            order: order_from(r.order),
+            time: time_from(r.time),
+            producer: FederateHandle(r.producer),
+        },
+        C::ReceiveInteraction(r) => Callback::ReceiveInteraction {
+            class: InteractionClassHandle(r.class),
+            parameters: r.parameters.into_iter().map(|v| (ParameterHandle(v.handle), v.value)).collect(),
+            tag: r.tag,
+            order: order_from(r.order),
+            time: time_from(r.time),
+            producer: FederateHandle(r.producer),
+        },
+        C::RemoveObjectInstance(r) => Callback::RemoveObjectInstance {
+            object: ObjectInstanceHandle(r.object),
+            tag: r.tag,
+            order: order_from(r.order),
+            time: time_from(r.time),
+            producer: FederateHandle(r.producer),
+        },
+        C::ProvideAttributeValueUpdate(p) => Callback::ProvideAttributeValueUpdate {
+            object: ObjectInstanceHandle(p.object),
+            attributes: attrs_from(p.attributes),
+            tag: p.tag,
+        },
+        C::TimeRegulationEnabled(t) => Callback::TimeRegulationEnabled { time: LogicalTime(t) },
+        C::TimeConstrainedEnabled(t) => Callback::TimeConstrainedEnabled { time: LogicalTime(t) },
+        C::TimeAdvanceGrant(t) => Callback::TimeAdvanceGrant { time: LogicalTime(t) },
+    })
+}

@@ -1,0 +1,124 @@
+//! Frames: a protobuf varint byte length, then that many bytes of one message.
+
+use prost::Message;
+
+/// Version sent in `Hello` and `Welcome`; a server refuses any other.
+pub const PROTOCOL_VERSION: u32 = 1;
+/// Largest frame accepted by default (16 MiB).
+pub const DEFAULT_MAX_FRAME: usize = 16 * 1024 * 1024;
+
+/// Why a byte stream is not a valid frame sequence.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum FrameError {
+    /// The length prefix is not a valid varint (more than 10 bytes, or over 64 bits).
+    #[error("malformed frame length prefix")]
+    BadLength,
+    /// The announced length exceeds the configured maximum.
+    #[error("frame of {len} bytes exceeds the maximum of {max}")]
+    TooLarge { len: u64, max: usize },
+    /// The frame bytes are not a valid protobuf message of the expected type.
+    #[error("undecodable frame: {0}")]
+    Decode(String),
+}
+
+/// Appends `msg` as one frame to `buf`.
+pub(crate) fn encode_frame<M: Message>(msg: &M, buf: &mut Vec<u8>) {
+    let len = msg.encoded_len();
+    buf.reserve(len + 10);
+    // Cannot fail: `buf` grows as needed.
+    let _ = msg.encode_length_delimited(buf);
+}
+
+/// Accumulates stream bytes and cuts them into messages.
+#[derive(Debug)]
+pub(crate) struct FrameReader {
+    buf: Vec<u8>,
+    start: usize,
+    max: usize,
+}
+
+impl FrameReader {
+    pub fn new(max: usize) -> Self {
+        FrameReader { buf: Vec::with_capacity(64 * 1024), start: 0, max }
+    }
+
+    /// Appends bytes read from the stream.
+    pub fn push(&mut self, bytes: &[u8]) {
+        if self.start > 0 && self.start == self.buf.len() {
+            self.buf.clear();
+            self.start = 0;
+        } else if self.start > 64 * 1024 && self.start > self.buf.len() / 2 {
+            self.buf.drain(..self.start);
+            self.start = 0;
+        }
+        self.buf.extend_from_slice(bytes);
+    }
+
+    /// The next complete message, if buffered.
+    pub fn next<M: Message + Default>(&mut self) -> Result<Option<M>, FrameError> {
+        let avail = self.buf.get(self.start..).unwrap_or(&[]);
+        let mut len: u64 = 0;
+        let mut header = 0;
+        loop {
+            let Some(&b) = avail.get(header) else { return Ok(None) };
+            if header == 9 && b > 1 {
+                return Err(FrameError::BadLength);
+            }
+            len |= u64::from(b & 0x7f) << (7 * header);
+            header += 1;
+            if b & 0x80 == 0 {
+                break;
+            }
+            if header >= 10 {
+                return Err(FrameError::BadLength);
+            }
+        }
+        if len > self.max as u64 {
+            return Err(FrameError::TooLarge { len, max: self.max });
+        }
+        let len = len as usize;
+        let Some(body) = avail.get(header..header + len) else { return Ok(None) };
+        let msg = M::decode(body).map_err(|e| FrameError::Decode(e.to_string()))?;
+        self.start += header + len;
+        Ok(Some(msg))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::wire::pb;
+
+    #[test]
+    fn frames_split_anywhere_reassemble() {
+        let mut bytes = Vec::new();
+        for i in 0..5u32 {
+            let hello = pb::Hello { protocol_version: i, client_name: "x".repeat(i as usize * 50) };
+            encode_frame(&hello, &mut bytes);
+        }
+        for cut in [1, 2, 3, 7, 100] {
+            let mut r = FrameReader::new(1024);
+            let mut got = Vec::new();
+            for chunk in bytes.chunks(cut) {
+                r.push(chunk);
+                while let Some(m) = r.next::<pb::Hello>().unwrap() {
+                    got.push(m.protocol_version);
+                }
+            }
+            assert_eq!(got, vec![0, 1, 2, 3, 4], "chunk size {cut}");
+        }
+    }
+
+    #[test]
+    fn oversized_and_bad_prefix_are_errors() {
+        let mut r = FrameReader::new(16);
+        r.push(&[0x80, 0x01]); // 128 bytes announced
+        assert_eq!(r.next::<pb::Hello>(), Err(FrameError::TooLarge { len: 128, max: 16 }));
+        let mut r = FrameReader::new(16);
+        r.push(&[0xff; 11]);
+        assert_eq!(r.next::<pb::Hello>(), Err(FrameError::BadLength));
+        let mut r = FrameReader::new(16);
+        r.push(&[3, 0xff, 0xff, 0xff]);
+        assert!(matches!(r.next::<pb::Hello>(), Err(FrameError::Decode(_))));
+    }
+}

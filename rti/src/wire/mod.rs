@@ -1,0 +1,18 @@
+//! The TCP protocol: generated protobuf types, frame codec and conversions to the
+//! core's requests, replies and callbacks. Layout documented in docs/protocol.md.
+
+mod convert;
+mod error;
+mod frame;
+
+#[allow(clippy::all, missing_docs)]
+pub(crate) mod pb {
+    include!(concat!(env!("OUT_DIR"), "/cb3a.rti.v1.rs"));
+}
+
+pub(crate) use convert::{
+    callback_from_pb, callback_to_pb, reply_from_pb, reply_to_pb, request_from_pb, request_to_pb,
+};
+pub(crate) use error::{error_from_pb, error_to_pb};
+pub use frame::{DEFAULT_MAX_FRAME, FrameError, PROTOCOL_VERSION};
+pub(crate) use frame::{FrameReader, encode_frame};

@@ -1,0 +1,173 @@
+//! Every scenario against the in-process RTI (one fresh RTI per test), plus the
+//! determinism of the delivery log.
+#![allow(clippy::unwrap_used)]
+
+mod scenarios;
+mod util;
+
+use cb3a_rti::*;
+use util::*;
+
+fn ep() -> Endpoint {
+    Endpoint::in_process(&InProcessRti::new())
+}
+
+#[test]
+fn federation_management() {
+    scenarios::federation_management(&ep());
+}
+
+#[test]
+fn handle_lookups() {
+    scenarios::handle_lookups(&ep());
+}
+
+#[test]
+fn objects_and_interactions() {
+    scenarios::objects_and_interactions(&ep());
+}
+
+#[test]
+fn object_names() {
+    scenarios::object_names(&ep());
+}
+
+#[test]
+fn sync_points() {
+    scenarios::sync_points(&ep());
+}
+
+#[test]
+fn resign_actions() {
+    scenarios::resign_actions(&ep());
+}
+
+#[test]
+fn time_management_lock_step() {
+    scenarios::time_management(&ep());
+}
+
+#[test]
+fn time_management_errors() {
+    scenarios::time_errors(&ep());
+}
+
+#[test]
+fn tso_delivered_in_timestamp_sender_sequence_order() {
+    scenarios::tso_order(&ep());
+}
+
+#[test]
+fn next_message_and_flush_queue() {
+    scenarios::next_message_request(&ep());
+}
+
+#[test]
+fn receive_order_held_until_grant_for_constrained() {
+    scenarios::ro_held_until_grant(&ep());
+}
+
+#[test]
+fn endpoint_strings() {
+    assert!(matches!("inproc".parse::<Endpoint>().unwrap(), Endpoint::InProcess(_)));
+    assert!(
+        matches!("tcp://127.0.0.1:4000".parse::<Endpoint>().unwrap(), Endpoint::Tcp(a) if a == "127.0.0.1:4000")
+    );
+    assert!(matches!("localhost:1".parse::<Endpoint>().unwrap(), Endpoint::Tcp(_)));
+    for bad in ["", "tcp://", "tcp://host", "udp:x", "tcp://h:99999"] {
+        let e = bad.parse::<Endpoint>().unwrap_err();
+        assert_eq!(e.hla_name(), "InvalidLocalSettingsDesignator", "{bad}");
+    }
+    // The global in-process RTI is shared by every `inproc` connection.
+    let mut a = RtiAmbassador::connect_str("inproc").unwrap();
+    a.create_federation_execution_with_model("global-ep", model(), FederationOptions::default()).unwrap();
+    let mut b = RtiAmbassador::connect_str("inproc").unwrap();
+    assert!(b.list_federation_executions().unwrap().iter().any(|f| f.name == "global-ep"));
+    b.destroy_federation_execution("global-ep").unwrap();
+}
+
+#[test]
+fn dropped_ambassador_is_resigned_with_its_directive() {
+    let ep = ep();
+    create(&ep, "drop", FederationOptions::default());
+    let mut w = Fed::join(&ep, "drop", "watcher");
+    let mut keep = Fed::join(&ep, "drop", "keeper");
+    let h = handles(&mut w.rti);
+    w.rti.subscribe_object_class_attributes(h.vehicle, &[h.position]).unwrap();
+    w.rti.enable_time_regulation(la(10)).unwrap();
+    w.rti.enable_time_constrained().unwrap();
+    let mut gone = Fed::join(&ep, "drop", "gone");
+    gone.rti.publish_object_class_attributes(h.vehicle, &[h.position]).unwrap();
+    let o = gone.rti.register_object_instance(h.vehicle).unwrap();
+    gone.rti.enable_time_regulation(la(10)).unwrap();
+    keep.rti.publish_object_class_attributes(h.vehicle, &[h.position]).unwrap();
+    keep.rti.set_automatic_resign_directive(ResignAction::UnconditionallyDivestAttributes).unwrap();
+    let kept = keep.rti.register_object_instance(h.vehicle).unwrap();
+    w.rti.time_advance_request(t(1_000)).unwrap();
+    w.poll();
+    assert!(w.grants().is_empty(), "held back by the regulating federate");
+    drop(gone);
+    w.wait(|c| matches!(c, Callback::RemoveObjectInstance { object, .. } if *object == o));
+    w.wait_grant(1_000);
+    drop(keep);
+    assert_eq!(w.rti.get_object_instance_name(kept).unwrap(), format!("HLAobject{}", kept.0));
+}
+
+/// A small mission: three federates on one thread, round-robin, timestamped updates and
+/// interactions of both orders. Returns the delivery log.
+fn mission_log() -> String {
+    let ep = ep();
+    create(&ep, "mission", FederationOptions { delivery_log: true });
+    let mut feds = scenarios::tm_federates_in(&ep, "mission", &[100, 250, 1_000]);
+    let h = handles(&mut feds[0].rti);
+    let mut objs = Vec::new();
+    for f in feds.iter_mut() {
+        f.rti.publish_object_class_attributes(h.aircraft, &[h.position, h.name, h.altitude]).unwrap();
+        f.rti.subscribe_object_class_attributes(h.vehicle, &[h.position, h.name]).unwrap();
+        f.rti.publish_interaction_class(h.event).unwrap();
+        f.rti.publish_interaction_class(h.ping).unwrap();
+        f.rti.subscribe_interaction_class(h.event).unwrap();
+        f.rti.subscribe_interaction_class(h.ping).unwrap();
+        objs.push(f.rti.register_object_instance(h.aircraft).unwrap());
+    }
+    let step = 1_000;
+    for k in 1..=20i64 {
+        for (i, f) in feds.iter_mut().enumerate() {
+            let now = (k - 1) * step;
+            let la = [100, 250, 1_000][i];
+            let pos = bytes(format!("{i}@{k}").as_bytes());
+            let vals = vec![(h.position, pos.clone()), (h.name, bytes(b"n"))];
+            f.rti.update_attribute_values(objs[i], vals, b"", Some(t(now + la + (k * 37 % 400)))).unwrap();
+            f.rti.send_interaction(h.event, vec![(h.data, pos)], b"", Some(t(now + la))).unwrap();
+            f.rti.send_interaction(h.ping, vec![(h.seq, bytes(b"p"))], b"", None).unwrap();
+            f.rti.time_advance_request(t(k * step)).unwrap();
+            f.poll();
+        }
+        for f in feds.iter_mut() {
+            f.poll();
+        }
+    }
+    for f in feds.iter_mut() {
+        f.poll();
+        assert_eq!(f.rti.query_logical_time().unwrap(), t(20 * step));
+    }
+    feds[0].rti.delivery_log("mission").unwrap()
+}
+
+#[test]
+fn two_runs_give_byte_identical_delivery_logs() {
+    let a = mission_log();
+    let b = mission_log();
+    assert!(a.lines().count() > 300, "log too short:\n{a}");
+    assert!(a.contains("reflectAttributeValues") && a.contains(" TSO ") && a.contains(" RO "));
+    assert_eq!(a.as_bytes(), b.as_bytes());
+}
+
+#[test]
+fn delivery_log_off_by_default_and_federation_must_exist() {
+    let ep = ep();
+    create(&ep, "nolog", FederationOptions::default());
+    let mut a = RtiAmbassador::connect(&ep).unwrap();
+    assert_eq!(a.delivery_log("nolog").unwrap(), "");
+    assert_eq!(a.delivery_log("nope").unwrap_err().hla_name(), "FederationExecutionDoesNotExist");
+}
