@@ -34,7 +34,7 @@ pub struct RrtParams {
 
 impl Default for RrtParams {
     fn default() -> Self {
-        Self { step_m: 60.0, turn_radius_m: 175.0, max_iterations: 4000, goal_bias: 0.15, sample_margin_m: 600.0 }
+        Self { step_m: 60.0, turn_radius_m: 175.0, max_iterations: 4000, goal_bias: 0.15, sample_margin_m: 300.0 }
     }
 }
 
@@ -96,8 +96,11 @@ impl Keepout {
             return false;
         }
         let seg = Segment::new(*a, *b);
-        // Segment-cylinder is a support-map pair, always supported by parry.
-        query::intersection_test(&Isometry3::identity(), &seg, &self.pose, &self.shape).unwrap_or(true)
+        // parry's boolean `intersection_test` misses segment-cylinder overlaps
+        // when the segment crosses the axis (a degenerate GJK simplex); the
+        // distance query reports ~0 there and is reliable, so test that instead.
+        // Segment-cylinder is a support-map pair, which parry always supports.
+        query::distance(&Isometry3::identity(), &seg, &self.pose, &self.shape).map_or(true, |d| d < 1e-6)
     }
 
     pub(crate) fn contains(&self, p: &Point3<f64>) -> bool {
@@ -175,6 +178,7 @@ impl Rrt<'_> {
         let d = p.step_m;
         let r = p.turn_radius_m;
         let max_turn = 2.0 * (d / (2.0 * r)).atan() * (1.0 - 1e-9);
+        let cos_max = max_turn.cos();
         let margin = p.sample_margin_m.max(2.0 * r);
         let lo = start.inf(&goal) - Vector2::repeat(margin);
         let hi = start.sup(&goal) + Vector2::repeat(margin);
@@ -201,13 +205,20 @@ impl Rrt<'_> {
             } else {
                 Vector2::new(rng.random_range(lo.x..=hi.x), rng.random_range(lo.y..=hi.y))
             };
-            let Some((near_idx, near)) = nodes
+            // Prefer the nearest node that can aim at the sample within one
+            // flyable turn; only when none can, steer the nearest one as far as it may.
+            let dist2 = |n: &Node| (n.p - sample).norm_squared();
+            let reachable = |n: &Node| {
+                let w = sample - n.p;
+                n.dir.dot(&w) >= cos_max * w.norm()
+            };
+            let pick = nodes
                 .iter()
                 .enumerate()
-                .min_by(|a, b| (a.1.p - sample).norm_squared().total_cmp(&(b.1.p - sample).norm_squared()))
-            else {
-                break;
-            };
+                .filter(|(_, n)| reachable(n))
+                .min_by(|a, b| dist2(a.1).total_cmp(&dist2(b.1)))
+                .or_else(|| nodes.iter().enumerate().min_by(|a, b| dist2(a.1).total_cmp(&dist2(b.1))));
+            let Some((near_idx, near)) = pick else { break };
             let want = sample - near.p;
             if want.norm() < 1e-9 {
                 continue;
