@@ -51,6 +51,9 @@ pub enum Problem {
     /// An element that SCXML does not allow in this place.
     #[error("<{child}> is not allowed inside <{parent}>")]
     UnexpectedChild { child: String, parent: String },
+    /// An attribute SCXML does not define for this element (usually a typo, e.g. `traget`).
+    #[error("<{element}> has no attribute `{attr}` (allowed: {allowed})")]
+    UnknownAttr { element: String, attr: String, allowed: String },
     /// A required attribute is absent.
     #[error("<{element}> needs the attribute `{attr}`")]
     MissingAttr { element: String, attr: String },

@@ -42,7 +42,6 @@ pub(crate) struct StateNode {
     pub(crate) onentry: Vec<Block>,
     pub(crate) onexit: Vec<Block>,
     pub(crate) data: Vec<DataDecl>,
-    /// The `<donedata>` is not supported; `<final>` carries nothing here.
     pub(crate) pos: Pos,
 }
 

@@ -317,3 +317,12 @@ fn runaway_charts_return_control_to_the_host() {
     let out = echo.send_external(ev("ping"), Time::ZERO);
     assert!(out.iter().any(|o| matches!(o, Output::Log { message, .. } if message.contains("send loop"))));
 }
+
+#[test]
+fn misspelt_attributes_are_rejected_not_ignored() {
+    let (line, p) = load_error("<state id=\"a\">\n<transition event=\"e\" traget=\"a\"/></state>");
+    assert_eq!(line, 3);
+    assert!(
+        matches!(p, Problem::UnknownAttr { ref element, ref attr, .. } if element == "transition" && attr == "traget")
+    );
+}

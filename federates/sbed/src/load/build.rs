@@ -52,6 +52,7 @@ pub(super) fn build(root: &Element, origin: &str) -> Result<Chart, LoadError> {
             return Err(b.err(root.pos, bad_attr("scxml", "binding", other, "use `early` or `late`")));
         }
     };
+    b.check_attributes(root)?;
     b.state(root, None)?;
     b.resolve()?;
     Ok(Chart {
@@ -61,6 +62,41 @@ pub(super) fn build(root: &Element, origin: &str) -> Result<Chart, LoadError> {
         transitions: b.transitions,
         late_binding,
         ids: b.ids,
+    })
+}
+
+/// The attributes each SCXML element may carry. Attributes in another namespace (`conf:x`) are
+/// left alone; anything else unknown is a typo that would otherwise silently change behaviour.
+fn allowed_attributes(element: &str) -> Option<&'static [&'static str]> {
+    Some(match element {
+        "scxml" => &["initial", "name", "datamodel", "binding", "version"],
+        "state" => &["id", "initial"],
+        "parallel" | "final" => &["id"],
+        "history" => &["id", "type"],
+        "initial" | "onentry" | "onexit" | "datamodel" | "else" => &[],
+        "transition" => &["event", "cond", "target", "type"],
+        "data" => &["id", "expr", "src"],
+        "raise" => &["event"],
+        "send" => &[
+            "event",
+            "eventexpr",
+            "target",
+            "targetexpr",
+            "type",
+            "typeexpr",
+            "id",
+            "idlocation",
+            "delay",
+            "delayexpr",
+            "namelist",
+        ],
+        "param" => &["name", "expr", "location"],
+        "content" => &["expr"],
+        "cancel" => &["sendid", "sendidexpr"],
+        "log" => &["label", "expr"],
+        "if" | "elseif" => &["cond"],
+        "assign" => &["location", "expr"],
+        _ => return None,
     })
 }
 
@@ -123,6 +159,24 @@ impl Builder<'_> {
             Ok(json) => Ok(Expr::Literal(Value::from_json(&json))),
             Err(_) => self.expr(el, "content", text),
         }
+    }
+
+    fn check_attributes(&self, el: &Element) -> Result<(), LoadError> {
+        if let Some(allowed) = allowed_attributes(&el.name) {
+            for (key, _) in &el.attrs {
+                if !key.contains(':') && !allowed.contains(&key.as_str()) {
+                    return Err(self.err(
+                        el.pos,
+                        Problem::UnknownAttr {
+                            element: el.name.clone(),
+                            attr: key.clone(),
+                            allowed: if allowed.is_empty() { "none".into() } else { allowed.join(", ") },
+                        },
+                    ));
+                }
+            }
+        }
+        el.children.iter().try_for_each(|c| self.check_attributes(c))
     }
 
     fn register_id(&mut self, id: &str, index: usize, pos: Pos) -> Result<(), LoadError> {
