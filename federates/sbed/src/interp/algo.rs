@@ -9,16 +9,6 @@ use crate::expr::{EvalContext, eval, eval_bool};
 use crate::log::TransitionRecord;
 use crate::model::{Chart, DataInit, StateKind};
 
-/// Does the event name match a normalised descriptor? `error` matches `error` and
-/// `error.execution` but not `errors`; `*` matches everything.
-pub(crate) fn descriptor_matches(descriptor: &str, name: &str) -> bool {
-    descriptor == "*"
-        || name == descriptor
-        || (name.len() > descriptor.len()
-            && name.starts_with(descriptor)
-            && name.as_bytes().get(descriptor.len()) == Some(&b'.'))
-}
-
 /// The states to enter in one microstep, as the algorithm's `computeEntrySet` fills them.
 #[derive(Default)]
 struct EntrySet {
@@ -29,24 +19,24 @@ struct EntrySet {
 }
 
 impl Interpreter {
-    fn kind(&self, s: usize) -> StateKind {
+    pub(super) fn kind(&self, s: usize) -> StateKind {
         self.chart.kind(s).unwrap_or(StateKind::Atomic)
     }
 
-    fn is_atomic(&self, s: usize) -> bool {
+    pub(super) fn is_atomic(&self, s: usize) -> bool {
         matches!(self.kind(s), StateKind::Atomic | StateKind::Final)
     }
 
-    fn children(&self, s: usize) -> Vec<usize> {
+    pub(super) fn children(&self, s: usize) -> Vec<usize> {
         self.chart.state(s).map(|n| n.children.clone()).unwrap_or_default()
     }
 
-    fn parent(&self, s: usize) -> Option<usize> {
+    pub(super) fn parent(&self, s: usize) -> Option<usize> {
         self.chart.state(s).and_then(|n| n.parent)
     }
 
     /// Ancestors of `s` from its parent upwards, stopping before `stop` (or after the root).
-    fn proper_ancestors(&self, s: usize, stop: Option<usize>) -> Vec<usize> {
+    pub(super) fn proper_ancestors(&self, s: usize, stop: Option<usize>) -> Vec<usize> {
         let mut out = Vec::new();
         let mut cur = self.parent(s);
         while let Some(p) = cur {
@@ -108,7 +98,7 @@ impl Interpreter {
         eval(e, &EvalContext { vars: &self.vars, functions: &self.functions, in_state: &in_state })
     }
 
-    fn guard_holds(&mut self, t: usize) -> bool {
+    pub(super) fn guard_holds(&mut self, t: usize) -> bool {
         let chart = self.chart.clone();
         let Some(cond) = chart.transitions.get(t).and_then(|t| t.cond.as_ref()) else { return true };
         let in_state = |id: &str| self.chart.ids.get(id).is_some_and(|s| self.config.contains(s));
@@ -189,137 +179,6 @@ impl Interpreter {
                 ("data", event.data.clone()),
             ]),
         );
-    }
-
-    /// The optimal enabled transition set for `event` (None: eventless transitions).
-    fn select_transitions(&mut self, event: Option<&str>) -> Vec<usize> {
-        let chart = self.chart.clone();
-        let atomic: Vec<usize> = self.config.iter().copied().filter(|&s| self.is_atomic(s)).collect();
-        let mut enabled: Vec<usize> = Vec::new();
-        for s in atomic {
-            let mut chain = vec![s];
-            chain.extend(self.proper_ancestors(s, None));
-            'search: for state in chain {
-                let Some(node) = chart.state(state) else { continue };
-                for &t in &node.transitions {
-                    let Some(tx) = chart.transitions.get(t) else { continue };
-                    let event_ok = match event {
-                        None => tx.events.is_empty(),
-                        Some(name) => tx.events.iter().any(|d| descriptor_matches(d, name)),
-                    };
-                    if event_ok && self.guard_holds(t) {
-                        if !enabled.contains(&t) {
-                            enabled.push(t);
-                        }
-                        break 'search;
-                    }
-                }
-            }
-        }
-        self.remove_conflicts(enabled)
-    }
-
-    /// Two transitions conflict when their exit sets intersect; the one whose source is a
-    /// descendant wins, otherwise the earlier (document order of the active atomic state) wins.
-    fn remove_conflicts(&self, enabled: Vec<usize>) -> Vec<usize> {
-        let mut filtered: Vec<usize> = Vec::new();
-        for t1 in enabled {
-            let exit1 = self.exit_set(&[t1]);
-            let mut preempted = false;
-            let mut to_remove = Vec::new();
-            for &t2 in &filtered {
-                if !exit1.is_disjoint(&self.exit_set(&[t2])) {
-                    let (s1, s2) = (self.source(t1), self.source(t2));
-                    if self.chart.is_descendant(s1, s2) {
-                        to_remove.push(t2);
-                    } else {
-                        preempted = true;
-                        break;
-                    }
-                }
-            }
-            if !preempted {
-                filtered.retain(|t| !to_remove.contains(t));
-                filtered.push(t1);
-            }
-        }
-        filtered
-    }
-
-    fn source(&self, t: usize) -> usize {
-        self.chart.transitions.get(t).map_or(0, |t| t.source)
-    }
-
-    fn targets(&self, t: usize) -> Vec<usize> {
-        self.chart.transitions.get(t).map(|t| t.targets.clone()).unwrap_or_default()
-    }
-
-    pub(super) fn exit_set(&self, transitions: &[usize]) -> BTreeSet<usize> {
-        let mut out = BTreeSet::new();
-        for &t in transitions {
-            if self.targets(t).is_empty() {
-                continue;
-            }
-            if let Some(domain) = self.domain(t) {
-                out.extend(self.config.iter().copied().filter(|&s| self.chart.is_descendant(s, domain)));
-            }
-        }
-        out
-    }
-
-    fn domain(&self, t: usize) -> Option<usize> {
-        let tstates = self.effective_targets(t);
-        if tstates.is_empty() {
-            return None;
-        }
-        let tx = self.chart.transitions.get(t)?;
-        let source = tx.source;
-        let compound_source = matches!(self.kind(source), StateKind::Compound | StateKind::Root);
-        if tx.internal && compound_source && tstates.iter().all(|&s| self.chart.is_descendant(s, source)) {
-            return Some(source);
-        }
-        let mut list = vec![source];
-        list.extend(tstates);
-        Some(self.lcca(&list))
-    }
-
-    /// The least common compound ancestor (the root counts as compound).
-    fn lcca(&self, states: &[usize]) -> usize {
-        let Some((&head, rest)) = states.split_first() else { return 0 };
-        for anc in self.proper_ancestors(head, None) {
-            if !matches!(self.kind(anc), StateKind::Compound | StateKind::Root) {
-                continue;
-            }
-            if rest.iter().all(|&s| self.chart.is_descendant(s, anc)) {
-                return anc;
-            }
-        }
-        0
-    }
-
-    /// Targets with history pseudo-states replaced by what they stand for.
-    fn effective_targets(&self, t: usize) -> BTreeSet<usize> {
-        let mut out = BTreeSet::new();
-        let mut stack = self.targets(t);
-        let mut seen = BTreeSet::new();
-        while let Some(s) = stack.pop() {
-            if !matches!(self.kind(s), StateKind::History { .. }) {
-                out.insert(s);
-                continue;
-            }
-            if !seen.insert(s) {
-                continue;
-            }
-            match self.history.get(&s) {
-                Some(stored) => out.extend(stored.iter().copied()),
-                None => {
-                    if let Some(d) = self.chart.state(s).and_then(|n| n.initial) {
-                        stack.extend(self.targets(d));
-                    }
-                }
-            }
-        }
-        out
     }
 
     fn microstep(&mut self, enabled: &[usize]) {
@@ -551,19 +410,5 @@ impl Interpreter {
                 .all(|&c| self.in_final(c)),
             _ => false,
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::descriptor_matches;
-
-    #[test]
-    fn descriptors_match_by_token_prefix() {
-        assert!(descriptor_matches("error", "error.execution"));
-        assert!(descriptor_matches("error.execution", "error.execution"));
-        assert!(!descriptor_matches("error", "errors"));
-        assert!(!descriptor_matches("error.execution", "error"));
-        assert!(descriptor_matches("*", "anything.at.all"));
     }
 }

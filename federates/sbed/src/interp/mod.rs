@@ -5,6 +5,7 @@
 
 mod algo;
 mod exec;
+mod select;
 
 use std::collections::{BTreeMap, BTreeSet, HashMap, VecDeque};
 use std::sync::Arc;

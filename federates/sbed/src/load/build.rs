@@ -2,23 +2,22 @@
 //! checks that must fail at load rather than in flight.
 
 use std::collections::HashMap;
-use std::path::PathBuf;
 
 use super::xml::Element;
 use crate::Value;
 use crate::error::{LoadError, Problem};
 use crate::expr::{Expr, Location, in_literals, parse_expr, parse_location};
-use crate::model::{Chart, DataDecl, DataInit, Guard, Pos, StateKind, StateNode, Transition};
+use crate::model::{Chart, Guard, Pos, StateKind, StateNode, Transition};
 
 pub(super) struct Builder<'a> {
-    origin: &'a str,
-    states: Vec<StateNode>,
-    transitions: Vec<Transition>,
-    ids: HashMap<String, usize>,
+    pub(super) origin: &'a str,
+    pub(super) states: Vec<StateNode>,
+    pub(super) transitions: Vec<Transition>,
+    pub(super) ids: HashMap<String, usize>,
     /// Target ids of each transition, resolved once every state is known.
-    pending: Vec<(usize, Vec<String>, Pos, &'static str)>,
+    pub(super) pending: Vec<(usize, Vec<String>, Pos, &'static str)>,
     /// Literal `In('id')` arguments, checked once every state is known.
-    in_refs: Vec<(String, Pos)>,
+    pub(super) in_refs: Vec<(String, Pos)>,
 }
 
 pub(super) fn build(root: &Element, origin: &str) -> Result<Chart, LoadError> {
@@ -65,42 +64,7 @@ pub(super) fn build(root: &Element, origin: &str) -> Result<Chart, LoadError> {
     })
 }
 
-/// The attributes each SCXML element may carry. Attributes in another namespace (`conf:x`) are
-/// left alone; anything else unknown is a typo that would otherwise silently change behaviour.
-fn allowed_attributes(element: &str) -> Option<&'static [&'static str]> {
-    Some(match element {
-        "scxml" => &["initial", "name", "datamodel", "binding", "version"],
-        "state" => &["id", "initial"],
-        "parallel" | "final" => &["id"],
-        "history" => &["id", "type"],
-        "initial" | "onentry" | "onexit" | "datamodel" | "else" => &[],
-        "transition" => &["event", "cond", "target", "type"],
-        "data" => &["id", "expr", "src"],
-        "raise" => &["event"],
-        "send" => &[
-            "event",
-            "eventexpr",
-            "target",
-            "targetexpr",
-            "type",
-            "typeexpr",
-            "id",
-            "idlocation",
-            "delay",
-            "delayexpr",
-            "namelist",
-        ],
-        "param" => &["name", "expr", "location"],
-        "content" => &["expr"],
-        "cancel" => &["sendid", "sendidexpr"],
-        "log" => &["label", "expr"],
-        "if" | "elseif" => &["cond"],
-        "assign" => &["location", "expr"],
-        _ => return None,
-    })
-}
-
-fn bad_attr(element: &str, attr: &str, value: &str, why: &str) -> Problem {
+pub(super) fn bad_attr(element: &str, attr: &str, value: &str, why: &str) -> Problem {
     Problem::BadAttr { element: element.into(), attr: attr.into(), value: value.into(), why: why.into() }
 }
 
@@ -159,24 +123,6 @@ impl Builder<'_> {
             Ok(json) => Ok(Expr::Literal(Value::from_json(&json))),
             Err(_) => self.expr(el, "content", text),
         }
-    }
-
-    fn check_attributes(&self, el: &Element) -> Result<(), LoadError> {
-        if let Some(allowed) = allowed_attributes(&el.name) {
-            for (key, _) in &el.attrs {
-                if !key.contains(':') && !allowed.contains(&key.as_str()) {
-                    return Err(self.err(
-                        el.pos,
-                        Problem::UnknownAttr {
-                            element: el.name.clone(),
-                            attr: key.clone(),
-                            allowed: if allowed.is_empty() { "none".into() } else { allowed.join(", ") },
-                        },
-                    ));
-                }
-            }
-        }
-        el.children.iter().try_for_each(|c| self.check_attributes(c))
     }
 
     fn register_id(&mut self, id: &str, index: usize, pos: Pos) -> Result<(), LoadError> {
@@ -399,7 +345,7 @@ impl Builder<'_> {
         Ok(index)
     }
 
-    fn node(&self, i: usize) -> &StateNode {
+    pub(super) fn node(&self, i: usize) -> &StateNode {
         // Indices handed out by `state()` always exist; index 0 is never absent once pushed.
         &self.states[i.min(self.states.len().saturating_sub(1))]
     }
@@ -502,92 +448,5 @@ impl Builder<'_> {
             el.attr("target").unwrap_or("").split_whitespace().map(str::to_owned).collect();
         self.pending.push((index, targets, el.pos, "target"));
         Ok(index)
-    }
-
-    fn datamodel(&mut self, el: &Element) -> Result<Vec<DataDecl>, LoadError> {
-        let mut out = Vec::new();
-        for d in &el.children {
-            if d.name != "data" {
-                return Err(self.err(
-                    d.pos,
-                    Problem::UnexpectedChild { child: d.name.clone(), parent: "datamodel".into() },
-                ));
-            }
-            let id = self.required(d, "id")?.to_owned();
-            let body = d.text.trim();
-            let init = match (d.attr("expr"), d.attr("src"), body.is_empty()) {
-                (Some(text), None, true) => DataInit::Expr(self.expr(d, "expr", text)?),
-                (None, Some(src), true) => DataInit::Expr(self.data_src(d, src)?),
-                (None, None, false) => DataInit::Expr(self.content_expr(d, body)?),
-                (None, None, true) => DataInit::Undefined,
-                _ => {
-                    return Err(self.err(
-                        d.pos,
-                        Problem::Inconsistent("<data> takes at most one of `expr`, `src` or content".into()),
-                    ));
-                }
-            };
-            if let DataInit::Expr(Expr::Literal(v)) = init {
-                out.push(DataDecl { id, init: DataInit::Value(v), pos: d.pos });
-            } else {
-                out.push(DataDecl { id, init, pos: d.pos });
-            }
-        }
-        Ok(out)
-    }
-
-    /// `<data src="file:x.txt">`: read at load, relative to the document's directory.
-    fn data_src(&mut self, el: &Element, src: &str) -> Result<Expr, LoadError> {
-        let rel = src.strip_prefix("file:").unwrap_or(src);
-        let base = std::path::Path::new(self.origin).parent().map(PathBuf::from).unwrap_or_default();
-        let path = base.join(rel);
-        let text = std::fs::read_to_string(&path).map_err(|e| {
-            self.err(el.pos, bad_attr("data", "src", src, &format!("cannot read {}: {e}", path.display())))
-        })?;
-        self.content_expr(el, text.trim())
-    }
-
-    /// Turns every pending target list into state indices and checks default transitions.
-    fn resolve(&mut self) -> Result<(), LoadError> {
-        let pending = std::mem::take(&mut self.pending);
-        for (tx, ids, pos, attr) in pending {
-            let mut targets = Vec::new();
-            for id in &ids {
-                let Some(&s) = self.ids.get(id) else {
-                    return Err(self.err(pos, Problem::UnknownState { attr: attr.into(), id: id.clone() }));
-                };
-                targets.push(s);
-            }
-            let Some(t) = self.transitions.get_mut(tx) else { continue };
-            t.targets = targets.clone();
-            let (is_default, source) = (t.is_default, t.source);
-            if is_default && let Some(&bad) = targets.iter().find(|&&s| !self.descends(s, source)) {
-                return Err(self.err(
-                    pos,
-                    Problem::Inconsistent(format!(
-                        "default target `{}` is not a descendant of `{}`",
-                        self.node(bad).id,
-                        self.node(source).id
-                    )),
-                ));
-            }
-        }
-        for (id, pos) in std::mem::take(&mut self.in_refs) {
-            if !self.ids.contains_key(&id) {
-                return Err(self.err(pos, Problem::UnknownState { attr: "In()".into(), id }));
-            }
-        }
-        Ok(())
-    }
-
-    fn descends(&self, s: usize, ancestor: usize) -> bool {
-        let mut cur = self.states.get(s).and_then(|n| n.parent);
-        while let Some(p) = cur {
-            if p == ancestor {
-                return true;
-            }
-            cur = self.states.get(p).and_then(|n| n.parent);
-        }
-        false
     }
 }

@@ -1,6 +1,8 @@
 //! Loading: SCXML text → element tree ([`xml`]) → validated [`Chart`] ([`build`], [`exec`]).
 
 mod build;
+mod check;
+mod data;
 mod exec;
 mod xml;
 
