@@ -90,8 +90,8 @@ fn register(sbed: &mut Interpreter, plan: &Rc<RefCell<Plan>>) {
         "plan.returnHome",
         Box::new(move |_| {
             let mut plan = p.borrow_mut();
-            let last_survey = plan.waypoints.iter().rposition(|w| w.kind == "survey").unwrap_or(0);
-            plan.current = last_survey + 1;
+            let home = plan.waypoints.iter().position(|w| w.kind == "home").unwrap_or(plan.waypoints.len());
+            plan.current = home;
             Ok(Value::from(plan.current_id()))
         }),
     );
@@ -123,7 +123,7 @@ impl Sim {
                 wp(2, "survey"),
                 wp(3, "survey"),
                 wp(4, "survey"),
-                wp(5, "route"),
+                wp(5, "home"),
                 wp(6, "recovery"),
                 wp(7, "recovery"),
             ],
