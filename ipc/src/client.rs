@@ -11,7 +11,9 @@ use crate::error::IpcError;
 use crate::format::{Format, FormatRegistry};
 use crate::protocol::{self, CLASS_BROADCAST, CLASS_INFO_ORDER, VARCONTENT_FORMAT, names};
 use crate::value::{Value, marshal, unmarshal, unmarshal_prefix};
-use crate::wire::{ByteOrder, ClassId, Frame, FrameDecoder, Header, NO_REF, QUERY_REPLY_INTENT, class, encode_parts};
+use crate::wire::{
+    ByteOrder, ClassId, Frame, FrameDecoder, Header, NO_REF, QUERY_REPLY_INTENT, class, encode_parts,
+};
 
 /// Handler id our client gives the broadcast-variable watch handler; user handlers count
 /// down from 198. Central treats handler ids as opaque; these are the values the captured
@@ -44,7 +46,7 @@ pub struct Message {
     pub name: String,
     pub data: Vec<u8>,
     pub byte_order: ByteOrder,
-    format: Option<Format>,
+    format: Option<std::sync::Arc<Format>>,
 }
 
 impl Message {
@@ -86,7 +88,7 @@ pub struct Module {
     name: String,
     msg_ref: i32,
     ids: HashMap<String, i32>,
-    defined: HashMap<String, (String, Format)>,
+    defined: HashMap<String, (String, std::sync::Arc<Format>)>,
     formats: FormatRegistry,
     subs: HashMap<i32, Subscription>,
     next_handler: i32,
@@ -96,6 +98,14 @@ pub struct Module {
     with_subscribers: Vec<String>,
     read_buf: Vec<u8>,
     write_buf: Vec<u8>,
+    /// Socket mode last set, to skip the two syscalls of setting it again.
+    mode: ReadMode,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum ReadMode {
+    NonBlocking,
+    Blocking(Option<Duration>),
 }
 
 impl std::fmt::Debug for Module {
@@ -117,8 +127,12 @@ impl Module {
             .to_socket_addrs()
             .map_err(|e| IpcError::Connect { addr: addr.clone(), source: e })?
             .next()
-            .ok_or_else(|| IpcError::BadAddress { addr: addr.clone(), reason: "resolves to nothing".into() })?;
-        let stream = TcpStream::connect(sock).map_err(|e| IpcError::Connect { addr: addr.clone(), source: e })?;
+            .ok_or_else(|| IpcError::BadAddress {
+                addr: addr.clone(),
+                reason: "resolves to nothing".into(),
+            })?;
+        let stream =
+            TcpStream::connect(sock).map_err(|e| IpcError::Connect { addr: addr.clone(), source: e })?;
         stream.set_nodelay(true)?;
         let mut m = Module {
             stream,
@@ -130,12 +144,15 @@ impl Module {
             formats: FormatRegistry::new(),
             subs: HashMap::new(),
             next_handler: 0,
-            handler_tag: opts.handler_tag.unwrap_or_else(|| 0x5600_0000_0000 + u64::from(std::process::id()) * 4096),
+            handler_tag: opts
+                .handler_tag
+                .unwrap_or_else(|| 0x5600_0000_0000 + u64::from(std::process::id()) * 4096),
             stash: VecDeque::new(),
             queued: VecDeque::new(),
             with_subscribers: Vec::new(),
             read_buf: vec![0; 64 * 1024],
             write_buf: Vec::new(),
+            mode: ReadMode::Blocking(None),
         };
         let host = opts
             .host_name
@@ -172,7 +189,8 @@ impl Module {
             self.query_id(class_info, &c.to_le_bytes())?;
         }
         let connect = self.msg_id(names::MODULE_CONNECT, "")?;
-        let body = self.encode("{string, string}", &[Value::String(self.name.clone()), Value::String(host.into())])?;
+        let body =
+            self.encode("{string, string}", &[Value::String(self.name.clone()), Value::String(host.into())])?;
         self.query_id(connect, &body)?;
         for var in [names::GET_TERMINAL_LOG, names::GET_FILE_LOG, names::GET_TAPPED, names::GET_BROADCAST] {
             let id = self.msg_id(var, "")?;
@@ -253,7 +271,7 @@ impl Module {
             ],
         )?;
         self.send(reg, class::INFORM, &body)?;
-        self.defined.insert(name.to_string(), (format.to_string(), parsed));
+        self.defined.insert(name.to_string(), (format.to_string(), std::sync::Arc::new(parsed)));
         Ok(())
     }
 
@@ -304,7 +322,8 @@ impl Module {
     }
 
     fn publish_envelope(&mut self, name: &str, mut body: Vec<u8>) -> Result<(), IpcError> {
-        let len = i32::try_from(body.len() - 8).map_err(|_| IpcError::Unexpected("message over 2 GiB".into()))?;
+        let len =
+            i32::try_from(body.len() - 8).map_err(|_| IpcError::Unexpected("message over 2 GiB".into()))?;
         body[..4].copy_from_slice(&len.to_le_bytes());
         body[4..8].copy_from_slice(&len.to_le_bytes());
         let id = self.msg_id(name, "")?;
@@ -325,16 +344,7 @@ impl Module {
         loop {
             handled += self.handle_ready()?;
             if handled > 0 {
-                // Also take whatever is already in the socket, without waiting.
-                match self.read_some(Some(Duration::ZERO)) {
-                    Ok(n) if n > 0 => {
-                        let b = self.read_buf.get(..n).unwrap_or_default().to_vec();
-                        self.decoder.push(&b);
-                        continue;
-                    }
-                    Ok(_) => return Ok(Listen::Handled(handled)),
-                    Err(e) => return Err(e),
-                }
+                return Ok(Listen::Handled(handled));
             }
             let left = deadline.saturating_duration_since(Instant::now());
             let n = self.read_some(Some(left))?;
@@ -400,16 +410,8 @@ impl Module {
             }
         }
         let order = f.header.class_id.data_order;
-        let data = if msg == names::WATCH_BROADCAST {
-            f.msg_data
-        } else {
-            let env = protocol::builtin_format(VARCONTENT_FORMAT);
-            let (_, used) = unmarshal_prefix(&env, &f.msg_data, order)?;
-            if used != f.msg_data.len() {
-                return Err(crate::error::MarshalError::Trailing { trailing: f.msg_data.len() - used }.into());
-            }
-            f.msg_data.get(8..).unwrap_or_default().to_vec()
-        };
+        let data =
+            if msg == names::WATCH_BROADCAST { f.msg_data } else { unwrap_varcontent(f.msg_data, order)? };
         let message = Message {
             format: self.defined.get(&msg).map(|(_, f)| f.clone()),
             name: msg,
@@ -458,7 +460,8 @@ impl Module {
 
     fn msg_id_query(&mut self, name: &str, handler: &str) -> Result<i32, IpcError> {
         let info = self.ids.get(names::MSG_INFO).copied().unwrap_or(NO_REF);
-        let body = self.encode("{string, string}", &[Value::String(name.into()), Value::String(handler.into())])?;
+        let body =
+            self.encode("{string, string}", &[Value::String(name.into()), Value::String(handler.into())])?;
         let reply = self.query_id(info, &body)?;
         let order = reply.header.class_id.data_order;
         // Only the leading {int id, string name, int class} matters; formats follow.
@@ -469,7 +472,8 @@ impl Module {
                 match v {
                     Value::Struct(fs) => match fs.first() {
                         Some(Value::Int(id)) => {
-                            let id = i32::try_from(*id).map_err(|_| IpcError::Unexpected(format!("id {id}")))?;
+                            let id =
+                                i32::try_from(*id).map_err(|_| IpcError::Unexpected(format!("id {id}")))?;
                             self.ids.insert(name.to_string(), id);
                             Ok(id)
                         }
@@ -489,7 +493,13 @@ impl Module {
 
     fn send(&mut self, intent: i32, cls: u16, body: &[u8]) -> Result<(), IpcError> {
         let msg_ref = self.next_ref();
-        let h = Header { parent_ref: NO_REF, intent, class_id: ClassId::little(cls), dispatch_ref: NO_REF, msg_ref };
+        let h = Header {
+            parent_ref: NO_REF,
+            intent,
+            class_id: ClassId::little(cls),
+            dispatch_ref: NO_REF,
+            msg_ref,
+        };
         self.write_frame(&h, body)
     }
 
@@ -525,16 +535,29 @@ impl Module {
 
     /// Reads once. `None` blocks; `Some(d)` waits at most `d` and returns 0 on timeout.
     fn read_some(&mut self, timeout: Option<Duration>) -> Result<usize, IpcError> {
-        match timeout {
-            Some(d) if d.is_zero() => self.stream.set_nonblocking(true)?,
-            Some(d) => {
-                self.stream.set_nonblocking(false)?;
-                self.stream.set_read_timeout(Some(d))?;
+        let want = match timeout {
+            Some(d) if d.is_zero() => ReadMode::NonBlocking,
+            // A timeout already set that ends at most 2 ms past the wanted one is kept
+            // (IPC_listen has millisecond resolution); callers loop until their deadline.
+            Some(d) => match self.mode {
+                ReadMode::Blocking(Some(cur)) if cur <= d + Duration::from_millis(2) && cur * 2 >= d => {
+                    self.mode
+                }
+                _ => ReadMode::Blocking(Some(d)),
+            },
+            None => ReadMode::Blocking(None),
+        };
+        if want != self.mode {
+            match want {
+                ReadMode::NonBlocking => self.stream.set_nonblocking(true)?,
+                ReadMode::Blocking(t) => {
+                    if self.mode == ReadMode::NonBlocking {
+                        self.stream.set_nonblocking(false)?;
+                    }
+                    self.stream.set_read_timeout(t)?;
+                }
             }
-            None => {
-                self.stream.set_nonblocking(false)?;
-                self.stream.set_read_timeout(None)?;
-            }
+            self.mode = want;
         }
         match self.stream.read(&mut self.read_buf) {
             Ok(0) => {
@@ -546,6 +569,28 @@ impl Module {
             Err(e) if e.kind() == ErrorKind::ConnectionReset => Err(IpcError::Disconnected),
             Err(e) => Err(IpcError::Io(e)),
         }
+    }
+}
+
+/// Strips the `{int, <byte:1>}` envelope: length, array count (equal), then the bytes.
+fn unwrap_varcontent(mut body: Vec<u8>, order: ByteOrder) -> Result<Vec<u8>, IpcError> {
+    let int_at = |at: usize| -> Option<i32> {
+        let b: [u8; 4] = body.get(at..at + 4)?.try_into().ok()?;
+        Some(match order {
+            ByteOrder::Big => i32::from_be_bytes(b),
+            ByteOrder::Little => i32::from_le_bytes(b),
+        })
+    };
+    let (len, count) = (int_at(0), int_at(4));
+    match (len, count) {
+        (Some(l), Some(c)) if l == c && l >= 0 && body.len() == 8 + l as usize => {
+            body.drain(..8);
+            Ok(body)
+        }
+        _ => Err(IpcError::Unexpected(format!(
+            "delivery body of {} bytes is not a VARCONTENT envelope (length {len:?}, count {count:?})",
+            body.len()
+        ))),
     }
 }
 

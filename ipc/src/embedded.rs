@@ -20,7 +20,8 @@ static EMBEDDED: OnceLock<Result<CentralHandle, String>> = OnceLock::new();
 /// The embedded central, started on first call.
 pub fn embedded_central() -> Result<&'static CentralHandle, IpcError> {
     let r = EMBEDDED.get_or_init(|| central::start(&CentralConfig::on_port(0)).map_err(|e| e.to_string()));
-    r.as_ref().map_err(|e| IpcError::BadAddress { addr: INPROC.into(), reason: format!("embedded central: {e}") })
+    r.as_ref()
+        .map_err(|e| IpcError::BadAddress { addr: INPROC.into(), reason: format!("embedded central: {e}") })
 }
 
 /// Turns the central setting into a `host:port` to connect to.
@@ -39,9 +40,10 @@ pub fn resolve(setting: &str) -> Result<String, IpcError> {
     }
     match s.rsplit_once(':') {
         Some((host, port)) if !host.is_empty() => {
-            let port: u16 = port
-                .parse()
-                .map_err(|_| IpcError::BadAddress { addr: s.clone(), reason: format!("bad port {port:?}") })?;
+            let port: u16 = port.parse().map_err(|_| IpcError::BadAddress {
+                addr: s.clone(),
+                reason: format!("bad port {port:?}"),
+            })?;
             Ok(format!("{host}:{port}"))
         }
         _ => Ok(format!("{s}:{DEFAULT_PORT}")),

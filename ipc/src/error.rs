@@ -14,7 +14,9 @@ pub enum FormatError {
     UnknownName { format: String, at: usize, name: String },
     #[error("format {format:?}: bad number {text:?} at byte {at}")]
     BadNumber { format: String, at: usize, text: String },
-    #[error("format {format:?}: variable array <..:{field}> must sit in a struct whose field {field} is an integer")]
+    #[error(
+        "format {format:?}: variable array <..:{field}> must sit in a struct whose field {field} is an integer"
+    )]
     BadVarArrayField { format: String, field: u32 },
     #[error("format {format:?}: named formats nest deeper than {limit} (a cycle?)")]
     TooDeep { format: String, limit: usize },
@@ -52,7 +54,9 @@ pub enum WireError {
     Truncated { have: usize, want: usize },
     #[error("bootstrap blob malformed: {reason}")]
     BadBootstrap { reason: String },
-    #[error("classId {class_id:#010x}: data is not packed (alignment {alignment}); only packed data is accepted")]
+    #[error(
+        "classId {class_id:#010x}: data is not packed (alignment {alignment}); only packed data is accepted"
+    )]
     NotPacked { class_id: u32, alignment: u8 },
     #[error("classId {class_id:#010x}: unknown byte-order flag {flag}")]
     BadEndian { class_id: u32, flag: u8 },

@@ -56,7 +56,13 @@ pub const BUILTINS: &[Builtin] = &[
         msg_format: Some("{string, string}"),
         res_format: Some("*{int, string, int, format, format}"),
     },
-    Builtin { name: names::CLASS_INFO, id: 171, class: CLASS_QUERY, msg_format: Some("int"), res_format: Some("*{int, format}") },
+    Builtin {
+        name: names::CLASS_INFO,
+        id: 171,
+        class: CLASS_QUERY,
+        msg_format: Some("int"),
+        res_format: Some("*{int, format}"),
+    },
     Builtin {
         name: names::MODULE_CONNECT,
         id: 173,
@@ -64,10 +70,34 @@ pub const BUILTINS: &[Builtin] = &[
         msg_format: Some("{string, string}"),
         res_format: Some("{{int, int}, boolean}"),
     },
-    Builtin { name: names::GET_TERMINAL_LOG, id: 139, class: CLASS_QUERY, msg_format: None, res_format: Some(LOG_VAR_FORMAT) },
-    Builtin { name: names::GET_FILE_LOG, id: 135, class: CLASS_QUERY, msg_format: None, res_format: Some(LOG_VAR_FORMAT) },
-    Builtin { name: names::GET_TAPPED, id: 123, class: CLASS_QUERY, msg_format: None, res_format: Some(STRING_LIST_FORMAT) },
-    Builtin { name: names::GET_BROADCAST, id: 119, class: CLASS_QUERY, msg_format: None, res_format: Some(STRING_LIST_FORMAT) },
+    Builtin {
+        name: names::GET_TERMINAL_LOG,
+        id: 139,
+        class: CLASS_QUERY,
+        msg_format: None,
+        res_format: Some(LOG_VAR_FORMAT),
+    },
+    Builtin {
+        name: names::GET_FILE_LOG,
+        id: 135,
+        class: CLASS_QUERY,
+        msg_format: None,
+        res_format: Some(LOG_VAR_FORMAT),
+    },
+    Builtin {
+        name: names::GET_TAPPED,
+        id: 123,
+        class: CLASS_QUERY,
+        msg_format: None,
+        res_format: Some(STRING_LIST_FORMAT),
+    },
+    Builtin {
+        name: names::GET_BROADCAST,
+        id: 119,
+        class: CLASS_QUERY,
+        msg_format: None,
+        res_format: Some(STRING_LIST_FORMAT),
+    },
     Builtin {
         name: names::REGISTER_HANDLER,
         id: 166,
@@ -168,15 +198,23 @@ pub fn parse_bootstrap(bytes: &[u8]) -> Result<Option<(i32, usize)>, String> {
     if bytes.len() < at { Ok(None) } else { Ok(Some((id, at))) }
 }
 
+/// What a msgInfo reply describes.
+#[derive(Debug, Clone, Copy)]
+pub struct MsgInfo<'a> {
+    pub id: i32,
+    pub name: &'a str,
+    pub class: i32,
+    pub msg_format: Option<&'a Format>,
+    pub res_format: Option<&'a Format>,
+}
+
 /// Body of a msgInfo reply: `*{int id, string name, int class, format msg, format res}`;
 /// `None` (unknown message) is the NULL pointer.
-pub fn msg_info_reply(
-    found: Option<(i32, &str, i32, Option<&Format>, Option<&Format>)>,
-    order: ByteOrder,
-) -> Vec<u8> {
-    let Some((id, name, class, msg, res)) = found else { return vec![0] };
+pub fn msg_info_reply(found: Option<MsgInfo<'_>>, order: ByteOrder) -> Vec<u8> {
+    let Some(MsgInfo { id, name, class, msg_format: msg, res_format: res }) = found else { return vec![0] };
     let mut out = vec![b'Z'];
-    let head = Value::Struct(vec![Value::Int(id.into()), Value::String(name.into()), Value::Int(class.into())]);
+    let head =
+        Value::Struct(vec![Value::Int(id.into()), Value::String(name.into()), Value::Int(class.into())]);
     // The head is fixed text-free data of a fixed format; marshalling it cannot fail.
     let _ = marshal(&builtin_format("{int, string, int}"), &head, order, &mut out);
     serialize_formatter(msg, order, &mut out);

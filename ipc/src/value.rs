@@ -115,7 +115,12 @@ macro_rules! put_num {
 
 /// Marshals `value` as `format` in `order`, appending to `out`. On error `out` may hold a
 /// partial encoding; callers discard it.
-pub fn marshal(format: &Format, value: &Value, order: ByteOrder, out: &mut Vec<u8>) -> Result<(), MarshalError> {
+pub fn marshal(
+    format: &Format,
+    value: &Value,
+    order: ByteOrder,
+    out: &mut Vec<u8>,
+) -> Result<(), MarshalError> {
     let mut w = Writer { out, order };
     put_value(&mut w, format, value, &Path::ROOT, None)
 }
@@ -134,27 +139,31 @@ fn int_in(path: &Path<'_>, v: i128, lo: i128, hi: i128, ty: &'static str) -> Res
     Ok(v)
 }
 
-fn put_prim(w: &mut Writer<'_>, p: Prim, fmt: &Format, v: &Value, path: &Path<'_>) -> Result<(), MarshalError> {
+fn put_prim(
+    w: &mut Writer<'_>,
+    p: Prim,
+    fmt: &Format,
+    v: &Value,
+    path: &Path<'_>,
+) -> Result<(), MarshalError> {
     let signed = |v: &Value| match v {
         Value::Int(x) => Some(i128::from(*x)),
         Value::UInt(x) => Some(i128::from(*x)),
         _ => None,
     };
     match (p, v) {
-        (Prim::Int, _) | (Prim::Short, _) | (Prim::Long, _) | (Prim::Byte, _)
-            if signed(v).is_some() =>
-        {
+        (Prim::Int, _) | (Prim::Short, _) | (Prim::Long, _) | (Prim::Byte, _) if signed(v).is_some() => {
             let x = signed(v).unwrap_or_default();
             match p {
                 Prim::Int => put_num!(w, int_in(path, x, i32::MIN.into(), i32::MAX.into(), "int")? as i32),
-                Prim::Short => put_num!(w, int_in(path, x, i16::MIN.into(), i16::MAX.into(), "short")? as i16),
+                Prim::Short => {
+                    put_num!(w, int_in(path, x, i16::MIN.into(), i16::MAX.into(), "short")? as i16)
+                }
                 Prim::Long => put_num!(w, int_in(path, x, i64::MIN.into(), i64::MAX.into(), "long")? as i64),
                 _ => put_num!(w, int_in(path, x, i8::MIN.into(), i8::MAX.into(), "byte")? as i8),
             }
         }
-        (Prim::UInt, _) | (Prim::UShort, _) | (Prim::ULong, _) | (Prim::UByte, _)
-            if signed(v).is_some() =>
-        {
+        (Prim::UInt, _) | (Prim::UShort, _) | (Prim::ULong, _) | (Prim::UByte, _) if signed(v).is_some() => {
             let x = signed(v).unwrap_or_default();
             match p {
                 Prim::UInt => put_num!(w, int_in(path, x, 0, u32::MAX.into(), "uint")? as u32),
@@ -199,7 +208,9 @@ fn put_value(
                 put_num!(w, *e as i32);
                 Ok(())
             }
-            Value::Enum(e) => Err(MarshalError::EnumRange { path: path.to_string(), value: i64::from(*e), max: *max }),
+            Value::Enum(e) => {
+                Err(MarshalError::EnumRange { path: path.to_string(), value: i64::from(*e), max: *max })
+            }
             _ => Err(mismatch(path, fmt, v)),
         },
         Format::Struct(fs) => match v {
@@ -291,7 +302,12 @@ impl<'b> Reader<'b> {
     fn take(&mut self, n: usize, path: &Path<'_>) -> Result<&'b [u8], MarshalError> {
         let available = self.bytes.len() - self.pos;
         if n > available {
-            return Err(MarshalError::Truncated { path: path.to_string(), offset: self.pos, needed: n, available });
+            return Err(MarshalError::Truncated {
+                path: path.to_string(),
+                offset: self.pos,
+                needed: n,
+                available,
+            });
         }
         let s = &self.bytes[self.pos..self.pos + n];
         self.pos += n;
@@ -310,7 +326,11 @@ pub fn unmarshal(format: &Format, bytes: &[u8], order: ByteOrder) -> Result<Valu
 }
 
 /// Unmarshals one value from the front of `bytes`, returning it and the bytes used.
-pub fn unmarshal_prefix(format: &Format, bytes: &[u8], order: ByteOrder) -> Result<(Value, usize), MarshalError> {
+pub fn unmarshal_prefix(
+    format: &Format,
+    bytes: &[u8],
+    order: ByteOrder,
+) -> Result<(Value, usize), MarshalError> {
     let mut r = Reader { bytes, pos: 0, order };
     let v = get_value(&mut r, format, &Path::ROOT)?;
     Ok((v, r.pos))
@@ -344,7 +364,8 @@ fn get_prim(r: &mut Reader<'_>, p: Prim, path: &Path<'_>) -> Result<Value, Marsh
                 Value::String(String::new())
             } else {
                 let bytes = r.take(len, path)?;
-                let s = std::str::from_utf8(bytes).map_err(|_| MarshalError::NotUtf8 { path: path.to_string() })?;
+                let s = std::str::from_utf8(bytes)
+                    .map_err(|_| MarshalError::NotUtf8 { path: path.to_string() })?;
                 Value::String(s.to_string())
             }
         }
@@ -412,7 +433,9 @@ fn get_var_array(
     let count = get_num!(r, i32, path);
     let mut want: i128 = 1;
     for k in fields {
-        want = want.saturating_mul(earlier.get((*k as usize).wrapping_sub(1)).and_then(Value::as_count).unwrap_or(-1));
+        want = want.saturating_mul(
+            earlier.get((*k as usize).wrapping_sub(1)).and_then(Value::as_count).unwrap_or(-1),
+        );
     }
     if i128::from(count) != want || count < 0 {
         return Err(MarshalError::BadLength { path: path.to_string(), offset, length: i64::from(count) });
@@ -482,7 +505,10 @@ mod tests {
         let b = marshal_to_vec(&f, &v, ByteOrder::Big).unwrap();
         assert_eq!(hex(&b), "5afffffffe000102");
         assert_eq!(unmarshal(&f, &b, ByteOrder::Big).unwrap(), v);
-        assert!(matches!(unmarshal(&f, &[7], ByteOrder::Big), Err(MarshalError::BadPointerFlag { flag: 7, .. })));
+        assert!(matches!(
+            unmarshal(&f, &[7], ByteOrder::Big),
+            Err(MarshalError::BadPointerFlag { flag: 7, .. })
+        ));
     }
 
     #[test]
@@ -491,11 +517,15 @@ mod tests {
         let v = Value::Struct(vec![Value::Int(1), Value::Struct(vec![Value::Double(1.0), Value::Int(3)])]);
         let e = marshal_to_vec(&f, &v, ByteOrder::Little).unwrap_err();
         assert!(matches!(&e, MarshalError::Mismatch { path, .. } if path == "$.1.1"), "{e}");
-        let e = marshal_to_vec(&parse_format("short").unwrap(), &Value::Int(70000), ByteOrder::Little).unwrap_err();
+        let e = marshal_to_vec(&parse_format("short").unwrap(), &Value::Int(70000), ByteOrder::Little)
+            .unwrap_err();
         assert!(matches!(e, MarshalError::OutOfRange { ty: "short", .. }));
         let f = parse_format("{int, <double:1>}").unwrap();
         let v = Value::Struct(vec![Value::Int(2), Value::Array(vec![Value::Double(0.0)])]);
-        assert!(matches!(marshal_to_vec(&f, &v, ByteOrder::Little), Err(MarshalError::ArrayLength { expected: 2, found: 1, .. })));
+        assert!(matches!(
+            marshal_to_vec(&f, &v, ByteOrder::Little),
+            Err(MarshalError::ArrayLength { expected: 2, found: 1, .. })
+        ));
     }
 
     #[test]
@@ -508,6 +538,9 @@ mod tests {
         let mut b = Vec::new();
         b.extend_from_slice(&3i32.to_le_bytes());
         b.extend_from_slice(&2i32.to_le_bytes());
-        assert!(matches!(unmarshal(&f, &b, ByteOrder::Little), Err(MarshalError::BadLength { length: 2, .. })));
+        assert!(matches!(
+            unmarshal(&f, &b, ByteOrder::Little),
+            Err(MarshalError::BadLength { length: 2, .. })
+        ));
     }
 }

@@ -69,19 +69,24 @@ fn value(f: &Format) -> BoxedStrategy<Value> {
     match f {
         Format::Prim(p) => prim_value(*p),
         Format::Enum { max, .. } => (0..=*max).prop_map(Value::Enum).boxed(),
-        Format::Pointer(inner) => prop_oneof![Just(Value::Null), value(inner).prop_map(|v| Value::Pointer(Box::new(v)))].boxed(),
+        Format::Pointer(inner) => {
+            prop_oneof![Just(Value::Null), value(inner).prop_map(|v| Value::Pointer(Box::new(v)))].boxed()
+        }
         Format::FixedArray { elem, dims } => {
             let n: usize = dims.iter().map(|d| *d as usize).product();
             prop::collection::vec(value(elem), n).prop_map(Value::Array).boxed()
         }
-        Format::VarArray { elem, .. } => prop::collection::vec(value(elem), 0..4).prop_map(Value::Array).boxed(),
+        Format::VarArray { elem, .. } => {
+            prop::collection::vec(value(elem), 0..4).prop_map(Value::Array).boxed()
+        }
         Format::Struct(fs) => {
             let parts: Vec<BoxedStrategy<Value>> = fs.iter().map(value).collect();
             let fs = fs.clone();
             parts
                 .prop_map(move |mut vs| {
                     // The length field of a trailing variable array must equal its length.
-                    if let (Some(Format::VarArray { .. }), Some(Value::Array(items))) = (fs.last(), vs.last()) {
+                    if let (Some(Format::VarArray { .. }), Some(Value::Array(items))) = (fs.last(), vs.last())
+                    {
                         let n = items.len() as i64;
                         vs[0] = Value::Int(n);
                     }

@@ -105,12 +105,13 @@ fn big_endian_sender_is_made_right_by_the_receiver() {
     // Learn BE's id the way any client would, then publish a big-endian body by hand.
     let mut probe = Module::connect("probe", &addr).unwrap();
     probe.define_msg("BE", "{int, double}").unwrap();
-    probe.publish_raw("BE", &{
-        let mut b = 5i32.to_le_bytes().to_vec();
-        b.extend_from_slice(&1.5f64.to_le_bytes());
-        b
-    })
-    .unwrap();
+    probe
+        .publish_raw("BE", &{
+            let mut b = 5i32.to_le_bytes().to_vec();
+            b.extend_from_slice(&1.5f64.to_le_bytes());
+            b
+        })
+        .unwrap();
     assert_eq!(sub.listen(Duration::from_secs(5)).unwrap(), Listen::Handled(1));
     let first = sub.take_message().unwrap();
     assert_eq!(first.value().unwrap(), Value::Struct(vec![Value::Int(5), Value::Double(1.5)]));

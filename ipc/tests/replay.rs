@@ -60,11 +60,16 @@ fn our_central_answers_like_the_real_one() {
         if ev.from_central {
             for want in frames_of(&ev.bytes) {
                 let got = produced.get_mut(&conn).unwrap().next_frame().unwrap();
-                let got = got.unwrap_or_else(|| panic!("event {i}: central sent nothing where the capture has {want:?}"));
+                let got = got.unwrap_or_else(|| {
+                    panic!("event {i}: central sent nothing where the capture has {want:?}")
+                });
                 let mut got_bytes = got.encode();
                 let want_bytes = want.encode();
                 // msgInfo reply of a user message: the id (body bytes 1..5) is per run.
-                if got_bytes.len() == want_bytes.len() && got.msg_data.first() == Some(&b'Z') && got_bytes != want_bytes {
+                if got_bytes.len() == want_bytes.len()
+                    && got.msg_data.first() == Some(&b'Z')
+                    && got_bytes != want_bytes
+                {
                     let ours = i32::from_le_bytes(got.msg_data[1..5].try_into().unwrap());
                     let theirs = i32::from_le_bytes(want.msg_data[1..5].try_into().unwrap());
                     if ours >= cb3a_ipc::protocol::FIRST_USER_MSG_ID {
@@ -87,7 +92,9 @@ fn our_central_answers_like_the_real_one() {
             for o in outs.drain(..) {
                 match o {
                     Output::Send { conn, bytes } => produced.get_mut(&conn).unwrap().push(&bytes),
-                    Output::Close { error, .. } => assert_eq!(error, None, "event {i}: central closed a client"),
+                    Output::Close { error, .. } => {
+                        assert_eq!(error, None, "event {i}: central closed a client")
+                    }
                 }
             }
         }
@@ -126,7 +133,11 @@ fn fake_central(events: Vec<Event>) -> (String, std::thread::JoinHandle<Vec<Stri
                     dec.push(&buf[..n]);
                 };
                 if got != want {
-                    problems.push(format!("event {i}: got {} want {}", hex(&got.encode()), hex(&want.encode())));
+                    problems.push(format!(
+                        "event {i}: got {} want {}",
+                        hex(&got.encode()),
+                        hex(&want.encode())
+                    ));
                 }
             }
         }
@@ -136,7 +147,11 @@ fn fake_central(events: Vec<Event>) -> (String, std::thread::JoinHandle<Vec<Stri
 }
 
 fn options() -> ModuleOptions {
-    ModuleOptions { host_name: Some("vm".into()), handler_tag: Some(94_525_453_912_448), ..ModuleOptions::default() }
+    ModuleOptions {
+        host_name: Some("vm".into()),
+        handler_tag: Some(94_525_453_912_448),
+        ..ModuleOptions::default()
+    }
 }
 
 fn define_all(m: &mut Module) {
@@ -166,7 +181,11 @@ fn our_client_sends_what_the_real_one_sent() {
     assert!(problems.is_empty(), "c1 frames differ:\n{}", problems.join("\n"));
     let values = got.lock().unwrap().clone();
     for (i, v) in values.iter().enumerate() {
-        let want = Value::Struct(vec![Value::Int(i as i64), Value::Double(i as f64), Value::String("hello-uav".into())]);
+        let want = Value::Struct(vec![
+            Value::Int(i as i64),
+            Value::Double(i as f64),
+            Value::String("hello-uav".into()),
+        ]);
         assert_eq!(v, &want);
     }
 
@@ -175,7 +194,8 @@ fn our_client_sends_what_the_real_one_sent() {
     let mut blast = Module::connect_with("blast", &addr, &options()).unwrap();
     define_all(&mut blast);
     for i in 0..3 {
-        let v = Value::Struct(vec![Value::Int(i), Value::Double(i as f64), Value::String("hello-uav".into())]);
+        let v =
+            Value::Struct(vec![Value::Int(i), Value::Double(i as f64), Value::String("hello-uav".into())]);
         blast.publish("BULK", &v).unwrap();
     }
     assert_eq!(blast.messages_with_subscribers(), ["V_watch_X_IPC_BROADCAST_MSG_VAR", "BULK"]);

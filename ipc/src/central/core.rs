@@ -10,7 +10,7 @@ use super::dispatch::{DispatchPool, ModuleQueue, Pending};
 use crate::error::{MarshalError, ProtocolError};
 use crate::format::{Format, serialize_formatter};
 use crate::protocol::{self, BUILTINS, CLASS_BROADCAST, CLASS_INFO, names};
-use crate::value::{Value, marshal, unmarshal, unmarshal_prefix};
+use crate::value::{Value, marshal, unmarshal};
 use crate::wire::{
     ByteOrder, ClassId, Frame, FrameDecoder, Header, NO_REF, QUERY_REPLY_INTENT, class, encode_parts,
 };
@@ -269,8 +269,12 @@ impl CentralCore {
                     },
                     _ => String::new(),
                 };
-                let found = self.msgs.get(asked.as_str()).map(|m| {
-                    (m.id, &*m.name, m.class, m.msg_format.as_ref(), m.res_format.as_ref())
+                let found = self.msgs.get(asked.as_str()).map(|m| protocol::MsgInfo {
+                    id: m.id,
+                    name: &m.name,
+                    class: m.class,
+                    msg_format: m.msg_format.as_ref(),
+                    res_format: m.res_format.as_ref(),
                 });
                 body = protocol::msg_info_reply(found, le);
                 None
@@ -306,7 +310,9 @@ impl CentralCore {
             names::GET_TERMINAL_LOG => Some(protocol::terminal_log_var()),
             names::GET_FILE_LOG => Some(protocol::file_log_var()),
             names::GET_TAPPED => Some(protocol::string_list(&[], 0)),
-            names::GET_BROADCAST => Some(protocol::string_list(&self.broadcast_names, self.broadcast_capacity)),
+            names::GET_BROADCAST => {
+                Some(protocol::string_list(&self.broadcast_names, self.broadcast_capacity))
+            }
             // Routed pub/sub needs no module count: every module may go as soon as it asks.
             names::WAIT => Some(Value::Int(1)),
             _ => return Err(ProtocolError::UnsupportedClass { class: class::QUERY, name: name.to_string() }),
@@ -329,11 +335,21 @@ impl CentralCore {
         ProtocolError::FormatMismatch {
             name: name.to_string(),
             intent: f.header.intent,
-            source: MarshalError::Mismatch { path: "$".into(), expected: expected.into(), found: "other".into() },
+            source: MarshalError::Mismatch {
+                path: "$".into(),
+                expected: expected.into(),
+                found: "other".into(),
+            },
         }
     }
 
-    fn fields(&self, name: &str, fmt: &Format, data: &[u8], order: ByteOrder) -> Result<Vec<Value>, ProtocolError> {
+    fn fields(
+        &self,
+        name: &str,
+        fmt: &Format,
+        data: &[u8],
+        order: ByteOrder,
+    ) -> Result<Vec<Value>, ProtocolError> {
         match unmarshal(fmt, data, order) {
             Ok(Value::Struct(fs)) => Ok(fs),
             Ok(_) => Ok(Vec::new()),
@@ -420,9 +436,31 @@ impl CentralCore {
         let err = |source| ProtocolError::FormatMismatch { name: m.name.to_string(), intent: m.id, source };
         let inner = match &m.msg_format {
             Some(t) if *t == Format::varcontent() => {
-                let (_, used) = unmarshal_prefix(t, &f.msg_data, order).map_err(err)?;
-                if used != f.msg_data.len() {
-                    return Err(err(MarshalError::Trailing { trailing: f.msg_data.len() - used }));
+                // {int length, <byte:1>}: length, the array's own count, then the bytes.
+                let int_at = |at: usize| -> Option<i32> {
+                    let b: [u8; 4] = f.msg_data.get(at..at + 4)?.try_into().ok()?;
+                    Some(match order {
+                        ByteOrder::Big => i32::from_be_bytes(b),
+                        ByteOrder::Little => i32::from_le_bytes(b),
+                    })
+                };
+                match (int_at(0), int_at(4)) {
+                    (Some(l), Some(c)) if l == c && l >= 0 && f.msg_data.len() == 8 + l as usize => {}
+                    (Some(l), Some(c)) if l == c && l >= 0 => {
+                        return Err(err(MarshalError::Truncated {
+                            path: "$.1".into(),
+                            offset: 8,
+                            needed: l as usize,
+                            available: f.msg_data.len() - 8,
+                        }));
+                    }
+                    (l, _) => {
+                        return Err(err(MarshalError::BadLength {
+                            path: "$.0".into(),
+                            offset: 0,
+                            length: l.map_or(-1, i64::from),
+                        }));
+                    }
                 }
                 f.msg_data.get(8..).unwrap_or_default()
             }
@@ -443,7 +481,8 @@ impl CentralCore {
             self.validate(m, f)?;
         }
         // Bodies are routed untouched in the sender's byte order; our class data is LE.
-        let class_id = ClassId { class: class::BROADCAST, class_order: ByteOrder::Little, ..f.header.class_id };
+        let class_id =
+            ClassId { class: class::BROADCAST, class_order: ByteOrder::Little, ..f.header.class_id };
         self.fan_out(name, class_id, &f.msg_data, out);
         Ok(())
     }
@@ -529,8 +568,140 @@ impl CentralCore {
             self.conns.iter().filter_map(|(id, c)| c.handlers.get(name).map(|h| (*id, *h))).collect();
         targets.sort_unstable();
         for (conn, hid) in targets {
-            let p = Pending { dispatch: self.pool.alloc(), name: name.clone(), handler_id: hid, class_id, body: body.clone() };
+            let p = Pending {
+                dispatch: self.pool.alloc(),
+                name: name.clone(),
+                handler_id: hid,
+                class_id,
+                body: body.clone(),
+            };
             self.deliver(conn, p, out);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn unhex(s: &str) -> Vec<u8> {
+        (0..s.len() / 2).map(|i| u8::from_str_radix(&s[2 * i..2 * i + 2], 16).unwrap()).collect()
+    }
+
+    fn sent(out: &mut Vec<Output>) -> Vec<(ConnId, Vec<u8>)> {
+        out.drain(..)
+            .filter_map(|o| match o {
+                Output::Send { conn, bytes } => Some((conn, bytes)),
+                Output::Close { .. } => None,
+            })
+            .collect()
+    }
+
+    /// Frames copied from the real capture (c1 = "sink").
+    const Q_CLASS_INFO_MSG: &str = "000000000000001bffffffff000000b622000003ffffffff0000000112000000785f6970635f636c617373496e666f4d7367000000005a";
+    const R_CLASS_INFO_MSG: &str = "000000000000004400000000fffffffc2200000000000000000000015aab00000012000000785f6970635f636c617373496e666f4d7367030000000000000001000000030000005a020000000300000000000000010000000000000008000000";
+    const Q_CLASS_8: &str = "0000000000000004ffffffff000000ab22000003ffffffff0000000608000000";
+    const R_CLASS_8: &str = "000000000000009200000000fffffffc2200000000000000000000065a0800000002000000040000000200000003000000000000000100000002000000030000000000000001000000000000000100000002000000030000000000000001000000020000000300000000000000010000000000000001000000030000005a020000000600000000000000010000000000000001000000000000000100000000000000010000000000000001000000";
+
+    #[test]
+    fn answers_captured_queries_byte_for_byte() {
+        let mut core = CentralCore::default();
+        let (c, _) = core.open();
+        let mut out = Vec::new();
+        core.receive(c, &unhex(Q_CLASS_INFO_MSG), &mut out);
+        core.receive(c, &unhex(Q_CLASS_8), &mut out);
+        let got = sent(&mut out);
+        assert_eq!(got, vec![(c, unhex(R_CLASS_INFO_MSG)), (c, unhex(R_CLASS_8))]);
+    }
+
+    fn inform(intent: i32, body: &[u8], msg_ref: i32) -> Vec<u8> {
+        let h = Header {
+            parent_ref: NO_REF,
+            intent,
+            class_id: ClassId::little(class::INFORM),
+            dispatch_ref: NO_REF,
+            msg_ref,
+        };
+        let mut v = Vec::new();
+        encode_parts(&h, &[], body, &mut v);
+        v
+    }
+
+    fn body(fmt: &str, fields: Vec<Value>) -> Vec<u8> {
+        let mut v = Vec::new();
+        marshal(&protocol::builtin_format(fmt), &Value::Struct(fields), ByteOrder::Little, &mut v).unwrap();
+        v
+    }
+
+    #[test]
+    fn one_message_outstanding_per_module_until_acked() {
+        let mut core = CentralCore::default();
+        let (publ, _) = core.open();
+        let (sub, _) = core.open();
+        let mut out = Vec::new();
+        let s = |v: &str| Value::String(v.into());
+        let reg = body(
+            "{string, int, string, string}",
+            vec![s("M"), Value::Int(15), s(protocol::VARCONTENT_FORMAT), s("int")],
+        );
+        core.receive(publ, &inform(168, &reg, 1), &mut out);
+        core.receive(
+            sub,
+            &inform(166, &body("{int, string, string}", vec![Value::Int(7), s("M"), s("HND-M")]), 1),
+            &mut out,
+        );
+        assert!(sent(&mut out).is_empty());
+        let id = core.msgs.get("M").unwrap().id;
+        let mut publish = Vec::new();
+        for i in 0..3i32 {
+            let mut b = Vec::new();
+            for v in [4, 4, i] {
+                b.extend_from_slice(&v.to_le_bytes());
+            }
+            let h = Header {
+                parent_ref: NO_REF,
+                intent: id,
+                class_id: ClassId::little(15),
+                dispatch_ref: NO_REF,
+                msg_ref: 2 + i,
+            };
+            encode_parts(&h, &[], &b, &mut publish);
+        }
+        core.receive(publ, &publish, &mut out);
+        let first = sent(&mut out);
+        assert_eq!(first.len(), 1, "only one delivery before the ack");
+        let mut d = FrameDecoder::default();
+        d.push(&first[0].1);
+        let f = d.next_frame().unwrap().unwrap();
+        assert_eq!(
+            (first[0].0, f.header.intent, f.class_data.len()),
+            (sub, 7, 5),
+            "handler id, name on first delivery"
+        );
+        let ack = |dispatch: i32| {
+            let h = Header {
+                parent_ref: dispatch,
+                intent: NO_REF,
+                class_id: ClassId::little(12),
+                dispatch_ref: dispatch,
+                msg_ref: NO_REF,
+            };
+            let mut v = Vec::new();
+            encode_parts(&h, &[], &[], &mut v);
+            v
+        };
+        core.receive(sub, &ack(f.header.msg_ref), &mut out);
+        let second = sent(&mut out);
+        assert_eq!(second.len(), 1);
+        d.push(&second[0].1);
+        let f2 = d.next_frame().unwrap().unwrap();
+        assert!(f2.class_data.is_empty(), "name only sent once");
+        assert_eq!(f2.msg_data[8..], 1i32.to_le_bytes());
+        // Acking something not outstanding is a protocol error that closes the module.
+        core.receive(sub, &ack(999), &mut out);
+        assert!(
+            matches!(out.last(), Some(Output::Close { conn, error: Some(ProtocolError::BadAck { dispatch: 999 }) }) if *conn == sub)
+        );
+        assert_eq!(core.connection_count(), 1);
     }
 }

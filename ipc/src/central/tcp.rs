@@ -38,7 +38,10 @@ impl Default for CentralConfig {
 impl CentralConfig {
     /// Loopback on `port`.
     pub fn on_port(port: u16) -> Self {
-        CentralConfig { addr: SocketAddr::V4(SocketAddrV4::new(Ipv4Addr::LOCALHOST, port)), ..Self::default() }
+        CentralConfig {
+            addr: SocketAddr::V4(SocketAddrV4::new(Ipv4Addr::LOCALHOST, port)),
+            ..Self::default()
+        }
     }
 }
 
@@ -94,21 +97,25 @@ pub fn start(config: &CentralConfig) -> std::io::Result<CentralHandle> {
     let runtime = tokio::runtime::Builder::new_current_thread().enable_io().build()?;
     let (stop_tx, stop_rx) = oneshot::channel();
     let max_section = config.max_section;
-    let thread = std::thread::Builder::new().name(format!("ipc-central-{}", addr.port())).spawn(move || {
-        runtime.block_on(async move {
-            let listener = match TcpListener::from_std(std_listener) {
-                Ok(l) => l,
-                Err(e) => {
-                    warn!(error = %e, "central cannot register its listener");
-                    return;
-                }
-            };
-            info!(%addr, "IPC central listening");
-            let shared = Arc::new(Mutex::new(Shared { core: CentralCore::new(max_section), writers: HashMap::new() }));
-            accept_loop(listener, shared, stop_rx).await;
-            info!(%addr, "IPC central stopped");
-        });
-    })?;
+    let thread =
+        std::thread::Builder::new().name(format!("ipc-central-{}", addr.port())).spawn(move || {
+            runtime.block_on(async move {
+                let listener = match TcpListener::from_std(std_listener) {
+                    Ok(l) => l,
+                    Err(e) => {
+                        warn!(error = %e, "central cannot register its listener");
+                        return;
+                    }
+                };
+                info!(%addr, "IPC central listening");
+                let shared = Arc::new(Mutex::new(Shared {
+                    core: CentralCore::new(max_section),
+                    writers: HashMap::new(),
+                }));
+                accept_loop(listener, shared, stop_rx).await;
+                info!(%addr, "IPC central stopped");
+            });
+        })?;
     Ok(CentralHandle { addr, stop: Some(stop_tx), thread: Some(thread) })
 }
 

@@ -131,12 +131,21 @@ pub enum Format {
     Prim(Prim),
     Struct(Vec<Format>),
     /// `[elem:d1,d2,...]`, row-major.
-    FixedArray { elem: Box<Format>, dims: Vec<u32> },
+    FixedArray {
+        elem: Box<Format>,
+        dims: Vec<u32>,
+    },
     /// `<elem:k1,...>`: element count is the product of the enclosing struct's fields k1...
-    VarArray { elem: Box<Format>, fields: Vec<u32> },
+    VarArray {
+        elem: Box<Format>,
+        fields: Vec<u32>,
+    },
     Pointer(Box<Format>),
     /// `{enum A, B}` (names) or `{enum : max}` (no names); travels as a 4-byte int.
-    Enum { names: Vec<String>, max: u32 },
+    Enum {
+        names: Vec<String>,
+        max: u32,
+    },
 }
 
 impl Format {

@@ -255,12 +255,23 @@ mod tests {
         let Format::Struct(fs) = &t2 else { panic!("struct expected") };
         assert_eq!(fs.len(), 4);
         assert!(matches!(&fs[2], Format::VarArray { elem, fields } if **elem == t1 && fields == &[2]));
-        assert_eq!(fs[3], Format::Enum { names: vec!["WaitVal".into(), "SendVal".into(), "ReceiveVal".into(), "ListenVal".into()], max: 3 });
+        assert_eq!(
+            fs[3],
+            Format::Enum {
+                names: vec!["WaitVal".into(), "SendVal".into(), "ReceiveVal".into(), "ListenVal".into()],
+                max: 3
+            }
+        );
     }
 
     #[test]
     fn display_round_trips() {
-        for s in ["{int, <byte:1>}", "*{int, string, int, format, format}", "[byte:25]", "{int, *double, short, <string:1,3>}"] {
+        for s in [
+            "{int, <byte:1>}",
+            "*{int, string, int, format, format}",
+            "[byte:25]",
+            "{int, *double, short, <string:1,3>}",
+        ] {
             assert_eq!(parse_format(s).unwrap().to_string(), s);
         }
     }
@@ -271,7 +282,10 @@ mod tests {
         assert!(matches!(parse_format("{int, "), Err(FormatError::UnexpectedEnd { .. })));
         assert!(matches!(parse_format("[int:x]"), Err(FormatError::Unexpected { at: 5, .. })));
         assert!(matches!(parse_format("int int"), Err(FormatError::Unexpected { at: 4, .. })));
-        assert!(matches!(parse_format("{double, <int:1>}"), Err(FormatError::BadVarArrayField { field: 1, .. })));
+        assert!(matches!(
+            parse_format("{double, <int:1>}"),
+            Err(FormatError::BadVarArrayField { field: 1, .. })
+        ));
         assert!(matches!(parse_format("<int:1>"), Err(FormatError::BadVarArrayField { .. })));
         assert!(matches!(parse_format("[int:99999999999]"), Err(FormatError::BadNumber { .. })));
         let deep = "*".repeat(100) + "int";

@@ -76,14 +76,23 @@ mod tests {
     #[test]
     fn matches_formatters_seen_in_the_capture() {
         // BULK's msgInfo reply: transport then user format.
-        assert_eq!(ser("{int, <byte:1>}"), "020000000300000000000000010000000500000003000000000000000500000001000000");
-        assert_eq!(ser("{int, double, string}"), "0200000004000000000000000100000000000000040000000000000007000000");
+        assert_eq!(
+            ser("{int, <byte:1>}"),
+            "020000000300000000000000010000000500000003000000000000000500000001000000"
+        );
+        assert_eq!(
+            ser("{int, double, string}"),
+            "0200000004000000000000000100000000000000040000000000000007000000"
+        );
         // Bootstrap: msgInfo's reply format.
         assert_eq!(
             ser("*{int, string, int, format, format}"),
             "030000005a020000000600000000000000010000000000000007000000000000000100000000000000080000000000000008000000"
         );
         // newModuleConnect reply format (nested struct, boolean).
-        assert_eq!(ser("{{int, int}, boolean}"), "02000000030000000200000003000000000000000100000000000000010000000000000002000000");
+        assert_eq!(
+            ser("{{int, int}, boolean}"),
+            "02000000030000000200000003000000000000000100000000000000010000000000000002000000"
+        );
     }
 }
