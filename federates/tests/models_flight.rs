@@ -2,8 +2,8 @@
 #![allow(clippy::unwrap_used)]
 
 use cb3a_federates::models::{
-    Aircraft, AircraftCommand, AircraftEvent, AircraftParams, Autopilot, AutopilotError, AutopilotParams, Mode,
-    OrbitDirection, Phase, Vertical, Waypoint, WindConfig, World, WorldConfig, min_turn_radius,
+    Aircraft, AircraftCommand, AircraftEvent, AircraftParams, Autopilot, AutopilotError, AutopilotParams,
+    Mode, OrbitDirection, Phase, Vertical, Waypoint, WindConfig, World, WorldConfig, min_turn_radius,
 };
 use nalgebra::{Matrix3, Point3, Vector3};
 
@@ -25,7 +25,13 @@ fn fit_circle(pts: &[Point3<f64>]) -> ((f64, f64), f64) {
 }
 
 /// Flies aircraft + autopilot for `seconds`, calling `each` with the aircraft after every step.
-fn fly(ac: &mut Aircraft, ap: &mut Autopilot, world: &World, seconds: f64, mut each: impl FnMut(&Aircraft, Option<u32>)) {
+fn fly(
+    ac: &mut Aircraft,
+    ap: &mut Autopilot,
+    world: &World,
+    seconds: f64,
+    mut each: impl FnMut(&Aircraft, Option<u32>),
+) {
     let steps = (seconds / ac.dt()).round() as usize;
     for _ in 0..steps {
         let out = ap.update(ac.state());
@@ -61,7 +67,8 @@ fn steady_max_bank_turn_flies_the_minimum_turn_radius_within_2_percent() {
 #[test]
 fn fly_leg_converges_from_500_m_offset_without_looping() {
     let world = empty_world();
-    let mut ac = Aircraft::new_flying(AircraftParams::default(), Point3::new(500.0, 0.0, 200.0), 0.0, 35.0).unwrap();
+    let mut ac =
+        Aircraft::new_flying(AircraftParams::default(), Point3::new(500.0, 0.0, 200.0), 0.0, 35.0).unwrap();
     let mut ap = Autopilot::new(AutopilotParams::default()).unwrap();
     let end = Waypoint { id: 7, position: Point3::new(0.0, 20_000.0, 200.0) };
     ap.engage(Mode::FlyLeg { start: Point3::origin(), end }, ac.state()).unwrap();
@@ -72,7 +79,11 @@ fn fly_leg_converges_from_500_m_offset_without_looping() {
         t += a.dt();
         min_north_speed = min_north_speed.min(a.state().ground_velocity.y);
         if t > 180.0 {
-            assert!(a.state().position.x.abs() < 3.0, "cross-track {:.2} m at t={t:.1}", a.state().position.x);
+            assert!(
+                a.state().position.x.abs() < 3.0,
+                "cross-track {:.2} m at t={t:.1}",
+                a.state().position.x
+            );
         }
         last_cross = a.state().position.x;
     });
@@ -84,7 +95,8 @@ fn fly_leg_converges_from_500_m_offset_without_looping() {
 #[test]
 fn orbit_radius_is_held_within_5_percent() {
     let world = empty_world();
-    let mut ac = Aircraft::new_flying(AircraftParams::default(), Point3::new(0.0, -600.0, 200.0), 0.0, 35.0).unwrap();
+    let mut ac =
+        Aircraft::new_flying(AircraftParams::default(), Point3::new(0.0, -600.0, 200.0), 0.0, 35.0).unwrap();
     let mut ap = Autopilot::new(AutopilotParams::default()).unwrap();
     let radius = ap.min_turn_radius() * 1.2;
     let mode = Mode::FlyOrbit {
@@ -124,7 +136,8 @@ fn orbit_tighter_than_turn_radius_is_refused() {
 #[test]
 fn fly_direct_reaches_a_waypoint_behind_and_reports_it_once() {
     let world = empty_world();
-    let mut ac = Aircraft::new_flying(AircraftParams::default(), Point3::new(0.0, 0.0, 100.0), 0.0, 35.0).unwrap();
+    let mut ac =
+        Aircraft::new_flying(AircraftParams::default(), Point3::new(0.0, 0.0, 100.0), 0.0, 35.0).unwrap();
     let mut ap = Autopilot::new(AutopilotParams::default()).unwrap();
     let wp = Waypoint { id: 42, position: Point3::new(-1500.0, -2000.0, 150.0) };
     ap.engage(Mode::FlyDirect { waypoint: wp }, ac.state()).unwrap();
@@ -169,8 +182,10 @@ fn catapult_launch_then_wings_level_climb() {
 
 #[test]
 fn parachute_descends_at_canopy_rate_drifting_with_the_wind_and_lands() {
-    let mut cfg = WorldConfig::default();
-    cfg.wind = WindConfig { speed: 6.0, from_deg: 270.0, gust: None };
+    let cfg = WorldConfig {
+        wind: WindConfig { speed: 6.0, from_deg: 270.0, gust: None },
+        ..WorldConfig::default()
+    };
     let world = World::new(&cfg, 1).unwrap();
     let params = AircraftParams::default();
     let mut ac = Aircraft::new_flying(params.clone(), Point3::new(0.0, 0.0, 100.0), 0.0, 35.0).unwrap();
@@ -213,11 +228,14 @@ fn fuel_burns_and_the_engine_stops_when_empty() {
 
 #[test]
 fn same_inputs_give_bit_identical_trajectories_in_gusts() {
-    let mut cfg = WorldConfig::default();
-    cfg.wind = WindConfig { speed: 4.0, from_deg: 30.0, gust: Some(Default::default()) };
+    let cfg = WorldConfig {
+        wind: WindConfig { speed: 4.0, from_deg: 30.0, gust: Some(Default::default()) },
+        ..WorldConfig::default()
+    };
     let run = |seed| {
         let world = World::new(&cfg, seed).unwrap();
-        let mut ac = Aircraft::new_flying(AircraftParams::default(), Point3::new(0.0, 0.0, 100.0), 0.0, 35.0).unwrap();
+        let mut ac =
+            Aircraft::new_flying(AircraftParams::default(), Point3::new(0.0, 0.0, 100.0), 0.0, 35.0).unwrap();
         let mut ap = Autopilot::new(AutopilotParams::default()).unwrap();
         let end = Waypoint { id: 1, position: Point3::new(3000.0, 3000.0, 100.0) };
         ap.engage(Mode::FlyLeg { start: Point3::new(0.0, 100.0, 0.0), end }, ac.state()).unwrap();

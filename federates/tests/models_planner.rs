@@ -16,11 +16,23 @@ fn seg_point_distance(a: Vector2<f64>, b: Vector2<f64>, c: Vector2<f64>) -> f64 
 /// Checks, independently of the planner, that every edge keeps out of every
 /// inflated obstacle and every turn's fillet fits the edges (R·tan(Δ/2) ≤ half an
 /// edge shared with another turn, all of an edge ending at the goal).
-fn check_path(path: &[Vector2<f64>], course: Vector2<f64>, obstacles: &[(Vector2<f64>, f64)], infl: f64, r: f64) {
+fn check_path(
+    path: &[Vector2<f64>],
+    course: Vector2<f64>,
+    obstacles: &[(Vector2<f64>, f64)],
+    infl: f64,
+    r: f64,
+) {
     for w in path.windows(2) {
         for (c, rad) in obstacles {
             let d = seg_point_distance(w[0], w[1], *c);
-            assert!(d >= rad + infl - 1e-6, "edge {:?}->{:?} passes {d:.2} m from {c:?} (needs {})", w[0], w[1], rad + infl);
+            assert!(
+                d >= rad + infl - 1e-6,
+                "edge {:?}->{:?} passes {d:.2} m from {c:?} (needs {})",
+                w[0],
+                w[1],
+                rad + infl
+            );
         }
     }
     let n = path.len();
@@ -31,7 +43,12 @@ fn check_path(path: &[Vector2<f64>], course: Vector2<f64>, obstacles: &[(Vector2
         let l_out = if i + 2 == n { out.norm() } else { out.norm() / 2.0 };
         let l_in = if i == 0 { f64::INFINITY } else { (path[i] - path[i - 1]).norm() / 2.0 };
         let need = r * (delta / 2.0).tan();
-        assert!(need <= l_out.min(l_in) * (1.0 + 1e-6), "turn {:.1}° at {:?} needs {need:.1} m", delta.to_degrees(), path[i]);
+        assert!(
+            need <= l_out.min(l_in) * (1.0 + 1e-6),
+            "turn {:.1}° at {:?} needs {need:.1} m",
+            delta.to_degrees(),
+            path[i]
+        );
     }
 }
 
@@ -50,7 +67,11 @@ fn cluster() -> Vec<(Vector2<f64>, f64)> {
 }
 
 fn full_path(start: Point3<f64>, wps: &[Point3<f64>], goal: Point3<f64>) -> Vec<Vector2<f64>> {
-    std::iter::once(start).chain(wps.iter().copied()).chain(std::iter::once(goal)).map(|p| p.xy().coords).collect()
+    std::iter::once(start)
+        .chain(wps.iter().copied())
+        .chain(std::iter::once(goal))
+        .map(|p| p.xy().coords)
+        .collect()
 }
 
 #[test]
@@ -64,7 +85,13 @@ fn detour_around_ten_obstacles_is_clear_and_flyable() {
     assert!(!wps.is_empty());
     assert!(wps.iter().all(|w| w.z == 50.0));
     let params = p.params().clone();
-    check_path(&full_path(start, &wps, goal), Vector2::new(0.0, 1.0), &cluster(), params.inflation_m, params.rrt.turn_radius_m);
+    check_path(
+        &full_path(start, &wps, goal),
+        Vector2::new(0.0, 1.0),
+        &cluster(),
+        params.inflation_m,
+        params.rrt.turn_radius_m,
+    );
 }
 
 #[test]
@@ -82,7 +109,10 @@ fn same_seed_same_path_other_seed_other_path() {
 
 #[test]
 fn an_enclosed_goal_is_a_typed_no_path_error() {
-    let params = PlannerParams { rrt: RrtParams { max_iterations: 1500, ..RrtParams::default() }, ..Default::default() };
+    let params = PlannerParams {
+        rrt: RrtParams { max_iterations: 1500, ..RrtParams::default() },
+        ..Default::default()
+    };
     let mut p = RoutePlanner::new(params, 3).unwrap();
     for k in 0..24 {
         let a = k as f64 * std::f64::consts::TAU / 24.0;

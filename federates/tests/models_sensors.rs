@@ -2,13 +2,17 @@
 #![allow(clippy::unwrap_used)]
 
 use cb3a_federates::models::{
-    Aircraft, AircraftParams, Detector, DetectorConfig, GeoFrame, Geodetic, Gps, GpsConfig, GpsError, GpsNoise,
-    ObstacleConfig, ObstacleShape, WindConfig, World, WorldConfig,
+    Aircraft, AircraftParams, Detector, DetectorConfig, GeoFrame, Geodetic, Gps, GpsConfig, GpsError,
+    GpsNoise, ObstacleConfig, ObstacleShape, WindConfig, World, WorldConfig,
 };
 use nalgebra::Point3;
 
 fn mast(id: u32, e: f64, n: f64, radius: f64, height: f64) -> ObstacleConfig {
-    ObstacleConfig { id, name: String::new(), shape: ObstacleShape::Cylinder { centre: [e, n], radius, height } }
+    ObstacleConfig {
+        id,
+        name: String::new(),
+        shape: ObstacleShape::Cylinder { centre: [e, n], radius, height },
+    }
 }
 
 fn world(obstacles: Vec<ObstacleConfig>) -> World {
@@ -17,12 +21,15 @@ fn world(obstacles: Vec<ObstacleConfig>) -> World {
 
 #[test]
 fn noiseless_gps_reports_the_true_state_in_gpsensor_fields() {
-    let mut cfg = WorldConfig::default();
-    cfg.wind = WindConfig { speed: 10.0, from_deg: 270.0, gust: None };
+    let cfg = WorldConfig {
+        wind: WindConfig { speed: 10.0, from_deg: 270.0, gust: None },
+        ..WorldConfig::default()
+    };
     let w = World::new(&cfg, 1).unwrap();
     let frame = GeoFrame::new(Geodetic::new(45.35, -75.9, 90.0)).unwrap();
-    let mut ac = Aircraft::new_flying(AircraftParams::default(), Point3::new(1000.0, -2000.0, 150.0), 0.0, 35.0)
-        .unwrap();
+    let mut ac =
+        Aircraft::new_flying(AircraftParams::default(), Point3::new(1000.0, -2000.0, 150.0), 0.0, 35.0)
+            .unwrap();
     ac.step(&w);
     let mut gps = Gps::new(GpsConfig::default(), 3).unwrap();
     let s = gps.update(0.0, ac.state(), &frame).unwrap();
@@ -48,20 +55,27 @@ fn gps_samples_on_its_own_rate_whatever_the_polling() {
     let mut slow = Gps::new(GpsConfig { rate_hz: 4.0, noise: GpsNoise::default() }, 1).unwrap();
     assert_eq!(slow.update(1.1, ac.state(), &frame).unwrap().time, 1.0);
     assert!(slow.update(1.2, ac.state(), &frame).is_none());
-    assert!(matches!(Gps::new(GpsConfig { rate_hz: 0.0, noise: GpsNoise::default() }, 1), Err(GpsError::BadRate(_))));
+    assert!(matches!(
+        Gps::new(GpsConfig { rate_hz: 0.0, noise: GpsNoise::default() }, 1),
+        Err(GpsError::BadRate(_))
+    ));
 }
 
 #[test]
 fn gps_noise_is_seeded_with_the_configured_spread() {
     let frame = GeoFrame::new(Geodetic::new(10.0, 20.0, 0.0)).unwrap();
-    let ac = Aircraft::new_flying(AircraftParams::default(), Point3::new(0.0, 0.0, 100.0), 0.0, 35.0).unwrap();
+    let ac =
+        Aircraft::new_flying(AircraftParams::default(), Point3::new(0.0, 0.0, 100.0), 0.0, 35.0).unwrap();
     let cfg = GpsConfig {
         rate_hz: 10.0,
         noise: GpsNoise { horizontal_m: 2.0, vertical_m: 4.0, speed_mps: 0.1, angle_deg: 0.5 },
     };
     let alts = |seed| {
         let mut g = Gps::new(cfg.clone(), seed).unwrap();
-        (0..2000).filter_map(|i| g.update(i as f64 * 0.1, ac.state(), &frame)).map(|s| s.altitude).collect::<Vec<_>>()
+        (0..2000)
+            .filter_map(|i| g.update(i as f64 * 0.1, ac.state(), &frame))
+            .map(|s| s.altitude)
+            .collect::<Vec<_>>()
     };
     let (a, b, c) = (alts(5), alts(5), alts(6));
     assert_eq!(a, b);
@@ -90,19 +104,23 @@ fn detector_reports_distance_direction_and_height_of_what_is_ahead() {
 #[test]
 fn obstacles_behind_beyond_range_above_or_hidden_are_not_seen() {
     let w = world(vec![
-        mast(1, 0.0, -100.0, 5.0, 50.0), // behind
-        mast(2, 100.0, -5.0, 3.0, 50.0), // abeam, just behind the wing line
+        mast(1, 0.0, -100.0, 5.0, 50.0),  // behind
+        mast(2, 100.0, -5.0, 3.0, 50.0),  // abeam, just behind the wing line
         mast(3, -50.0, 400.0, 5.0, 50.0), // beyond 300 m
-        mast(4, 0.0, 100.0, 10.0, 50.0), // ahead
-        mast(5, 0.0, 200.0, 5.0, 50.0), // behind mast 4
-        mast(6, 60.0, 60.0, 5.0, 10.0), // below the fan
+        mast(4, 0.0, 100.0, 10.0, 50.0),  // ahead
+        mast(5, 0.0, 200.0, 5.0, 50.0),   // behind mast 4
+        mast(6, 60.0, 60.0, 5.0, 10.0),   // below the fan
     ]);
     let det = Detector::new(DetectorConfig::default()).unwrap();
-    let ids: Vec<u32> = det.scan(&w, &Point3::new(0.0, 0.0, 20.0), 0.0).iter().map(|d| d.obstacle_id).collect();
+    let ids: Vec<u32> =
+        det.scan(&w, &Point3::new(0.0, 0.0, 20.0), 0.0).iter().map(|d| d.obstacle_id).collect();
     assert_eq!(ids, vec![4]);
     // A layer tilted down sees the low one.
-    let tilted = Detector::new(DetectorConfig { elevations_deg: vec![0.0, -10.0], ..DetectorConfig::default() }).unwrap();
-    let ids: Vec<u32> = tilted.scan(&w, &Point3::new(0.0, 0.0, 20.0), 0.0).iter().map(|d| d.obstacle_id).collect();
+    let tilted =
+        Detector::new(DetectorConfig { elevations_deg: vec![0.0, -10.0], ..DetectorConfig::default() })
+            .unwrap();
+    let ids: Vec<u32> =
+        tilted.scan(&w, &Point3::new(0.0, 0.0, 20.0), 0.0).iter().map(|d| d.obstacle_id).collect();
     assert_eq!(ids, vec![6, 4]);
 }
 

@@ -9,7 +9,11 @@ fn world(obstacles: Vec<ObstacleConfig>) -> World {
 }
 
 fn mast(id: u32, e: f64, n: f64, radius: f64, height: f64) -> ObstacleConfig {
-    ObstacleConfig { id, name: format!("mast{id}"), shape: ObstacleShape::Cylinder { centre: [e, n], radius, height } }
+    ObstacleConfig {
+        id,
+        name: format!("mast{id}"),
+        shape: ObstacleShape::Cylinder { centre: [e, n], radius, height },
+    }
 }
 
 #[test]
@@ -87,7 +91,12 @@ fn rotated_building_is_hit_where_its_footprint_is() {
     let b = ObstacleConfig {
         id: 9,
         name: "hangar".into(),
-        shape: ObstacleShape::Building { centre: [0.0, 0.0], half_extents: [50.0, 5.0], yaw_deg: 90.0, height: 20.0 },
+        shape: ObstacleShape::Building {
+            centre: [0.0, 0.0],
+            half_extents: [50.0, 5.0],
+            yaw_deg: 90.0,
+            height: 20.0,
+        },
     };
     let w = world(vec![b]);
     // Yawed 90°, the long side runs north-south: a line 30 m north crosses it.
@@ -132,11 +141,15 @@ fn clearances_measure_distance_to_the_surface() {
 
 #[test]
 fn bad_obstacles_are_typed_errors_naming_the_obstacle() {
-    let err = World::new(&WorldConfig { obstacles: vec![mast(3, 0.0, 0.0, -1.0, 10.0)], ..Default::default() }, 1)
-        .unwrap_err();
+    let err =
+        World::new(&WorldConfig { obstacles: vec![mast(3, 0.0, 0.0, -1.0, 10.0)], ..Default::default() }, 1)
+            .unwrap_err();
     assert!(matches!(&err, WorldError::Obstacle { id: 3, reason } if reason.contains("radius")), "{err}");
     let dup = World::new(
-        &WorldConfig { obstacles: vec![mast(3, 0.0, 0.0, 1.0, 10.0), mast(3, 9.0, 0.0, 1.0, 10.0)], ..Default::default() },
+        &WorldConfig {
+            obstacles: vec![mast(3, 0.0, 0.0, 1.0, 10.0), mast(3, 9.0, 0.0, 1.0, 10.0)],
+            ..Default::default()
+        },
         1,
     )
     .unwrap_err();

@@ -218,8 +218,18 @@ impl Aircraft {
     pub fn new(params: AircraftParams, position: Point3<f64>, heading: f64) -> Result<Self, AircraftError> {
         let p = &params;
         check("rate_hz", p.rate_hz, p.rate_hz > 0.0, "must be > 0")?;
-        check("bank_max_deg", p.bank_max_deg, p.bank_max_deg > 0.0 && p.bank_max_deg < 80.0, "must be in (0, 80)")?;
-        for (name, v) in [("bank_tau", p.bank_tau), ("airspeed_tau", p.airspeed_tau), ("altitude_tau", p.altitude_tau), ("chute_tau", p.chute_tau)] {
+        check(
+            "bank_max_deg",
+            p.bank_max_deg,
+            p.bank_max_deg > 0.0 && p.bank_max_deg < 80.0,
+            "must be in (0, 80)",
+        )?;
+        for (name, v) in [
+            ("bank_tau", p.bank_tau),
+            ("airspeed_tau", p.airspeed_tau),
+            ("altitude_tau", p.altitude_tau),
+            ("chute_tau", p.chute_tau),
+        ] {
             check(name, v, v >= 0.0, "must be >= 0")?;
         }
         for (name, v) in [
@@ -234,7 +244,12 @@ impl Aircraft {
         ] {
             check(name, v, v > 0.0, "must be > 0")?;
         }
-        check("max_airspeed", p.max_airspeed, p.max_airspeed > p.stall_speed * 1.1, "must exceed 1.1 x stall_speed")?;
+        check(
+            "max_airspeed",
+            p.max_airspeed,
+            p.max_airspeed > p.stall_speed * 1.1,
+            "must exceed 1.1 x stall_speed",
+        )?;
         check("fuel_capacity", p.fuel_capacity, p.fuel_capacity >= 0.0, "must be >= 0")?;
         check("fuel_burn", p.fuel_burn, p.fuel_burn >= 0.0, "must be >= 0")?;
         check("heading", heading, true, "must be finite")?;
@@ -249,8 +264,19 @@ impl Aircraft {
             engine_on: true,
             phase: Phase::OnCatapult { launched: false, travelled: 0.0 },
         };
-        let command = AircraftCommand { bank: 0.0, airspeed: p.launch_speed, vertical: Vertical::ClimbRate(p.max_climb_rate) };
-        Ok(Self { bank_max: p.bank_max_deg.to_radians(), dt: 1.0 / p.rate_hz, ticks: 0, state, command, params })
+        let command = AircraftCommand {
+            bank: 0.0,
+            airspeed: p.launch_speed,
+            vertical: Vertical::ClimbRate(p.max_climb_rate),
+        };
+        Ok(Self {
+            bank_max: p.bank_max_deg.to_radians(),
+            dt: 1.0 / p.rate_hz,
+            ticks: 0,
+            state,
+            command,
+            params,
+        })
     }
 
     /// An aircraft already flying straight and level at `airspeed`.
@@ -264,7 +290,11 @@ impl Aircraft {
         a.state.phase = Phase::Flying;
         a.state.airspeed = a.clamp_airspeed(airspeed);
         a.state.ground_velocity = Vector3::new(heading.sin(), heading.cos(), 0.0) * a.state.airspeed;
-        a.command = AircraftCommand { bank: 0.0, airspeed: a.state.airspeed, vertical: Vertical::Altitude(position.z) };
+        a.command = AircraftCommand {
+            bank: 0.0,
+            airspeed: a.state.airspeed,
+            vertical: Vertical::Altitude(position.z),
+        };
         Ok(a)
     }
 

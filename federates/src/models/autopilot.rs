@@ -163,7 +163,12 @@ impl Autopilot {
             if ok && value.is_finite() { Ok(()) } else { Err(AutopilotError::BadParam { name, value, why }) }
         };
         bad("cruise_airspeed", params.cruise_airspeed, params.cruise_airspeed > 0.0, "must be > 0")?;
-        bad("bank_max_deg", params.bank_max_deg, params.bank_max_deg > 0.0 && params.bank_max_deg < 80.0, "must be in (0, 80)")?;
+        bad(
+            "bank_max_deg",
+            params.bank_max_deg,
+            params.bank_max_deg > 0.0 && params.bank_max_deg < 80.0,
+            "must be in (0, 80)",
+        )?;
         bad("course_gain", params.course_gain, params.course_gain > 0.0, "must be > 0")?;
         bad(
             "line_approach_deg",

@@ -121,11 +121,8 @@ impl Gps {
         }
         self.next = k + 1;
         let n = self.config.noise.clone();
-        let offset = Vector3::new(
-            self.gauss(n.horizontal_m),
-            self.gauss(n.horizontal_m),
-            self.gauss(n.vertical_m),
-        );
+        let offset =
+            Vector3::new(self.gauss(n.horizontal_m), self.gauss(n.horizontal_m), self.gauss(n.vertical_m));
         let p: Point3<f64> = state.position + offset;
         let g = frame.to_geodetic(&p);
         let heading = (state.heading.to_degrees() + self.gauss(n.angle_deg)).rem_euclid(360.0);

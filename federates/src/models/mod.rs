@@ -21,10 +21,12 @@ mod wind;
 mod world;
 
 pub use aircraft::{
-    Aircraft, AircraftCommand, AircraftError, AircraftEvent, AircraftParams, AircraftState, G, Phase, Vertical,
-    min_turn_radius,
+    Aircraft, AircraftCommand, AircraftError, AircraftEvent, AircraftParams, AircraftState, G, Phase,
+    Vertical, min_turn_radius,
 };
-pub use autopilot::{Autopilot, AutopilotError, AutopilotOutput, AutopilotParams, Mode, OrbitDirection, Waypoint};
+pub use autopilot::{
+    Autopilot, AutopilotError, AutopilotOutput, AutopilotParams, Mode, OrbitDirection, Waypoint,
+};
 pub use detector::{Detection, Detector, DetectorConfig, DetectorError};
 pub use geo::{GeoError, GeoFrame, Geodetic};
 pub use gps::{Gps, GpsConfig, GpsError, GpsNoise, GpsSample};

@@ -109,7 +109,10 @@ impl Obstacle {
                 positive(id, "radius", *radius)?;
                 positive(id, "height", *height)?;
                 let base = terrain.height_at(centre[0], centre[1]);
-                let pose = Isometry3::from_parts(Vector3::new(centre[0], centre[1], base + height / 2.0).into(), up_y);
+                let pose = Isometry3::from_parts(
+                    Vector3::new(centre[0], centre[1], base + height / 2.0).into(),
+                    up_y,
+                );
                 (pose, Collider::Cylinder(Cylinder::new(height / 2.0, *radius)), base + height)
             }
             ObstacleShape::Building { centre, half_extents, yaw_deg, height } => {
@@ -121,7 +124,10 @@ impl Obstacle {
                 let base = terrain.height_at(centre[0], centre[1]);
                 // Clockwise from north is a negative rotation about ENU up.
                 let yaw = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), -yaw_deg.to_radians());
-                let pose = Isometry3::from_parts(Vector3::new(centre[0], centre[1], base + height / 2.0).into(), yaw);
+                let pose = Isometry3::from_parts(
+                    Vector3::new(centre[0], centre[1], base + height / 2.0).into(),
+                    yaw,
+                );
                 let cuboid = Cuboid::new(Vector3::new(half_extents[0], half_extents[1], height / 2.0));
                 (pose, Collider::Cuboid(cuboid), base + height)
             }
@@ -136,7 +142,15 @@ impl Obstacle {
                 (Isometry3::identity(), Collider::Capsule(cap), za.max(zb) + clearance)
             }
         };
-        let mut ob = Self { id, name: config.name.clone(), spec: config.shape.clone(), top, pose, collider, aabb: Aabb::new_invalid() };
+        let mut ob = Self {
+            id,
+            name: config.name.clone(),
+            spec: config.shape.clone(),
+            top,
+            pose,
+            collider,
+            aabb: Aabb::new_invalid(),
+        };
         ob.aabb = ob.shape().compute_aabb(&pose);
         Ok(ob)
     }

@@ -160,7 +160,8 @@ impl RoutePlanner {
         if !(centre.x.is_finite() && centre.y.is_finite() && radius.is_finite() && top.is_finite()) {
             return;
         }
-        let near = self.obstacles.iter_mut().find(|o| (o.centre - centre).norm() <= self.params.merge_distance_m);
+        let near =
+            self.obstacles.iter_mut().find(|o| (o.centre - centre).norm() <= self.params.merge_distance_m);
         match near {
             Some(o) => {
                 o.sightings += 1;
@@ -241,10 +242,11 @@ impl RoutePlanner {
             return Ok(None);
         }
         self.handled = Some((dest.id, self.version));
-        let (waypoints, kind) = match self.climb_over(position, &dest.position, &blockers, &keepouts, ground_speed) {
-            Some(w) => (w, RouteKind::ClimbOver),
-            None => (self.plan_detour(position, course, &dest.position)?, RouteKind::Detour),
-        };
+        let (waypoints, kind) =
+            match self.climb_over(position, &dest.position, &blockers, &keepouts, ground_speed) {
+                Some(w) => (w, RouteKind::ClimbOver),
+                None => (self.plan_detour(position, course, &dest.position)?, RouteKind::Detour),
+            };
         let update = RouteUpdate { cur_id: dest.id, waypoints, kind, planned_at: time };
         if self.params.planning_delay_s > 0.0 {
             self.pending = Some((time + self.params.planning_delay_s, update));
@@ -303,7 +305,12 @@ impl RoutePlanner {
     /// RRT, at the lower of the two altitudes (keep-outs reach down to the
     /// ground, so flying higher is never less clear). Returns the intermediate
     /// waypoints only, at the start altitude; empty when the line is clear.
-    pub fn plan_detour(&mut self, start: &Point3<f64>, course: f64, goal: &Point3<f64>) -> Result<Vec<Point3<f64>>, PlanError> {
+    pub fn plan_detour(
+        &mut self,
+        start: &Point3<f64>,
+        course: f64,
+        goal: &Point3<f64>,
+    ) -> Result<Vec<Point3<f64>>, PlanError> {
         let keepouts = self.keepouts();
         let rrt = Rrt { params: &self.params.rrt, keepouts: &keepouts, altitude: start.z.min(goal.z) };
         let course_dir = Vector2::new(course.sin(), course.cos());

@@ -145,16 +145,16 @@ impl Recovery {
 
     fn update_timers(&mut self, time: f64) -> Vec<RecoveryAction> {
         let mut actions = Vec::new();
-        if let RecoveryState::EngineCut { at } = self.state {
-            if time >= at + self.params.chute_delay_s {
-                self.state = RecoveryState::ChuteDeployed { at: time };
-                actions.push(RecoveryAction::DeployParachute);
-            }
+        if let RecoveryState::EngineCut { at } = self.state
+            && time >= at + self.params.chute_delay_s
+        {
+            self.state = RecoveryState::ChuteDeployed { at: time };
+            actions.push(RecoveryAction::DeployParachute);
         }
-        if let RecoveryState::ChuteDeployed { at } = self.state {
-            if time >= at + self.params.inflation_s {
-                self.state = RecoveryState::Descending;
-            }
+        if let RecoveryState::ChuteDeployed { at } = self.state
+            && time >= at + self.params.inflation_s
+        {
+            self.state = RecoveryState::Descending;
         }
         actions
     }

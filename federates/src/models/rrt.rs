@@ -34,7 +34,13 @@ pub struct RrtParams {
 
 impl Default for RrtParams {
     fn default() -> Self {
-        Self { step_m: 60.0, turn_radius_m: 175.0, max_iterations: 4000, goal_bias: 0.15, sample_margin_m: 300.0 }
+        Self {
+            step_m: 60.0,
+            turn_radius_m: 175.0,
+            max_iterations: 4000,
+            goal_bias: 0.15,
+            sample_margin_m: 300.0,
+        }
     }
 }
 
@@ -89,7 +95,11 @@ impl Keepout {
         // Cheap 2-D bounding-box rejection first; parry decides the rest.
         let r = self.radius;
         let c = self.centre;
-        if a.x.max(b.x) < c.x - r || a.x.min(b.x) > c.x + r || a.y.max(b.y) < c.y - r || a.y.min(b.y) > c.y + r {
+        if a.x.max(b.x) < c.x - r
+            || a.x.min(b.x) > c.x + r
+            || a.y.max(b.y) < c.y - r
+            || a.y.min(b.y) > c.y + r
+        {
             return false;
         }
         if a.z.min(b.z) > self.top {
@@ -239,14 +249,25 @@ impl Rrt<'_> {
     }
 
     /// start → goal in one edge, when clear and the initial turn fits.
-    fn direct(&self, start: Vector2<f64>, course_dir: Vector2<f64>, goal: Vector2<f64>) -> Option<Vec<Vector2<f64>>> {
+    fn direct(
+        &self,
+        start: Vector2<f64>,
+        course_dir: Vector2<f64>,
+        goal: Vector2<f64>,
+    ) -> Option<Vec<Vector2<f64>>> {
         let v = goal - start;
         let len = v.norm();
         (turn_fits(course_dir, v / len, len, self.params.turn_radius_m) && self.clear(start, goal))
             .then(|| vec![start, goal])
     }
 
-    fn finish(&self, nodes: &[Node], last: usize, goal: Vector2<f64>, course_dir: Vector2<f64>) -> Vec<Vector2<f64>> {
+    fn finish(
+        &self,
+        nodes: &[Node],
+        last: usize,
+        goal: Vector2<f64>,
+        course_dir: Vector2<f64>,
+    ) -> Vec<Vector2<f64>> {
         let mut path = vec![goal];
         let mut i = Some(last);
         while let Some(k) = i {
@@ -262,7 +283,14 @@ impl Rrt<'_> {
 
     /// Room for the turn at `path[j]` given its neighbours: half of each edge
     /// shared with another turn, all of the edge ending at the goal.
-    fn room(&self, path_len: usize, from: Vector2<f64>, at: Vector2<f64>, to_idx: usize, to: Vector2<f64>) -> f64 {
+    fn room(
+        &self,
+        path_len: usize,
+        from: Vector2<f64>,
+        at: Vector2<f64>,
+        to_idx: usize,
+        to: Vector2<f64>,
+    ) -> f64 {
         let l_in = (at - from).norm();
         let l_out = (to - at).norm();
         let out_room = if to_idx + 1 == path_len { l_out } else { l_out / 2.0 };

@@ -130,13 +130,15 @@ mod tests {
     #[test]
     fn gusts_are_seeded_and_vary() {
         let cfg = WindConfig { speed: 5.0, from_deg: 0.0, gust: Some(GustConfig::default()) };
-        let (a, b, c) = (Wind::new(&cfg, 7).unwrap(), Wind::new(&cfg, 7).unwrap(), Wind::new(&cfg, 8).unwrap());
+        let (a, b, c) =
+            (Wind::new(&cfg, 7).unwrap(), Wind::new(&cfg, 7).unwrap(), Wind::new(&cfg, 8).unwrap());
         assert_eq!(a.at(10.0), b.at(10.0));
         assert_ne!(a.at(10.0), c.at(10.0));
         assert_ne!(a.at(10.0), a.at(11.0));
         // RMS over a long window is close to the configured intensity.
         let n = 20_000;
-        let rms = ((0..n).map(|i| (a.at(i as f64 * 0.1) - a.mean()).x.powi(2)).sum::<f64>() / n as f64).sqrt();
+        let rms =
+            ((0..n).map(|i| (a.at(i as f64 * 0.1) - a.mean()).x.powi(2)).sum::<f64>() / n as f64).sqrt();
         assert!((rms - 1.5).abs() < 0.5, "rms {rms}");
     }
 }

@@ -151,13 +151,13 @@ impl World {
             // supports; an `Err` cannot happen and would mean "no contact found".
             let hit =
                 query::cast_shapes(&start, &motion, &ball, ob.pose(), &Vector3::zeros(), ob.shape(), options);
-            if let Ok(Some(h)) = hit {
-                if best.as_ref().is_none_or(|(t, _)| h.time_of_impact < *t) {
-                    best = Some((
-                        h.time_of_impact,
-                        HitTarget::Obstacle { id: ob.id(), name: ob.name().to_string() },
-                    ));
-                }
+            if let Ok(Some(h)) = hit
+                && best.as_ref().is_none_or(|(t, _)| h.time_of_impact < *t)
+            {
+                best = Some((
+                    h.time_of_impact,
+                    HitTarget::Obstacle { id: ob.id(), name: ob.name().to_string() },
+                ));
             }
         }
         best.map(|(fraction, target)| Hit { fraction, target, point: from + motion * fraction })
@@ -172,10 +172,10 @@ impl World {
         let ray = Ray::new(*origin, dir / n);
         let mut best: Option<RayHit> = None;
         for (index, ob) in self.obstacles.iter().enumerate() {
-            if let Some(d) = ob.shape().cast_ray(ob.pose(), &ray, max_distance, true) {
-                if best.as_ref().is_none_or(|b| d < b.distance) {
-                    best = Some(RayHit { index, distance: d });
-                }
+            if let Some(d) = ob.shape().cast_ray(ob.pose(), &ray, max_distance, true)
+                && best.as_ref().is_none_or(|b| d < b.distance)
+            {
+                best = Some(RayHit { index, distance: d });
             }
         }
         best
