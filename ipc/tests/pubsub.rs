@@ -144,3 +144,30 @@ fn big_endian_sender_is_made_right_by_the_receiver() {
     assert_eq!(m.byte_order, ByteOrder::Big);
     assert_eq!(m.value().unwrap(), Value::Struct(vec![Value::Int(-9), Value::Double(2.25)]));
 }
+
+#[test]
+fn large_messages_survive_partial_writes_in_order() {
+    let central = common::private_central();
+    let addr = central.addr().to_string();
+    let mut sub = Module::connect("big-sub", &addr).unwrap();
+    sub.define_msg("BIG", "{int, string}").unwrap();
+    sub.subscribe_queued("BIG").unwrap();
+    let mut publ = Module::connect("big-pub", &addr).unwrap();
+    publ.define_msg("BIG", "{int, string}").unwrap();
+    let big = |i: i64| Value::Struct(vec![Value::Int(i), Value::String("x".repeat(600_000 + i as usize))]);
+    let sender = std::thread::spawn(move || {
+        for i in 0..5 {
+            publ.publish("BIG", &big(i)).unwrap();
+        }
+        publ
+    });
+    let mut got = Vec::new();
+    while got.len() < 5 {
+        assert_ne!(sub.listen(Duration::from_secs(10)).unwrap(), Listen::Timeout);
+        while let Some(m) = sub.take_message() {
+            got.push(m.value().unwrap());
+        }
+    }
+    drop(sender.join().unwrap());
+    assert_eq!(got, (0..5).map(big).collect::<Vec<_>>());
+}

@@ -7,9 +7,8 @@ use std::net::{Ipv4Addr, SocketAddr, SocketAddrV4};
 use std::sync::{Arc, Mutex, PoisonError};
 use std::thread::JoinHandle;
 
-use tokio::io::{AsyncReadExt, AsyncWriteExt};
 use tokio::net::{TcpListener, TcpStream};
-use tokio::sync::{Notify, mpsc, oneshot};
+use tokio::sync::{Notify, oneshot};
 use tracing::{debug, info, warn};
 
 use super::core::{CentralCore, ConnId, Output};
@@ -121,7 +120,82 @@ pub fn start(config: &CentralConfig) -> std::io::Result<CentralHandle> {
 
 struct Shared {
     core: CentralCore,
-    writers: HashMap<ConnId, mpsc::UnboundedSender<Option<Vec<u8>>>>,
+    writers: HashMap<ConnId, Arc<ConnOut>>,
+}
+
+/// The sending side of one connection. Bytes are written straight from the task that
+/// produced them when the socket takes them (the common case: no task hop, no copy);
+/// whatever does not fit waits in `backlog` for the connection's flush task.
+struct ConnOut {
+    stream: Arc<TcpStream>,
+    backlog: Mutex<Vec<u8>>,
+    wake: Notify,
+    closing: std::sync::atomic::AtomicBool,
+}
+
+impl ConnOut {
+    fn send(&self, bytes: &[u8]) {
+        let mut backlog = self.backlog.lock().unwrap_or_else(PoisonError::into_inner);
+        if !backlog.is_empty() {
+            backlog.extend_from_slice(bytes);
+            return;
+        }
+        let mut at = 0;
+        while at < bytes.len() {
+            match self.stream.try_write(bytes.get(at..).unwrap_or_default()) {
+                Ok(n) => at += n,
+                Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => break,
+                Err(_) => {
+                    // The reader sees the same failure and cleans up.
+                    return;
+                }
+            }
+        }
+        if at < bytes.len() {
+            backlog.extend_from_slice(bytes.get(at..).unwrap_or_default());
+            self.wake.notify_one();
+        }
+    }
+
+    fn close(&self) {
+        self.closing.store(true, std::sync::atomic::Ordering::SeqCst);
+        self.wake.notify_one();
+    }
+
+    /// Flushes the backlog whenever woken; returns once closing and flushed. The backlog
+    /// stays non-empty until written, so `send` keeps appending behind it: order holds.
+    async fn flush_task(self: Arc<Self>, reader_done: Arc<Notify>) {
+        loop {
+            self.wake.notified().await;
+            loop {
+                let written = {
+                    let mut backlog = self.backlog.lock().unwrap_or_else(PoisonError::into_inner);
+                    if backlog.is_empty() {
+                        break;
+                    }
+                    match self.stream.try_write(&backlog) {
+                        Ok(n) => {
+                            backlog.drain(..n);
+                            true
+                        }
+                        Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => false,
+                        Err(_) => {
+                            reader_done.notify_one();
+                            return;
+                        }
+                    }
+                };
+                if !written && self.stream.writable().await.is_err() {
+                    reader_done.notify_one();
+                    return;
+                }
+            }
+            if self.closing.load(std::sync::atomic::Ordering::SeqCst) {
+                reader_done.notify_one();
+                return;
+            }
+        }
+    }
 }
 
 impl Shared {
@@ -130,13 +204,13 @@ impl Shared {
             match o {
                 Output::Send { conn, bytes } => {
                     if let Some(w) = self.writers.get(&conn) {
-                        let _ = w.send(Some(bytes));
+                        w.send(&bytes);
                     }
                 }
                 Output::Close { conn, error } => {
                     debug!(conn, ?error, "closing connection");
                     if let Some(w) = self.writers.remove(&conn) {
-                        let _ = w.send(None);
+                        w.close();
                     }
                 }
             }
@@ -166,65 +240,50 @@ async fn accept_loop(listener: TcpListener, shared: Arc<Mutex<Shared>>, mut stop
 
 async fn serve(stream: TcpStream, peer: SocketAddr, shared: Arc<Mutex<Shared>>) {
     let _ = stream.set_nodelay(true);
-    let (mut rd, mut wr) = stream.into_split();
-    let (tx, mut rx) = mpsc::unbounded_channel::<Option<Vec<u8>>>();
+    let stream = Arc::new(stream);
+    let out = Arc::new(ConnOut {
+        stream: stream.clone(),
+        backlog: Mutex::new(Vec::new()),
+        wake: Notify::new(),
+        closing: std::sync::atomic::AtomicBool::new(false),
+    });
     let conn = {
         let mut s = lock(&shared);
         let (conn, boot) = s.core.open();
-        let _ = tx.send(Some(boot));
-        s.writers.insert(conn, tx);
+        out.send(&boot);
+        s.writers.insert(conn, out.clone());
         conn
     };
     debug!(conn, %peer, "accepted");
     let done = Arc::new(Notify::new());
-    let writer_done = done.clone();
-    tokio::spawn(async move {
-        let mut batch = Vec::new();
-        'outer: while let Some(first) = rx.recv().await {
-            let Some(bytes) = first else { break };
-            batch.clear();
-            batch.extend_from_slice(&bytes);
-            // Coalesce whatever else is already queued into one write.
-            let mut closing = false;
-            while let Ok(more) = rx.try_recv() {
-                match more {
-                    Some(b) => batch.extend_from_slice(&b),
-                    None => {
-                        closing = true;
-                        break;
-                    }
-                }
-            }
-            if wr.write_all(&batch).await.is_err() {
-                break 'outer;
-            }
-            if closing {
-                break;
-            }
-        }
-        let _ = wr.shutdown().await;
-        writer_done.notify_one();
-    });
+    tokio::spawn(out.clone().flush_task(done.clone()));
     let mut buf = vec![0u8; 64 * 1024];
     let mut outs = Vec::new();
     loop {
         tokio::select! {
             _ = done.notified() => break,
-            r = rd.read(&mut buf) => match r {
-                Ok(0) | Err(_) => break,
-                Ok(n) => {
-                    let mut s = lock(&shared);
-                    s.core.receive(conn, buf.get(..n).unwrap_or_default(), &mut outs);
-                    s.dispatch(&mut outs);
+            r = stream.readable() => {
+                if r.is_err() {
+                    break;
                 }
-            },
+                match stream.try_read(&mut buf) {
+                    Ok(0) => break,
+                    Ok(n) => {
+                        let mut s = lock(&shared);
+                        s.core.receive(conn, buf.get(..n).unwrap_or_default(), &mut outs);
+                        s.dispatch(&mut outs);
+                    }
+                    Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => {}
+                    Err(_) => break,
+                }
+            }
         }
     }
     let mut s = lock(&shared);
     s.core.closed(conn, &mut outs);
     s.dispatch(&mut outs);
     if let Some(w) = s.writers.remove(&conn) {
-        let _ = w.send(None);
+        w.close();
     }
     debug!(conn, %peer, "connection finished");
 }
