@@ -389,6 +389,8 @@ fn custom_encodings_and_datatype_less_attributes_are_raw_bytes() {
     assert_eq!(v, Value::Record(vec![Value::UInt(2), Value::Bytes(wire[1..].to_vec())]));
     assert_eq!(c.encode(&v).unwrap(), wire);
     assert_eq!(octet_boundary(&m, "Appearance").unwrap(), 4, "the element boundary still counts");
+    assert!(c.has_opaque_parts());
+    assert!(!codec(&m, "HLAoctet").has_opaque_parts());
     for hla13 in ["", "NA"] {
         let raw = codec(&m, hla13);
         assert_eq!(raw.decode(b"any bytes").unwrap(), Value::Bytes(b"any bytes".to_vec()));

@@ -394,6 +394,16 @@ proptest! {
     }
 
     #[test]
+    fn default_values_encode_and_round_trip(ty in ty_strategy()) {
+        let codec = codec_for(&ty);
+        let value = codec.default_value();
+        let bytes = codec.encode(&value).unwrap();
+        prop_assert!(bytes.len() >= codec.min_encoded_size());
+        prop_assert_eq!(codec.decode(&bytes).unwrap(), value);
+        prop_assert!(!codec.has_opaque_parts());
+    }
+
+    #[test]
     fn truncated_encodings_fail((ty, value) in type_and_value()) {
         let codec = codec_for(&ty);
         let bytes = codec.encode(&value).unwrap();

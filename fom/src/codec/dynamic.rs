@@ -77,9 +77,24 @@ impl TypeCodec {
         self.root.boundary
     }
 
-    /// The fewest octets any value of the datatype encodes to.
+    /// A lower bound on the octets any value of the datatype encodes to (padding, which
+    /// depends on the position, is not counted).
     pub fn min_encoded_size(&self) -> usize {
         self.root.min_size
+    }
+
+    /// The simplest value of the datatype: zeros, `false`, empty strings and variable arrays
+    /// at their minimum length, the first alternative a variant's discriminant names (or
+    /// `HLAother`'s). Always encodable, except for a variant declaring no alternative.
+    pub fn default_value(&self) -> Value {
+        default_value(&self.root)
+    }
+
+    /// Whether some part of the datatype has a custom encoding (or no datatype) and is
+    /// therefore carried as raw [`Value::Bytes`] taking the rest of the value: such a part
+    /// round-trips only as the last member, and needs a hand-written codec to be interpreted.
+    pub fn has_opaque_parts(&self) -> bool {
+        has_rest(&self.root)
     }
 
     /// The value as a standalone attribute or parameter value.
@@ -112,6 +127,55 @@ impl TypeCodec {
 /// The octet boundary of a datatype of `model` (1, 2, 4 or 8 for standard types).
 pub fn octet_boundary(model: &ObjectModel, datatype: &str) -> Result<usize, PlanError> {
     Ok(TypeCodec::new(model, datatype)?.octet_boundary())
+}
+
+fn has_rest(node: &Node) -> bool {
+    match &node.kind {
+        Kind::Rest => true,
+        Kind::Array { elem, .. } => has_rest(elem),
+        Kind::Record(fields) => fields.iter().any(|(_, f)| has_rest(f)),
+        Kind::Variant(plan) => plan.alts.iter().filter_map(|a| a.node.as_deref()).any(has_rest),
+        _ => false,
+    }
+}
+
+fn default_value(node: &Node) -> Value {
+    let count = |c: Count| match c {
+        Count::Fixed(n) => n,
+        Count::Variable { min, .. } => min,
+    };
+    match &node.kind {
+        Kind::Int(IntRep { signed: true, .. }) => Value::Int(0),
+        Kind::Int(_) | Kind::OpaqueBasic(1) => Value::UInt(0),
+        Kind::Float { .. } => Value::Float(0.0),
+        Kind::OpaqueBasic(n) => Value::Bytes(vec![0; *n]),
+        Kind::Enum(_) => Value::Enum(0),
+        Kind::Bool(_) => Value::Bool(false),
+        Kind::Ascii(c) | Kind::Unicode(c) => Value::String("\0".repeat(count(*c))),
+        Kind::Octets(c) => Value::Bytes(vec![0; count(*c)]),
+        // Element counts are capped like decoding caps them, so a huge fixed cardinality
+        // cannot exhaust memory here either.
+        Kind::Array { count: c, elem } => {
+            Value::Array(vec![default_value(elem); count(*c).min(MAX_ZERO_SIZE_ELEMENTS)])
+        }
+        Kind::Record(fields) => Value::Record(fields.iter().map(|(_, f)| default_value(f)).collect()),
+        Kind::Variant(plan) => {
+            let named = plan.table.first().copied();
+            // HLAother alone: the smallest non-negative value no enumerator claims.
+            let other = || {
+                let free = (0..).find(|v| plan.table.binary_search_by_key(v, |&(d, _)| d).is_err());
+                plan.other.zip(free).map(|(i, v)| (v, i))
+            };
+            match named.or_else(other) {
+                Some((discriminant, i)) => {
+                    let alternative = plan.alts.get(i).and_then(|a| a.node.as_deref()).map(default_value);
+                    Value::Variant { discriminant, alternative: alternative.map(Box::new) }
+                }
+                None => Value::Variant { discriminant: 0, alternative: None },
+            }
+        }
+        Kind::Rest => Value::Bytes(Vec::new()),
+    }
 }
 
 fn shape(node: &Node, expected: &'static str, found: &Value) -> EncodeError {

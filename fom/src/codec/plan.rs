@@ -92,7 +92,8 @@ impl VariantPlan {
 pub(crate) struct Node {
     pub name: Arc<str>,
     pub boundary: usize,
-    /// Fewest octets any value of this datatype encodes to (bounds counts read from the wire).
+    /// A lower bound on the octets any value encodes to, padding not counted (bounds the
+    /// element counts read from the wire).
     pub min_size: usize,
     pub kind: Kind,
 }
