@@ -220,10 +220,13 @@ impl fmt::Display for BenchReport {
         )?;
         let floor = self.floor.as_secs_f64();
         for r in &self.rows {
-            let ratio = r
-                .median
-                .filter(|_| floor > 0.0)
-                .map_or_else(|| "-".into(), |m| format!("{:.2}", m.as_secs_f64() / floor));
+            // Cost relative to raw TCP: latency / floor RTT, or, for throughput, the time per
+            // message / floor RTT (one-at-a-time delivery needs one exchange per message).
+            let ratio = match (r.median, r.msgs_per_sec) {
+                (Some(m), _) if floor > 0.0 => format!("{:.2}", m.as_secs_f64() / floor),
+                (None, Some(rate)) if floor > 0.0 && rate > 0.0 => format!("{:.2}", 1.0 / rate / floor),
+                _ => "-".into(),
+            };
             let rate = r.msgs_per_sec.map_or_else(|| "-".into(), |v| format!("{v:.0}"));
             writeln!(
                 f,
