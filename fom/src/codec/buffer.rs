@@ -39,7 +39,9 @@ impl Encoder {
     /// Pads with zeros up to the next multiple of `boundary` (1, 2, 4 or 8).
     pub fn align(&mut self, boundary: usize) {
         let pad = padding(self.buf.len(), boundary);
-        self.buf.resize(self.buf.len() + pad, 0);
+        if pad > 0 {
+            self.buf.resize(self.buf.len() + pad, 0);
+        }
     }
 
     pub fn put_u8(&mut self, v: u8) {
@@ -114,7 +116,7 @@ impl<'a> Decoder<'a> {
 
     /// Skips padding up to the next multiple of `boundary`. Padding content is not checked
     /// (senders must write zeros; receivers tolerate anything, as OpenRTI and Pitch do).
-    /// Padding that runs past the end is an error only if something is read after it.
+    /// Padding that runs past the end is an error: an encoder only pads before a member.
     pub fn align(&mut self, boundary: usize) -> Result<(), DecodeError> {
         let pad = padding(self.pos, boundary);
         self.take(pad)?;
@@ -179,5 +181,40 @@ impl<'a> Decoder<'a> {
 
 /// Zero bytes needed after `offset` to reach a multiple of `boundary`.
 pub fn padding(offset: usize, boundary: usize) -> usize {
-    if boundary <= 1 { 0 } else { (boundary - offset % boundary) % boundary }
+    if boundary <= 1 {
+        0
+    } else if boundary.is_power_of_two() {
+        // Every standard boundary: a mask instead of a division, which dominated the
+        // dynamic codec's per-member cost when the boundary is not a compile-time constant.
+        offset.wrapping_neg() & (boundary - 1)
+    } else {
+        (boundary - offset % boundary) % boundary
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn padding_reaches_the_next_multiple() {
+        for boundary in 1..=16 {
+            for offset in 0..64 {
+                let pad = padding(offset, boundary);
+                assert!(pad < boundary, "offset {offset} boundary {boundary}");
+                assert_eq!((offset + pad) % boundary, 0, "offset {offset} boundary {boundary}");
+            }
+        }
+    }
+
+    #[test]
+    fn decoder_reads_are_bounds_checked() {
+        let mut d = Decoder::new(&[1, 2, 3]);
+        assert_eq!(d.get_u16_be().unwrap(), 0x0102);
+        assert!(matches!(d.get_u32_le(), Err(DecodeError::Truncated { at: 2, needed: 4, available: 1 })));
+        assert!(matches!(d.align(4), Err(DecodeError::Truncated { .. })));
+        assert_eq!(d.get_u8().unwrap(), 3);
+        d.finish().unwrap();
+    }
 }
