@@ -31,11 +31,20 @@ pub struct ModuleOptions {
     pub handler_tag: Option<u64>,
     /// Largest frame section accepted from central.
     pub max_section: usize,
+    /// How long a query (connect handshake, first publish of a message) waits for
+    /// central's reply before failing with [`IpcError::NoReply`]; `None` waits forever
+    /// like the C library.
+    pub reply_timeout: Option<Duration>,
 }
 
 impl Default for ModuleOptions {
     fn default() -> Self {
-        ModuleOptions { host_name: None, handler_tag: None, max_section: crate::wire::DEFAULT_MAX_SECTION }
+        ModuleOptions {
+            host_name: None,
+            handler_tag: None,
+            max_section: crate::wire::DEFAULT_MAX_SECTION,
+            reply_timeout: Some(Duration::from_secs(30)),
+        }
     }
 }
 
@@ -100,6 +109,7 @@ pub struct Module {
     write_buf: Vec<u8>,
     /// Socket mode last set, to skip the two syscalls of setting it again.
     mode: ReadMode,
+    reply_timeout: Option<Duration>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -153,6 +163,7 @@ impl Module {
             read_buf: vec![0; 64 * 1024],
             write_buf: Vec::new(),
             mode: ReadMode::Blocking(None),
+            reply_timeout: opts.reply_timeout,
         };
         let host = opts
             .host_name
@@ -177,7 +188,7 @@ impl Module {
                     break id;
                 }
                 Ok(None) => {
-                    let n = self.read_some(None)?;
+                    let n = self.read_for_reply("the bootstrap blob", Instant::now())?;
                     boot.extend_from_slice(self.read_buf.get(..n).unwrap_or_default());
                 }
                 Err(reason) => return Err(crate::error::WireError::BadBootstrap { reason }.into()),
@@ -517,6 +528,7 @@ impl Module {
     fn query_id(&mut self, intent: i32, body: &[u8]) -> Result<Frame, IpcError> {
         self.send(intent, class::QUERY, body)?;
         let want = self.msg_ref;
+        let asked = Instant::now();
         loop {
             while let Some(f) = self.decoder.next_frame()? {
                 if f.header.intent == QUERY_REPLY_INTENT && f.header.msg_ref == want {
@@ -524,12 +536,29 @@ impl Module {
                 }
                 self.stash.push_back(f);
             }
-            let n = self.read_some(None)?;
-            if n == 0 {
-                continue;
-            }
+            let n = self.read_for_reply("a query reply", asked)?;
             let b = self.read_buf.get(..n).unwrap_or_default().to_vec();
             self.decoder.push(&b);
+        }
+    }
+
+    /// Reads while waiting for central to answer; gives up after the reply timeout.
+    fn read_for_reply(&mut self, what: &'static str, since: Instant) -> Result<usize, IpcError> {
+        loop {
+            let left = match self.reply_timeout {
+                None => None,
+                Some(t) => {
+                    let left = t.saturating_sub(since.elapsed());
+                    if left.is_zero() {
+                        return Err(IpcError::NoReply { what, after: t });
+                    }
+                    Some(left)
+                }
+            };
+            let n = self.read_some(left)?;
+            if n > 0 {
+                return Ok(n);
+            }
         }
     }
 

@@ -115,6 +115,8 @@ pub enum IpcError {
     UnknownToCentral(String),
     #[error("central sent something this client cannot interpret: {0}")]
     Unexpected(String),
+    #[error("central did not send {what} within {after:?}")]
+    NoReply { what: &'static str, after: std::time::Duration },
     #[error("bad central address {addr:?}: {reason}")]
     BadAddress { addr: String, reason: String },
 }

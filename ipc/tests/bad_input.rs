@@ -94,3 +94,32 @@ fn format_mismatch_closes_only_that_client_which_then_sees_disconnected() {
     assert!(sub.listen(Duration::from_millis(50)).unwrap() == Listen::Timeout, "bad message was not routed");
     still_served(&mut publ, &mut sub, 4);
 }
+
+/// The client side: a central that says nothing, or sends garbage, gives a typed error
+/// instead of a hang or a panic.
+#[test]
+fn client_reports_silent_or_garbage_central() {
+    use cb3a_ipc::client::ModuleOptions;
+    use std::net::TcpListener;
+    let opts = ModuleOptions { reply_timeout: Some(Duration::from_millis(200)), ..ModuleOptions::default() };
+
+    let silent = TcpListener::bind("127.0.0.1:0").unwrap();
+    let addr = silent.local_addr().unwrap().to_string();
+    let keep = std::thread::spawn(move || {
+        silent.accept().map(|(_s, _)| std::thread::sleep(Duration::from_millis(500))).is_ok()
+    });
+    let err = Module::connect_with("m", &addr, &opts).unwrap_err();
+    assert!(matches!(err, IpcError::NoReply { what: "the bootstrap blob", .. }), "{err}");
+    assert!(keep.join().unwrap());
+
+    let garbage = TcpListener::bind("127.0.0.1:0").unwrap();
+    let addr = garbage.local_addr().unwrap().to_string();
+    let t = std::thread::spawn(move || {
+        let (mut s, _) = garbage.accept().unwrap();
+        s.write_all(&[0xff; 64]).unwrap();
+        std::thread::sleep(Duration::from_millis(300));
+    });
+    let err = Module::connect_with("m", &addr, &opts).unwrap_err();
+    assert!(matches!(err, IpcError::Wire(cb3a_ipc::WireError::BadBootstrap { .. })), "{err}");
+    t.join().unwrap();
+}

@@ -63,8 +63,8 @@ impl CentralHandle {
         self.shutdown();
     }
 
-    /// Blocks until central stops (it only stops through [`CentralHandle::stop`] from a
-    /// clone-free owner, so this is for a foreground `cb3a ipc central`).
+    /// Blocks while central runs: for a foreground `cb3a ipc central`, which then lives
+    /// until the process is interrupted.
     pub fn wait(mut self) {
         if let Some(t) = self.thread.take() {
             let _ = t.join();
