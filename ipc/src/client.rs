@@ -517,10 +517,26 @@ impl Module {
     fn write_frame(&mut self, h: &Header, body: &[u8]) -> Result<(), IpcError> {
         self.write_buf.clear();
         encode_parts(h, &[], body, &mut self.write_buf);
-        self.stream.write_all(&self.write_buf).map_err(|e| match e.kind() {
-            ErrorKind::BrokenPipe | ErrorKind::ConnectionReset => IpcError::Disconnected,
-            _ => IpcError::Io(e),
-        })
+        let mut at = 0;
+        while at < self.write_buf.len() {
+            match self.stream.write(self.write_buf.get(at..).unwrap_or_default()) {
+                Ok(0) => return Err(IpcError::Disconnected),
+                Ok(n) => at += n,
+                // After `listen(ZERO)` the socket is non-blocking; a full send buffer
+                // then means: block until central takes the rest.
+                Err(e) if e.kind() == ErrorKind::WouldBlock => {
+                    self.stream.set_nonblocking(false)?;
+                    self.stream.set_read_timeout(None)?;
+                    self.mode = ReadMode::Blocking(None);
+                }
+                Err(e) if e.kind() == ErrorKind::Interrupted => {}
+                Err(e) if matches!(e.kind(), ErrorKind::BrokenPipe | ErrorKind::ConnectionReset) => {
+                    return Err(IpcError::Disconnected);
+                }
+                Err(e) => return Err(IpcError::Io(e)),
+            }
+        }
+        Ok(())
     }
 
     /// Sends a query and waits for its reply; deliveries arriving meanwhile are kept for

@@ -171,3 +171,31 @@ fn large_messages_survive_partial_writes_in_order() {
     drop(sender.join().unwrap());
     assert_eq!(got, (0..5).map(big).collect::<Vec<_>>());
 }
+
+#[test]
+fn tick_style_polling_then_publishing_large_messages_works() {
+    let central = common::private_central();
+    let addr = central.addr().to_string();
+    let mut a = Module::connect("tick-a", &addr).unwrap();
+    a.define_msg("TICK", "{int, string}").unwrap();
+    a.subscribe_queued("TICK").unwrap();
+    let mut b = Module::connect("tick-b", &addr).unwrap();
+    b.define_msg("TICK", "{int, string}").unwrap();
+    let big = |i: i64| Value::Struct(vec![Value::Int(i), Value::String("y".repeat(8_000_000))]);
+    // listen(ZERO) leaves the socket non-blocking; publishing a message larger than the
+    // socket buffer afterwards must still go out whole.
+    assert_eq!(b.listen(Duration::ZERO).unwrap(), Listen::Timeout);
+    let reader = std::thread::spawn(move || {
+        let mut n = 0;
+        while n < 2 {
+            if let Listen::Handled(k) = a.listen(Duration::from_secs(10)).unwrap() {
+                n += k;
+            }
+        }
+        (a.take_message().unwrap().value().unwrap(), a.take_message().unwrap().value().unwrap())
+    });
+    b.publish("TICK", &big(1)).unwrap();
+    assert_eq!(b.listen(Duration::ZERO).unwrap(), Listen::Timeout);
+    b.publish("TICK", &big(2)).unwrap();
+    assert_eq!(reader.join().unwrap(), (big(1), big(2)));
+}
