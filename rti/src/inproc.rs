@@ -17,6 +17,9 @@ struct Shared {
     wake: Condvar,
     /// Threads blocked in a wait; notifying only then keeps the hot path free of syscalls.
     waiters: AtomicUsize,
+    /// Set when a TCP server serves this RTI too: wakes it to send callbacks that
+    /// in-process federates caused for remote ones.
+    server: OnceLock<Arc<tokio::sync::Notify>>,
 }
 
 /// An RTI embedded in this process. Cloning shares the same RTI.
@@ -54,6 +57,26 @@ impl InProcessRti {
         if self.shared.waiters.load(Ordering::Acquire) > 0 {
             self.shared.wake.notify_all();
         }
+        if let Some(n) = self.shared.server.get() {
+            n.notify_one();
+        }
+    }
+
+    /// Wakes in-process waiters only (the server calls this after serving remote requests).
+    pub(crate) fn notify_local(&self) {
+        if self.shared.waiters.load(Ordering::Acquire) > 0 {
+            self.shared.wake.notify_all();
+        }
+    }
+
+    /// Attaches a server; `None` if another server already serves this RTI.
+    pub(crate) fn attach_server(&self) -> Option<Arc<tokio::sync::Notify>> {
+        let n = Arc::new(tokio::sync::Notify::new());
+        self.shared.server.set(n.clone()).ok().map(|()| n)
+    }
+
+    pub(crate) fn lock_core(&self) -> Result<MutexGuard<'_, Core>, RtiError> {
+        self.lock()
     }
 
     pub(crate) fn connect(&self) -> Result<InProcLink, RtiError> {

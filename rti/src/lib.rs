@@ -17,5 +17,8 @@ pub use callback::Callback;
 pub use endpoint::Endpoint;
 pub use error::RtiError;
 pub use inproc::InProcessRti;
-pub use server::{ServerConfig, ServerHandle, run_server, serve, spawn_server, spawn_server_with};
+pub use server::{
+    ServerConfig, ServerHandle, run_server, serve, serve_rti, spawn_server, spawn_server_for,
+    spawn_server_with,
+};
 pub use types::*;

@@ -3,17 +3,19 @@
 
 use std::collections::BTreeMap;
 use std::net::SocketAddr;
+use std::sync::Arc;
 use std::thread::JoinHandle;
 use std::time::Duration;
 
 use tokio::io::{AsyncReadExt, AsyncWriteExt};
 use tokio::net::tcp::{OwnedReadHalf, OwnedWriteHalf};
 use tokio::net::{TcpListener, TcpStream};
-use tokio::sync::{mpsc, oneshot};
+use tokio::sync::{Notify, mpsc, oneshot};
 
-use crate::core::{ConnId, Core};
+use crate::core::{ConnId, Core, FomSource, Request, load_fom};
 use crate::endpoint::Endpoint;
 use crate::error::RtiError;
+use crate::inproc::InProcessRti;
 use crate::wire::{self, DEFAULT_MAX_FRAME, FrameReader, PROTOCOL_VERSION, encode_frame, pb};
 
 /// Server settings.
@@ -39,14 +41,62 @@ impl Default for ServerConfig {
 
 enum Event {
     Open { writer: mpsc::UnboundedSender<Vec<u8>>, kill: oneshot::Sender<()>, reply: oneshot::Sender<ConnId> },
-    Frames(ConnId, Vec<pb::ClientFrame>),
+    Frames(ConnId, Vec<Inbound>),
     Close(ConnId, String),
 }
 
-/// Serves RTI connections on `listener` until the task is dropped.
+/// A decoded frame, ready for the actor.
+enum Inbound {
+    Request(u64, Request),
+    /// Failed before reaching the core (a FOM that does not parse): answer with this error.
+    Failed(u64, RtiError),
+    /// Not a valid request: the connection is closed with this reason.
+    Malformed(String),
+}
+
+/// Decodes one frame. FOM modules are parsed here, on a blocking thread, so a large or
+/// bad FOM never stalls the actor that serves everyone else.
+async fn inbound(frame: pb::ClientFrame) -> Inbound {
+    let id = frame.id;
+    let req = match frame.body {
+        None => return Inbound::Malformed("frame without a body".into()),
+        Some(body) => match wire::request_from_pb(body) {
+            Ok(r) => r,
+            Err(reason) => return Inbound::Malformed(reason),
+        },
+    };
+    match req {
+        Request::CreateFederationExecution { name, fom: FomSource::Modules(mods), options } => {
+            match tokio::task::spawn_blocking(move || load_fom(&mods)).await {
+                Ok(Ok(model)) => Inbound::Request(
+                    id,
+                    Request::CreateFederationExecution { name, fom: FomSource::Model(model), options },
+                ),
+                Ok(Err(e)) => Inbound::Failed(id, e),
+                Err(e) => Inbound::Failed(id, RtiError::RTIinternalError(format!("FOM parser failed: {e}"))),
+            }
+        }
+        other => Inbound::Request(id, other),
+    }
+}
+
+/// Serves a fresh RTI on `listener` until the task is dropped.
 pub async fn serve(listener: TcpListener, config: ServerConfig) -> Result<(), RtiError> {
+    serve_rti(listener, config, InProcessRti::new()).await
+}
+
+/// Serves `rti` on `listener`: TCP federates join the same federations as the
+/// in-process federates of `rti`. One server per RTI.
+pub async fn serve_rti(
+    listener: TcpListener,
+    config: ServerConfig,
+    rti: InProcessRti,
+) -> Result<(), RtiError> {
+    let wake = rti
+        .attach_server()
+        .ok_or_else(|| RtiError::RTIinternalError("this in-process RTI is already served over TCP".into()))?;
     let (tx, rx) = mpsc::unbounded_channel();
-    tokio::spawn(actor(rx));
+    tokio::spawn(actor(rti, wake, rx));
     loop {
         let (stream, peer) = listener
             .accept()
@@ -134,7 +184,16 @@ async fn read_frames(
         let mut frames = Vec::new();
         loop {
             match reader.next::<pb::ClientFrame>() {
-                Ok(Some(f)) => frames.push(f),
+                Ok(Some(f)) => {
+                    let item = inbound(f).await;
+                    let bad = matches!(item, Inbound::Malformed(_));
+                    frames.push(item);
+                    if bad {
+                        // The actor closes the connection when it reaches this item.
+                        let _ = tx.send(Event::Frames(conn, frames));
+                        return Ok(());
+                    }
+                }
                 Ok(None) => break,
                 Err(e) => {
                     if !frames.is_empty() {
@@ -177,14 +236,25 @@ struct Peer {
     out: Vec<u8>,
 }
 
-async fn actor(mut rx: mpsc::UnboundedReceiver<Event>) {
-    let mut core = Core::new();
+async fn actor(rti: InProcessRti, wake: Arc<Notify>, mut rx: mpsc::UnboundedReceiver<Event>) {
     let mut peers: BTreeMap<ConnId, Peer> = BTreeMap::new();
-    while let Some(ev) = rx.recv().await {
-        let mut next = Some(ev);
+    loop {
+        let mut next = tokio::select! {
+            ev = rx.recv() => match ev {
+                Some(ev) => Some(ev),
+                None => return,
+            },
+            // In-process federates queued callbacks for remote ones.
+            () = wake.notified() => None,
+        };
+        let Ok(mut guard) = rti.lock_core() else {
+            tracing::error!("in-process RTI lock poisoned; server stops");
+            return;
+        };
+        let core = &mut *guard;
         let mut budget = 256;
         while let Some(ev) = next.take() {
-            handle_event(&mut core, &mut peers, ev);
+            handle_event(core, &mut peers, ev);
             budget -= 1;
             if budget > 0 {
                 next = rx.try_recv().ok();
@@ -199,6 +269,8 @@ async fn actor(mut rx: mpsc::UnboundedReceiver<Event>) {
                 encode_frame(&frame, &mut peer.out);
             }
         }
+        drop(guard);
+        rti.notify_local();
         for peer in peers.values_mut() {
             if !peer.out.is_empty() {
                 let _ = peer.writer.send(std::mem::take(&mut peer.out));
@@ -224,18 +296,14 @@ fn handle_event(core: &mut Core, peers: &mut BTreeMap<ConnId, Peer>, ev: Event) 
             }
         }
         Event::Frames(conn, frames) => {
-            for frame in frames {
+            for item in frames {
                 if !peers.contains_key(&conn) {
                     return;
                 }
-                let id = frame.id;
-                let req = match frame.body {
-                    None => Err("frame without a body".to_string()),
-                    Some(body) => wire::request_from_pb(body),
-                };
-                let req = match req {
-                    Ok(r) => r,
-                    Err(reason) => {
+                let (id, result) = match item {
+                    Inbound::Request(id, req) => (id, core.handle(conn, req)),
+                    Inbound::Failed(id, e) => (id, Err(e)),
+                    Inbound::Malformed(reason) => {
                         tracing::warn!(conn = conn.0, %reason, "protocol error; closing the connection");
                         if let Some(mut p) = peers.remove(&conn) {
                             if !p.out.is_empty() {
@@ -249,7 +317,6 @@ fn handle_event(core: &mut Core, peers: &mut BTreeMap<ConnId, Peer>, ev: Event) 
                         return;
                     }
                 };
-                let result = core.handle(conn, req);
                 if id == 0 && result.is_ok() {
                     continue;
                 }
@@ -325,6 +392,15 @@ pub fn spawn_server(addr: &str) -> Result<ServerHandle, RtiError> {
 
 /// As [`spawn_server`] with explicit settings.
 pub fn spawn_server_with(addr: &str, config: ServerConfig) -> Result<ServerHandle, RtiError> {
+    spawn_server_for(addr, config, InProcessRti::new())
+}
+
+/// Serves an existing in-process RTI over TCP too (mixed local and remote federates).
+pub fn spawn_server_for(
+    addr: &str,
+    config: ServerConfig,
+    rti: InProcessRti,
+) -> Result<ServerHandle, RtiError> {
     let std_listener = std::net::TcpListener::bind(addr)
         .map_err(|e| RtiError::ConnectionFailed { reason: format!("bind {addr}: {e}") })?;
     std_listener.set_nonblocking(true).map_err(|e| RtiError::ConnectionFailed { reason: e.to_string() })?;
@@ -347,7 +423,7 @@ pub fn spawn_server_with(addr: &str, config: ServerConfig) -> Result<ServerHandl
                     }
                 };
                 tokio::select! {
-                    r = serve(listener, config) => if let Err(e) = r { tracing::error!(error = %e, "RTI server stopped") },
+                    r = serve_rti(listener, config, rti) => if let Err(e) = r { tracing::error!(error = %e, "RTI server stopped") },
                     _ = stop_rx => {}
                 }
             });

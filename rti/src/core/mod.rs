@@ -26,6 +26,11 @@ use federation::Federation;
 use fom::FomTables;
 use outbox::Outbox;
 
+/// Parses and merges FOM modules (with the standard MIM) as creation does.
+pub fn load_fom(modules: &[crate::types::FomModule]) -> Result<Arc<cb3a_fom::ObjectModel>, RtiError> {
+    fom::load_modules(modules).map(Arc::new)
+}
+
 #[derive(Debug, Default)]
 struct Conn {
     open: bool,

@@ -122,3 +122,68 @@ mod tests {
         assert!(matches!(r.next::<pb::Hello>(), Err(FrameError::Decode(_))));
     }
 }
+
+/// The worked example of docs/protocol.md, byte for byte.
+#[cfg(test)]
+mod documented_bytes {
+    use super::*;
+    use crate::wire::pb;
+    use prost::bytes::Bytes;
+
+    fn hex(b: &[u8]) -> String {
+        b.iter().map(|x| format!("{x:02x}")).collect::<Vec<_>>().join(" ")
+    }
+
+    fn frame<M: Message>(m: &M) -> String {
+        let mut v = Vec::new();
+        encode_frame(m, &mut v);
+        hex(&v)
+    }
+
+    #[test]
+    fn protocol_md_examples() {
+        use pb::client_frame::Body;
+        let hello = pb::ClientFrame {
+            id: 0,
+            body: Some(Body::Hello(pb::Hello { protocol_version: 1, client_name: "py".into() })),
+        };
+        let join = pb::ClientFrame {
+            id: 1,
+            body: Some(Body::JoinFederationExecution(pb::JoinFederationExecution {
+                federate_name: "a".into(),
+                federate_type: "t".into(),
+                federation: "f".into(),
+            })),
+        };
+        let update = pb::ClientFrame {
+            id: 0,
+            body: Some(Body::UpdateAttributeValues(pb::UpdateAttributeValues {
+                object: 1,
+                values: vec![pb::HandleValue { handle: 2, value: Bytes::from_static(b"\x01\x02") }],
+                tag: Bytes::new(),
+                time: Some(1000),
+            })),
+        };
+        let joined = pb::ServerFrame {
+            body: Some(pb::server_frame::Body::Response(pb::Response {
+                id: 1,
+                result: Some(pb::response::Result::Federate(1)),
+            })),
+        };
+        let welcome = pb::ServerFrame {
+            body: Some(pb::server_frame::Body::Welcome(pb::Welcome {
+                protocol_version: 1,
+                server_name: "r".into(),
+            })),
+        };
+        let out = [frame(&hello), frame(&welcome), frame(&join), frame(&joined), frame(&update)];
+        let want = [
+            "08 12 06 08 01 12 02 70 79",
+            "07 0a 05 08 01 12 01 72",
+            "0d 08 01 6a 09 0a 01 61 12 01 74 1a 01 66",
+            "06 1a 04 08 01 28 01",
+            "10 82 02 0d 08 01 12 06 08 02 12 02 01 02 20 d0 0f",
+        ];
+        assert_eq!(out, want);
+    }
+}

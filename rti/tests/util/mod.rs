@@ -222,16 +222,39 @@ pub fn handles(rti: &mut RtiAmbassador) -> Handles {
     }
 }
 
-/// Creates `name` on `ep`: with the hand-built model in-process, as XML over TCP.
+/// In-process RTIs that TCP test servers serve, by server address.
+static BACKING: std::sync::Mutex<Vec<(String, InProcessRti)>> = std::sync::Mutex::new(Vec::new());
+
+/// A TCP server on 127.0.0.1:0 over its own in-process RTI (registered for [`create`]).
+pub fn tcp_server() -> ServerHandle {
+    let rti = InProcessRti::new();
+    let s = spawn_server_for("127.0.0.1:0", ServerConfig::default(), rti.clone()).unwrap();
+    BACKING.lock().unwrap().push((s.local_addr().to_string(), rti));
+    s
+}
+
+/// Creates `name` on `ep` from the hand-built model: directly in-process, or through the
+/// in-process RTI behind a [`tcp_server`]; otherwise as XML over TCP.
 pub fn create(ep: &Endpoint, name: &str, options: FederationOptions) {
-    let mut a = RtiAmbassador::connect(ep).unwrap();
-    match ep {
-        Endpoint::InProcess(_) => a.create_federation_execution_with_model(name, model(), options).unwrap(),
-        Endpoint::Tcp(_) => a
-            .create_federation_execution_with(name, &[FomModule::new("rti-test.xml", FOM_XML)], options)
-            .unwrap(),
+    let backing = match ep {
+        Endpoint::InProcess(_) => Some(ep.clone()),
+        Endpoint::Tcp(addr) => {
+            BACKING.lock().unwrap().iter().find(|(a, _)| a == addr).map(|(_, rti)| Endpoint::in_process(rti))
+        }
+    };
+    match backing {
+        Some(local) => {
+            let mut a = RtiAmbassador::connect(&local).unwrap();
+            a.create_federation_execution_with_model(name, model(), options).unwrap();
+            a.disconnect().unwrap();
+        }
+        None => {
+            let mut a = RtiAmbassador::connect(ep).unwrap();
+            a.create_federation_execution_with(name, &[FomModule::new("rti-test.xml", FOM_XML)], options)
+                .unwrap();
+            a.disconnect().unwrap();
+        }
     }
-    a.disconnect().unwrap();
 }
 
 pub fn bytes(b: &[u8]) -> prost::bytes::Bytes {
