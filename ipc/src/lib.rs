@@ -20,7 +20,7 @@ pub mod value;
 pub mod wire;
 
 pub use central::{CentralConfig, CentralHandle, start as start_central};
-pub use client::{Message, Module, ModuleOptions};
+pub use client::{Listen, Message, Module, ModuleOptions};
 pub use error::{FormatError, IpcError, MarshalError, ProtocolError, WireError};
 pub use format::{Format, FormatRegistry, Prim, parse_format};
 pub use value::{Value, marshal, marshal_to_vec, unmarshal};
