@@ -199,6 +199,19 @@ fn repeated_detections_of_one_mast_merge_into_one_entry_covering_it() {
 }
 
 #[test]
+fn non_finite_inputs_are_typed_errors() {
+    let mut p = planner(1);
+    let err =
+        p.plan_detour(&Point3::new(f64::NAN, 0.0, 50.0), 0.0, &Point3::new(0.0, 2000.0, 50.0)).unwrap_err();
+    assert_eq!(err, PlanError::NonFinite("start"));
+    p.set_destination(Waypoint { id: 1, position: Point3::new(0.0, 100.0, 50.0) });
+    assert!(matches!(
+        p.update(0.0, &Point3::new(0.0, 0.0, f64::INFINITY), 0.0, 35.0),
+        Err(PlanError::NonFinite(_))
+    ));
+}
+
+#[test]
 fn bad_planner_params_are_typed_errors() {
     let bad = PlannerParams { rrt: RrtParams { step_m: 0.0, ..RrtParams::default() }, ..Default::default() };
     assert!(matches!(RoutePlanner::new(bad, 1), Err(PlanError::BadParam { name: "rrt.step_m", .. })));

@@ -55,6 +55,8 @@ fn gps_samples_on_its_own_rate_whatever_the_polling() {
     let mut slow = Gps::new(GpsConfig { rate_hz: 4.0, noise: GpsNoise::default() }, 1).unwrap();
     assert_eq!(slow.update(1.1, ac.state(), &frame).unwrap().time, 1.0);
     assert!(slow.update(1.2, ac.state(), &frame).is_none());
+    // A poll far in the future answers at once with the fix due then.
+    assert_eq!(slow.update(1e9 + 0.3, ac.state(), &frame).unwrap().time, 1e9 + 0.25);
     assert!(matches!(
         Gps::new(GpsConfig { rate_hz: 0.0, noise: GpsNoise::default() }, 1),
         Err(GpsError::BadRate(_))

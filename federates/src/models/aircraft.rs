@@ -253,6 +253,10 @@ impl Aircraft {
         check("fuel_capacity", p.fuel_capacity, p.fuel_capacity >= 0.0, "must be >= 0")?;
         check("fuel_burn", p.fuel_burn, p.fuel_burn >= 0.0, "must be >= 0")?;
         check("heading", heading, true, "must be finite")?;
+        for (name, v) in [("position.x", position.x), ("position.y", position.y), ("position.z", position.z)]
+        {
+            check(name, v, true, "must be finite")?;
+        }
         let state = AircraftState {
             position,
             heading,

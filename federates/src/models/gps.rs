@@ -115,10 +115,13 @@ impl Gps {
         if due(self.next) > time + 1e-9 {
             return None;
         }
-        let mut k = self.next;
-        while due(k + 1) <= time + 1e-9 {
-            k += 1;
+        // Latest grid instant not after `time`, computed directly so a late or
+        // far-future poll costs the same as a timely one.
+        let mut k = ((time + 1e-9) * rate).floor().max(0.0) as u64;
+        if due(k) > time + 1e-9 {
+            k = k.saturating_sub(1);
         }
+        let k = k.max(self.next);
         self.next = k + 1;
         let n = self.config.noise.clone();
         let offset =

@@ -232,6 +232,10 @@ impl RoutePlanner {
             }
             return Ok(self.pending.take().map(|(_, u)| u));
         }
+        if !(position.coords.iter().all(|c| c.is_finite()) && course.is_finite() && ground_speed.is_finite())
+        {
+            return Err(PlanError::NonFinite("position update"));
+        }
         let Some(dest) = self.destination else { return Ok(None) };
         if self.handled == Some((dest.id, self.version)) {
             return Ok(None);
@@ -311,6 +315,9 @@ impl RoutePlanner {
         course: f64,
         goal: &Point3<f64>,
     ) -> Result<Vec<Point3<f64>>, PlanError> {
+        if !(start.z.is_finite() && goal.z.is_finite()) {
+            return Err(PlanError::NonFinite("altitude"));
+        }
         let keepouts = self.keepouts();
         let rrt = Rrt { params: &self.params.rrt, keepouts: &keepouts, altitude: start.z.min(goal.z) };
         let course_dir = Vector2::new(course.sin(), course.cos());

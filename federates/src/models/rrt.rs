@@ -56,6 +56,9 @@ pub enum PlanError {
     /// The tree did not reach the goal.
     #[error("no route found after {0} RRT iterations")]
     NoPath(usize),
+    /// A start, goal or course is not a finite number.
+    #[error("planner input {0} is not finite")]
+    NonFinite(&'static str),
     /// A parameter is out of range.
     #[error("planner parameter {name} = {value} is invalid: {why}")]
     BadParam {
@@ -179,6 +182,16 @@ impl Rrt<'_> {
         rng: &mut ChaCha8Rng,
     ) -> Result<Vec<Vector2<f64>>, PlanError> {
         let p = self.params;
+        let finite = |v: Vector2<f64>| v.x.is_finite() && v.y.is_finite();
+        if !finite(start) {
+            return Err(PlanError::NonFinite("start"));
+        }
+        if !finite(goal) {
+            return Err(PlanError::NonFinite("goal"));
+        }
+        if !finite(course_dir) {
+            return Err(PlanError::NonFinite("course"));
+        }
         if self.keepouts.iter().any(|k| k.contains(&self.at(start))) {
             return Err(PlanError::StartBlocked(start.x, start.y));
         }
