@@ -157,3 +157,32 @@ fn bad_obstacles_are_typed_errors_naming_the_obstacle() {
     let bad_kind: Result<WorldConfig, _> = toml::from_str("[[obstacles]]\nid = 1\nkind = \"pyramid\"\n");
     assert!(bad_kind.is_err());
 }
+
+/// Segment-to-point distance in the horizontal plane, computed independently of parry.
+fn seg_dist(a: (f64, f64), b: (f64, f64), c: (f64, f64)) -> f64 {
+    let (abx, aby) = (b.0 - a.0, b.1 - a.1);
+    let len2 = abx * abx + aby * aby;
+    let t = if len2 > 0.0 { (((c.0 - a.0) * abx + (c.1 - a.1) * aby) / len2).clamp(0.0, 1.0) } else { 0.0 };
+    ((a.0 + abx * t - c.0).powi(2) + (a.1 + aby * t - c.1).powi(2)).sqrt()
+}
+
+proptest::proptest! {
+    /// Level sweeps of any length past a mast hit it exactly when the path comes
+    /// within mast radius + sphere radius of its axis: nothing tunnels.
+    #[test]
+    fn level_sweeps_hit_a_mast_iff_they_pass_within_reach(
+        ax in -500.0f64..500.0, ay in -500.0f64..500.0, bx in -500.0f64..500.0, by in -500.0f64..500.0,
+        z in 5.0f64..90.0, mast_r in 0.2f64..5.0, ball_r in 0.5f64..2.0,
+    ) {
+        let w = world(vec![mast(1, 0.0, 0.0, mast_r, 100.0)]);
+        let reach = mast_r + ball_r;
+        let d = seg_dist((ax, ay), (bx, by), (0.0, 0.0));
+        proptest::prop_assume!((d - reach).abs() > 1e-3);
+        let hit = w.sweep(&Point3::new(ax, ay, z), &Point3::new(bx, by, z), ball_r);
+        proptest::prop_assert_eq!(hit.is_some(), d < reach, "d {} reach {} hit {:?}", d, reach, hit);
+        if let Some(h) = hit {
+            let c = w.clearances_from_point(&h.point);
+            proptest::prop_assert!((c[0].distance - ball_r).abs() < 1e-3, "contact at {:?}", c);
+        }
+    }
+}

@@ -22,7 +22,8 @@ use serde::Deserialize;
 pub struct RrtParams {
     /// Extension step D (m).
     pub step_m: f64,
-    /// Turn radius R the path must respect (m); use the aircraft's minimum turn radius.
+    /// Turn radius R the path must respect (m): at least the aircraft's minimum turn
+    /// radius at cruise (the default is 1.1 x that of the default airframe at 35 m/s).
     pub turn_radius_m: f64,
     /// Samples tried before giving up.
     pub max_iterations: usize,
@@ -36,7 +37,7 @@ impl Default for RrtParams {
     fn default() -> Self {
         Self {
             step_m: 60.0,
-            turn_radius_m: 175.0,
+            turn_radius_m: 200.0,
             max_iterations: 4000,
             goal_bias: 0.15,
             sample_margin_m: 300.0,
