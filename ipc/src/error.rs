@@ -18,6 +18,10 @@ pub enum FormatError {
         "format {format:?}: variable array <..:{field}> must sit in a struct whose field {field} is an integer"
     )]
     BadVarArrayField { format: String, field: u32 },
+    #[error(
+        "format {format:?}: fixed array dimensions {dims:?} at byte {at} must be 1.. with at most 2^24 elements"
+    )]
+    BadDimensions { format: String, at: usize, dims: Vec<u32> },
     #[error("format {format:?}: named formats nest deeper than {limit} (a cycle?)")]
     TooDeep { format: String, limit: usize },
 }

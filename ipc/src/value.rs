@@ -234,7 +234,7 @@ fn put_value(
             _ => Err(mismatch(path, fmt, v)),
         },
         Format::FixedArray { elem, dims } => {
-            let want: usize = dims.iter().map(|d| *d as usize).product();
+            let want = dims.iter().fold(1usize, |a, d| a.saturating_mul(*d as usize));
             put_array(w, fmt, elem, v, want, path)
         }
         Format::VarArray { elem, fields } => {
@@ -445,9 +445,10 @@ fn get_var_array(
 
 fn get_items(r: &mut Reader<'_>, elem: &Format, n: usize, path: &Path<'_>) -> Result<Value, MarshalError> {
     // Refuse counts the remaining bytes cannot possibly hold before allocating for them.
+    // Every parsed format takes at least one byte per element, so this bounds the work.
     let min = elem.min_wire_size().max(1) as u128;
     let left = (r.bytes.len() - r.pos) as u128;
-    if (n as u128) * min > left && elem.min_wire_size() > 0 {
+    if (n as u128) * min > left {
         return Err(MarshalError::Truncated {
             path: path.to_string(),
             offset: r.pos,

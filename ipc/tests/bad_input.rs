@@ -123,3 +123,25 @@ fn client_reports_silent_or_garbage_central() {
     assert!(matches!(err, IpcError::Wire(cb3a_ipc::WireError::BadBootstrap { .. })), "{err}");
     t.join().unwrap();
 }
+
+#[test]
+fn unparsable_format_in_register_message_closes_only_that_client() {
+    let central = common::private_central();
+    let addr = central.addr().to_string();
+    let (mut publ, mut sub) = good_pair(&addr);
+    let mut bad = RawClient::connect(&addr);
+    // x_ipc_registerMessageMsg {string name, int class, string transport, string user}
+    let mut body = Vec::new();
+    for s in ["EVIL"] {
+        body.extend_from_slice(&(s.len() as i32).to_le_bytes());
+        body.extend_from_slice(s.as_bytes());
+    }
+    body.extend_from_slice(&15i32.to_le_bytes());
+    for s in ["{int, <byte:1>}", "[int:0]"] {
+        body.extend_from_slice(&(s.len() as i32).to_le_bytes());
+        body.extend_from_slice(s.as_bytes());
+    }
+    bad.send(168, 0x2200_0006, &body);
+    assert!(bad.closed_by_central());
+    still_served(&mut publ, &mut sub, 5);
+}

@@ -166,7 +166,7 @@ impl Format {
             Format::Prim(p) => p.wire_size().unwrap_or(1),
             Format::Struct(fs) => fs.iter().map(Format::min_wire_size).sum(),
             Format::FixedArray { elem, dims } => {
-                let n: usize = dims.iter().map(|d| *d as usize).product();
+                let n = dims.iter().fold(1usize, |a, d| a.saturating_mul(*d as usize));
                 n.saturating_mul(elem.min_wire_size())
             }
             Format::VarArray { .. } => 4,

@@ -4,6 +4,8 @@ use super::{Format, FormatRegistry, Prim};
 use crate::error::FormatError;
 
 const MAX_DEPTH: usize = 64;
+/// Largest element count of one fixed array.
+const MAX_FIXED_ELEMENTS: u64 = 1 << 24;
 
 /// Parses a format string that uses no named formats.
 pub fn parse_format(text: &str) -> Result<Format, FormatError> {
@@ -131,7 +133,14 @@ impl<'a> Parser<'a> {
                 self.pos += 1;
                 let elem = self.format()?;
                 self.expect(':', "':' before the array dimensions")?;
+                let at = self.pos;
                 let dims = self.numbers(']')?;
+                // Zero or enormous dimensions would let a tiny body describe unbounded work
+                // for the unmarshaller; IPC has no use for either.
+                let total = dims.iter().try_fold(1u64, |a, d| a.checked_mul(u64::from(*d)));
+                if dims.contains(&0) || total.is_none_or(|t| t > MAX_FIXED_ELEMENTS) {
+                    return Err(FormatError::BadDimensions { format: self.text.to_string(), at, dims });
+                }
                 Ok(Format::FixedArray { elem: Box::new(elem), dims })
             }
             Some('<') => {
@@ -288,6 +297,8 @@ mod tests {
         ));
         assert!(matches!(parse_format("<int:1>"), Err(FormatError::BadVarArrayField { .. })));
         assert!(matches!(parse_format("[int:99999999999]"), Err(FormatError::BadNumber { .. })));
+        assert!(matches!(parse_format("[int:0]"), Err(FormatError::BadDimensions { .. })));
+        assert!(matches!(parse_format("[int:65536,65536]"), Err(FormatError::BadDimensions { .. })));
         let deep = "*".repeat(100) + "int";
         assert!(matches!(parse_format(&deep), Err(FormatError::TooDeep { .. })));
     }
