@@ -131,11 +131,8 @@ fn unparsable_format_in_register_message_closes_only_that_client() {
     let (mut publ, mut sub) = good_pair(&addr);
     let mut bad = RawClient::connect(&addr);
     // x_ipc_registerMessageMsg {string name, int class, string transport, string user}
-    let mut body = Vec::new();
-    for s in ["EVIL"] {
-        body.extend_from_slice(&(s.len() as i32).to_le_bytes());
-        body.extend_from_slice(s.as_bytes());
-    }
+    let mut body = 4i32.to_le_bytes().to_vec();
+    body.extend_from_slice(b"EVIL");
     body.extend_from_slice(&15i32.to_le_bytes());
     for s in ["{int, <byte:1>}", "[int:0]"] {
         body.extend_from_slice(&(s.len() as i32).to_le_bytes());
