@@ -104,6 +104,9 @@ fn is(head: &str, kw: &str) -> bool {
     head.eq_ignore_ascii_case(kw)
 }
 
+/// An atom and its byte offset.
+type Word<'l> = (&'l str, usize);
+
 struct Fed<'s, 'a> {
     src: &'s Source<'a>,
     model: ObjectModel,
@@ -213,8 +216,8 @@ impl Fed<'_, '_> {
         Ok(())
     }
 
-    fn name<'l>(&self, l: &'l List) -> Result<(String, Vec<(&'l str, usize)>), FomError> {
-        let atoms: Vec<(&str, usize)> = l
+    fn name<'l>(&self, l: &'l List) -> Result<(String, Vec<Word<'l>>), FomError> {
+        let atoms: Vec<Word> = l
             .items
             .iter()
             .filter_map(|i| match i {
@@ -261,7 +264,7 @@ impl Fed<'_, '_> {
     }
 
     /// `transport order [space]` after a name: the optional space must be declared.
-    fn delivery(&self, l: &List, props: &[(&str, usize)]) -> Result<(String, Order, Vec<String>), FomError> {
+    fn delivery(&self, l: &List, props: &[Word]) -> Result<(String, Order, Vec<String>), FomError> {
         let (transport, order) = match props {
             [] => ("HLAreliable".to_string(), Order::Receive),
             [(t, ta), (o, oa), ..] => (self.transport(t, *ta)?, self.order(o, *oa)?),

@@ -111,20 +111,16 @@ impl Parser<'_, '_> {
                 p.end()?;
             }
             Event::End(_) => p.end()?,
-            Event::Text(t) => {
-                if p.collecting() {
-                    let s = t.decode().map_err(|e| not_well_formed(src, pos, e.to_string()))?;
-                    p.push_text(&s);
-                }
+            Event::Text(t) if p.collecting() => {
+                let s = t.decode().map_err(|e| not_well_formed(src, pos, e.to_string()))?;
+                p.push_text(&s);
             }
-            Event::CData(t) => {
-                if p.collecting() {
-                    let s = t.decode().map_err(|e| not_well_formed(src, pos, e.to_string()))?;
-                    p.push_text(&s);
-                }
+            Event::CData(t) if p.collecting() => {
+                let s = t.decode().map_err(|e| not_well_formed(src, pos, e.to_string()))?;
+                p.push_text(&s);
             }
-            Event::GeneralRef(r) => {
-                if p.collecting() {
+            Event::GeneralRef(r) if p.collecting() => {
+                {
                     let c = match r.resolve_char_ref() {
                         Ok(Some(c)) => Some(c),
                         Ok(None) => match r.decode().as_deref() {
@@ -396,21 +392,19 @@ impl Parser<'_, '_> {
                     None => {}
                 }
             }
-            Ctx::ObjectClass(i) => {
-                if self.model.object_classes.get(i).is_some_and(|c| c.name.is_empty()) {
-                    return Err(self.src.error(
-                        frame.offset,
-                        FomErrorKind::Missing { element: "objectClass".into(), field: "name".into() },
-                    ));
-                }
+            Ctx::ObjectClass(i) if self.model.object_classes.get(i).is_some_and(|c| c.name.is_empty()) => {
+                return Err(self.src.error(
+                    frame.offset,
+                    FomErrorKind::Missing { element: "objectClass".into(), field: "name".into() },
+                ));
             }
-            Ctx::InteractionClass(i) => {
-                if self.model.interaction_classes.get(i).is_some_and(|c| c.name.is_empty()) {
-                    return Err(self.src.error(
-                        frame.offset,
-                        FomErrorKind::Missing { element: "interactionClass".into(), field: "name".into() },
-                    ));
-                }
+            Ctx::InteractionClass(i)
+                if self.model.interaction_classes.get(i).is_some_and(|c| c.name.is_empty()) =>
+            {
+                return Err(self.src.error(
+                    frame.offset,
+                    FomErrorKind::Missing { element: "interactionClass".into(), field: "name".into() },
+                ));
             }
             _ => {}
         }
