@@ -23,13 +23,22 @@ pub struct BenchConfig {
     pub round_trips: usize,
     pub warmup: usize,
     pub throughput_messages: usize,
+    /// Throughput is measured this many times and the median reported (the machine's
+    /// load swings single runs a lot).
+    pub throughput_runs: usize,
     /// Central to use: `None` starts a private one on a free loopback port.
     pub central: Option<String>,
 }
 
 impl Default for BenchConfig {
     fn default() -> Self {
-        BenchConfig { round_trips: 5_000, warmup: 500, throughput_messages: 50_000, central: None }
+        BenchConfig {
+            round_trips: 5_000,
+            warmup: 500,
+            throughput_messages: 50_000,
+            throughput_runs: 3,
+            central: None,
+        }
     }
 }
 
@@ -84,7 +93,12 @@ pub fn run(cfg: &BenchConfig) -> Result<BenchReport, IpcError> {
     let mut rtt = ipc_round_trips(&addr, cfg.round_trips + cfg.warmup)?;
     let mut rtt = rtt.split_off(cfg.warmup.min(rtt.len()));
     rtt.sort_unstable();
-    let rate = ipc_throughput(&addr, cfg.throughput_messages)?;
+    let mut rates = Vec::new();
+    for _ in 0..cfg.throughput_runs.max(1) {
+        rates.push(ipc_throughput(&addr, cfg.throughput_messages)?);
+    }
+    rates.sort_by(f64::total_cmp);
+    let rate = rates.get(rates.len() / 2).copied().unwrap_or_default();
     Ok(BenchReport {
         floor,
         rows: vec![

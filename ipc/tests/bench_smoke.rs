@@ -6,7 +6,13 @@ use cb3a_ipc::bench::{BenchConfig, run};
 
 #[test]
 fn bench_runs_and_reports_every_row() {
-    let cfg = BenchConfig { round_trips: 50, warmup: 5, throughput_messages: 500, central: None };
+    let cfg = BenchConfig {
+        round_trips: 50,
+        warmup: 5,
+        throughput_messages: 500,
+        throughput_runs: 1,
+        central: None,
+    };
     let r = run(&cfg).unwrap();
     assert_eq!(r.rows.len(), 3);
     assert!(r.rows.iter().all(|row| row.wire_bytes == 61));
