@@ -85,7 +85,8 @@ impl TypeCodec {
 
     /// The simplest value of the datatype: zeros, `false`, empty strings and variable arrays
     /// at their minimum length, the first alternative a variant's discriminant names (or
-    /// `HLAother`'s). Always encodable, except for a variant declaring no alternative.
+    /// `HLAother`'s). Always encodable, except for a plain (not extendable) variant declaring
+    /// no alternative, which has no valid value at all.
     pub fn default_value(&self) -> Value {
         default_value(&self.root)
     }
@@ -171,6 +172,8 @@ fn default_value(node: &Node) -> Value {
                     let alternative = plan.alts.get(i).and_then(|a| a.node.as_deref()).map(default_value);
                     Value::Variant { discriminant, alternative: alternative.map(Box::new) }
                 }
+                // An extendable variant carries alternatives it does not know as raw octets.
+                None if plan.extendable => Value::variant(0, Value::Bytes(Vec::new())),
                 None => Value::Variant { discriminant: 0, alternative: None },
             }
         }
