@@ -32,7 +32,9 @@
 //! ```
 
 mod buffer;
+mod decode;
 mod dynamic;
+mod encode;
 mod plan;
 pub mod support;
 mod value;
