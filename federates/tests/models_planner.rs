@@ -140,6 +140,25 @@ fn a_low_obstacle_far_enough_ahead_is_climbed_over() {
 }
 
 #[test]
+fn an_issued_climb_route_is_not_replanned_for_autopilot_lag() {
+    let mut p = planner(1);
+    p.add_obstacle(Point2::new(0.0, 1500.0), 10.0, 70.0);
+    p.set_destination(Waypoint { id: 4, position: Point3::new(0.0, 3000.0, 50.0) });
+    let up = p.update(0.0, &Point3::new(0.0, 0.0, 50.0), 0.0, 35.0).unwrap().unwrap();
+    let (w1, w2) = (up.waypoints[0], up.waypoints[1]);
+    // At w1 the aircraft is still 5 m short of the climb, inside the vertical
+    // margin but well above the real top: flying on to w2 is kept.
+    p.set_destination(Waypoint { id: 101, position: w2 });
+    let lagging = Point3::new(w1.x, w1.y, w1.z - 5.0);
+    assert_eq!(p.update(40.0, &lagging, 0.0, 35.0).unwrap(), None);
+    // The same lag toward a waypoint it did not issue counts with full margins:
+    // the planner reacts (here: no flyable detour that close, a typed error).
+    p.set_destination(Waypoint { id: 102, position: Point3::new(w2.x, w2.y + 1.0, w2.z) });
+    let reaction = p.update(41.0, &lagging, 0.0, 35.0);
+    assert!(!matches!(reaction, Ok(None)), "{reaction:?}");
+}
+
+#[test]
 fn a_tall_or_close_obstacle_is_flown_around() {
     let mut p = planner(1);
     p.add_obstacle(Point2::new(0.0, 300.0), 10.0, 400.0);

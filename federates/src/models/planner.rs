@@ -32,6 +32,10 @@ pub struct PlannerParams {
     /// Climb rate the planner counts on when deciding to climb over (m/s),
     /// below the airframe's best so the autopilot's altitude lag is covered.
     pub climb_rate: f64,
+    /// Distance before the inflated footprint where a climb-over must be at
+    /// altitude, and past it where the descent may begin (m). Keep it above the
+    /// autopilot's acceptance radius, which switches waypoints that much early.
+    pub climb_lead_m: f64,
     /// Logical time between deciding on a route and releasing it (s).
     pub planning_delay_s: f64,
     /// Detour search.
@@ -46,6 +50,7 @@ impl Default for PlannerParams {
             merge_distance_m: 30.0,
             climb_margin_m: 20.0,
             climb_rate: 2.5,
+            climb_lead_m: 60.0,
             planning_delay_s: 0.0,
             rrt: RrtParams::default(),
         }
@@ -98,6 +103,8 @@ pub struct RoutePlanner {
     destination: Option<Waypoint>,
     pending: Option<(f64, RouteUpdate)>,
     handled: Option<(u32, u64)>,
+    /// Waypoints of routes this planner issued, for the re-plan hysteresis.
+    issued: Vec<Point3<f64>>,
 }
 
 impl RoutePlanner {
@@ -112,6 +119,7 @@ impl RoutePlanner {
         bad("merge_distance_m", p.merge_distance_m, p.merge_distance_m >= 0.0, "must be >= 0")?;
         bad("climb_margin_m", p.climb_margin_m, p.climb_margin_m >= 0.0, "must be >= 0")?;
         bad("climb_rate", p.climb_rate, p.climb_rate > 0.0, "must be > 0")?;
+        bad("climb_lead_m", p.climb_lead_m, p.climb_lead_m >= 0.0, "must be >= 0")?;
         bad("planning_delay_s", p.planning_delay_s, p.planning_delay_s >= 0.0, "must be >= 0")?;
         bad("rrt.step_m", p.rrt.step_m, p.rrt.step_m > 0.0, "must be > 0")?;
         bad("rrt.turn_radius_m", p.rrt.turn_radius_m, p.rrt.turn_radius_m > 0.0, "must be > 0")?;
@@ -125,6 +133,7 @@ impl RoutePlanner {
             destination: None,
             pending: None,
             handled: None,
+            issued: Vec::new(),
         })
     }
 
@@ -194,6 +203,10 @@ impl RoutePlanner {
         if self.destination.map(|d| d.id) != Some(waypoint.id) {
             self.pending = None;
         }
+        // Back on the permanent plan: the temporary route is finished.
+        if !self.issued.iter().any(|w| (w - waypoint.position).norm() < 1.0) {
+            self.issued.clear();
+        }
         self.destination = Some(waypoint);
     }
 
@@ -203,10 +216,21 @@ impl RoutePlanner {
     }
 
     fn keepouts(&self) -> Vec<Keepout> {
+        self.keepouts_scaled(1.0)
+    }
+
+    /// Keep-outs with `scale` times the horizontal and vertical safety margins.
+    fn keepouts_scaled(&self, scale: f64) -> Vec<Keepout> {
         let p = &self.params;
         self.obstacles
             .iter()
-            .map(|o| Keepout::new(o.centre.coords, o.radius + p.inflation_m, o.top + p.climb_margin_m))
+            .map(|o| {
+                Keepout::new(
+                    o.centre.coords,
+                    o.radius + scale * p.inflation_m,
+                    o.top + scale * p.climb_margin_m,
+                )
+            })
             .collect()
     }
 
@@ -240,17 +264,24 @@ impl RoutePlanner {
         if self.handled == Some((dest.id, self.version)) {
             return Ok(None);
         }
-        let keepouts = self.keepouts();
-        let blockers: Vec<&Keepout> = keepouts.iter().filter(|k| k.hits(position, &dest.position)).collect();
-        if blockers.is_empty() {
+        // Hysteresis: toward a waypoint this planner issued (planned with full
+        // margins), re-plan only when something comes within half the margins,
+        // so autopilot lag in a climb or a slightly grown database entry does
+        // not throw away a good route.
+        let own = self.issued.iter().any(|w| (w - dest.position).norm() < 1.0);
+        let check = self.keepouts_scaled(if own { 0.5 } else { 1.0 });
+        if !check.iter().any(|k| k.hits(position, &dest.position)) {
             return Ok(None);
         }
+        let keepouts = self.keepouts();
+        let blockers: Vec<&Keepout> = keepouts.iter().filter(|k| k.hits(position, &dest.position)).collect();
         self.handled = Some((dest.id, self.version));
         let (waypoints, kind) =
             match self.climb_over(position, &dest.position, &blockers, &keepouts, ground_speed) {
                 Some(w) => (w, RouteKind::ClimbOver),
                 None => (self.plan_detour(position, course, &dest.position)?, RouteKind::Detour),
             };
+        self.issued.extend(waypoints.iter().copied());
         let update = RouteUpdate { cur_id: dest.id, waypoints, kind, planned_at: time };
         if self.params.planning_delay_s > 0.0 {
             self.pending = Some((time + self.params.planning_delay_s, update));
@@ -285,8 +316,8 @@ impl RoutePlanner {
             exit = exit.max(s + half_chord);
             top = top.max(k.top());
         }
-        let entry = entry - 1.0;
-        let exit = exit + 1.0;
+        let entry = entry - 1.0 - self.params.climb_lead_m;
+        let exit = exit + 1.0 + self.params.climb_lead_m;
         let altitude = top + 1.0;
         if entry <= 0.0 || exit >= len {
             return None;
