@@ -381,6 +381,7 @@ fn custom_encodings_and_datatype_less_attributes_are_raw_bytes() {
             ArrayEncoding::Custom("RPRlengthlessArray".into()),
         ),
         record("Appearance", &[("count", "HLAoctet"), ("items", "Lengthless")]),
+        array("Hooked", "NotDeclaredAnywhere", Cardinality::Dynamic, ArrayEncoding::Custom("Mine".into())),
     ]);
     let c = codec(&m, "Appearance");
     let wire = [2, 0, 0, 0, 0x3f, 0x80, 0, 0, 0x40, 0, 0, 0];
@@ -390,6 +391,9 @@ fn custom_encodings_and_datatype_less_attributes_are_raw_bytes() {
     assert_eq!(c.encode(&v).unwrap(), wire);
     assert_eq!(octet_boundary(&m, "Appearance").unwrap(), 4, "the element boundary still counts");
     assert!(c.has_opaque_parts());
+    // A custom encoding never fails to compile, even when its members do not resolve.
+    let hooked = codec(&m, "Hooked");
+    assert_eq!(hooked.decode(&[1, 2]).unwrap(), Value::Bytes(vec![1, 2]));
     assert!(!codec(&m, "HLAoctet").has_opaque_parts());
     for hla13 in ["", "NA"] {
         let raw = codec(&m, hla13);

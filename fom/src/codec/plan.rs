@@ -180,12 +180,15 @@ impl<'m> Planner<'m> {
 
     fn array(&mut self, a: &ArrayData) -> Result<Node, PlanError> {
         let invalid = |reason: String| PlanError::Invalid { name: a.name.clone(), reason };
-        let elem = self.resolve(&a.element_type, &a.name)?;
         let variable = match &a.encoding {
             ArrayEncoding::Fixed => false,
             ArrayEncoding::Variable => true,
-            ArrayEncoding::Custom(_) => return Ok(custom(&a.name, elem.boundary)),
+            ArrayEncoding::Custom(_) => {
+                let boundary = self.boundary_of(&[a.element_type.as_str()], &a.name);
+                return Ok(custom(&a.name, boundary));
+            }
         };
+        let elem = self.resolve(&a.element_type, &a.name)?;
         let dims: &[Cardinality] =
             if a.cardinality.is_empty() { &[Cardinality::Dynamic] } else { &a.cardinality };
         let mut counts = Vec::with_capacity(dims.len());
@@ -223,7 +226,7 @@ impl<'m> Planner<'m> {
                 None => elem.clone(),
             };
             let one_dim = depth == 0 && counts.len() == 1;
-            node = Some(array_node(name.clone(), *count, inner, one_dim && !variable_char(&a.element_type)));
+            node = Some(array_node(name.clone(), *count, inner, one_dim));
         }
         let node = node.ok_or_else(|| invalid("no dimensions".into()))?;
         if counts.len() == 1 && variable {
@@ -238,7 +241,7 @@ impl<'m> Planner<'m> {
     /// character type (simple type whose name says `char`) of 8 or 16 (big-endian) bits.
     fn string_kind(&mut self, a: &ArrayData, elem: &Node, count: Option<Count>) -> Option<Kind> {
         let count = count?;
-        let charish = variable_char(&a.element_type);
+        let charish = is_char_type(&a.element_type);
         match elem.kind {
             Kind::OpaqueBasic(1) | Kind::Int(IntRep { size: 1, .. })
                 if a.name == "HLAASCIIstring" || charish =>
@@ -270,7 +273,19 @@ impl<'m> Planner<'m> {
         None
     }
 
+    /// The largest boundary of the datatypes a custom-encoded type is made of, as far as they
+    /// resolve: a custom encoding is carried raw and never fails to compile, and only its
+    /// alignment inside a standard container depends on its members.
+    fn boundary_of(&mut self, members: &[&str], owner: &str) -> usize {
+        members.iter().filter_map(|m| self.resolve(m, owner).ok()).map(|n| n.boundary).fold(1, usize::max)
+    }
+
     fn record(&mut self, r: &FixedRecordData) -> Result<Node, PlanError> {
+        if let RecordEncoding::Custom(_) = r.encoding {
+            let members: Vec<&str> = r.fields.iter().map(|f| f.datatype.as_str()).collect();
+            let boundary = self.boundary_of(&members, &r.name);
+            return Ok(custom(&r.name, boundary));
+        }
         let mut fields = Vec::with_capacity(r.fields.len());
         let (mut boundary, mut min_size) = (1, 0usize);
         for f in &r.fields {
@@ -279,13 +294,16 @@ impl<'m> Planner<'m> {
             min_size = min_size.saturating_add(node.min_size);
             fields.push((Arc::<str>::from(f.name.as_str()), node));
         }
-        if let RecordEncoding::Custom(_) = r.encoding {
-            return Ok(custom(&r.name, boundary));
-        }
         Ok(Node { name: r.name.as_str().into(), boundary, min_size, kind: Kind::Record(fields) })
     }
 
     fn variant(&mut self, v: &VariantRecordData) -> Result<Node, PlanError> {
+        if let VariantEncoding::Custom(_) = v.encoding {
+            let mut members: Vec<&str> = vec![v.discriminant_type.as_str()];
+            members.extend(v.alternatives.iter().filter_map(|a| a.datatype.as_deref()));
+            let boundary = self.boundary_of(&members, &v.name);
+            return Ok(custom(&v.name, boundary));
+        }
         let invalid = |reason: String| PlanError::Invalid { name: v.name.clone(), reason };
         let disc_dt = match self
             .model
@@ -341,13 +359,7 @@ impl<'m> Planner<'m> {
             return Err(invalid(format!("discriminant value {value} selects two alternatives")));
         }
         table.dedup();
-        let extendable = match v.encoding {
-            VariantEncoding::Variant => false,
-            VariantEncoding::Extendable => true,
-            VariantEncoding::Custom(_) => {
-                return Ok(custom(&v.name, alt_boundary.max(usize::from(disc.size))));
-            }
-        };
+        let extendable = v.encoding == VariantEncoding::Extendable;
         let disc_size = usize::from(disc.size);
         let mut boundary = disc_size.max(alt_boundary);
         let mut min_size = disc_size;
@@ -402,7 +414,7 @@ fn array_node(name: Arc<str>, count: Count, elem: Arc<Node>, octets_allowed: boo
 }
 
 /// Character element types are named so (`HLAASCIIchar`, `HLAunicodeChar`, `RPRchar`...).
-fn variable_char(element_type: &str) -> bool {
+fn is_char_type(element_type: &str) -> bool {
     element_type.to_ascii_lowercase().contains("char")
 }
 

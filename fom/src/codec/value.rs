@@ -15,7 +15,7 @@
 /// | enumerated | [`Value::Enum`] holding the raw value, known or not (enumerations are open) |
 /// | `HLAboolean` | [`Value::Bool`] (non-zero reads as true) |
 /// | variable array of an 8-bit char (`HLAASCIIstring`) or 16-bit big-endian char (`HLAunicodeString`) | [`Value::String`] |
-/// | array of octets (`HLAopaqueData`, `fixedarray[n] of HLAoctet`) | [`Value::Bytes`] |
+/// | other one-dimensional arrays of an opaque octet (`HLAopaqueData`, fixed arrays of `HLAoctet` or `HLAASCIIchar`) | [`Value::Bytes`] |
 /// | other arrays | [`Value::Array`]; a multi-dimensional array nests, outermost dimension first |
 /// | fixed record | [`Value::Record`], fields in declaration order |
 /// | variant record (plain or extendable) | [`Value::Variant`] |
