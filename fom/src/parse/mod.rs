@@ -12,6 +12,7 @@ mod values;
 mod xml;
 
 use crate::{FomError, FomErrorKind, Location, ObjectModel};
+use std::cell::Cell;
 use std::path::Path;
 use std::sync::Arc;
 
@@ -76,13 +77,17 @@ pub(crate) struct Source<'a> {
     pub text: &'a str,
     pub file: Arc<str>,
     line_starts: Vec<usize>,
+    /// Last (offset, line, column) computed: locations arrive almost in document order, so
+    /// columns are counted on from there instead of from the line start (a FOM written on
+    /// one huge line would otherwise cost quadratic time).
+    last: Cell<(usize, u32, u32)>,
 }
 
 impl<'a> Source<'a> {
     pub fn new(text: &'a str, file: &str) -> Self {
         let mut line_starts = vec![0];
         line_starts.extend(text.bytes().enumerate().filter(|&(_, b)| b == b'\n').map(|(i, _)| i + 1));
-        Source { text, file: file.into(), line_starts }
+        Source { text, file: file.into(), line_starts, last: Cell::new((0, 1, 1)) }
     }
 
     /// 1-based line and column (in characters) of a byte offset.
@@ -90,8 +95,13 @@ impl<'a> Source<'a> {
         let offset = offset.min(self.text.len());
         let line = self.line_starts.partition_point(|&s| s <= offset).max(1);
         let start = self.line_starts.get(line - 1).copied().unwrap_or(0);
-        let column = self.text.get(start..offset).map_or(offset - start, |s| s.chars().count()) + 1;
-        Location { file: self.file.clone(), line: line as u32, column: column as u32 }
+        let (last_off, last_line, last_col) = self.last.get();
+        let (from, base) =
+            if last_line as usize == line && last_off <= offset { (last_off, last_col) } else { (start, 1) };
+        let column = base as usize + self.text.get(from..offset).map_or(offset - from, |s| s.chars().count());
+        let (line, column) = (line as u32, column as u32);
+        self.last.set((offset, line, column));
+        Location { file: self.file.clone(), line, column }
     }
 
     pub fn error(&self, offset: usize, kind: FomErrorKind) -> FomError {
@@ -109,4 +119,24 @@ pub(crate) fn collapse_ws(s: &str) -> String {
         out.push_str(word);
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn locations_count_characters_in_any_order() {
+        let text = "ab\néé<x>\n<y/>";
+        let src = Source::new(text, "f");
+        let at = |needle: &str| {
+            let l = src.location(text.find(needle).unwrap_or(0));
+            (l.line, l.column)
+        };
+        assert_eq!(at("<y"), (3, 1));
+        assert_eq!(at("<x"), (2, 3), "columns count characters, not bytes");
+        assert_eq!(at("b"), (1, 2));
+        assert_eq!(at(">\n"), (2, 5));
+        assert_eq!((src.location(text.len()).line, src.location(0).column), (3, 1));
+    }
 }
