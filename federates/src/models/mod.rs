@@ -7,18 +7,18 @@
 //! east-north-up frame around home ([`GeoFrame`]); headings and courses are
 //! radians clockwise from north unless a name ends in `_deg`.
 
-mod aircraft;
-mod autopilot;
-mod detector;
-mod geo;
-mod gps;
-mod obstacle;
-mod planner;
-mod recovery;
-mod rrt;
-mod terrain;
-mod wind;
-mod world;
+pub(crate) mod aircraft;
+pub(crate) mod autopilot;
+pub(crate) mod detector;
+pub(crate) mod geo;
+pub(crate) mod gps;
+pub(crate) mod obstacle;
+pub(crate) mod planner;
+pub(crate) mod recovery;
+pub(crate) mod rrt;
+pub(crate) mod terrain;
+pub(crate) mod wind;
+pub(crate) mod world;
 
 pub use aircraft::{
     Aircraft, AircraftCommand, AircraftError, AircraftEvent, AircraftParams, AircraftState, G, Phase,
