@@ -1,4 +1,10 @@
 //! The CB3A / UAVSim federates.
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
+pub mod component;
+pub mod flight_plan;
+pub mod messages;
 pub mod models;
+pub mod runner;
+pub mod scenario;
+pub mod wrapper;

@@ -654,6 +654,23 @@
         </parameter>
       </interactionClass>
       <interactionClass>
+        <name>RecoveryActuation</name>
+        <sharing>PublishSubscribe</sharing>
+        <transportation>HLAreliable</transportation>
+        <order>TimeStamp</order>
+        <semantics>What the parachute recovery system does to the airframe: cut the engine, release the canopy.</semantics>
+        <parameter>
+          <name>EngineCut</name>
+          <dataType>HLAboolean</dataType>
+          <semantics>True once the engine is cut.</semantics>
+        </parameter>
+        <parameter>
+          <name>ParachuteDeployed</name>
+          <dataType>HLAboolean</dataType>
+          <semantics>True once the parachute is out.</semantics>
+        </parameter>
+      </interactionClass>
+      <interactionClass>
         <name>SensorCommand</name>
         <sharing>PublishSubscribe</sharing>
         <transportation>HLAreliable</transportation>

@@ -15,6 +15,18 @@ pub enum FomCommand {
         #[arg(required = true)]
         files: Vec<PathBuf>,
     },
+    /// Generate typed Rust (structs with HLA encoding) from FOM modules.
+    Gen {
+        /// FOM module files, merged in this order after the standard MIM.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Output file; standard output when absent.
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        /// Leave FOM semantics out of the generated docs.
+        #[arg(long)]
+        no_docs: bool,
+    },
 }
 
 pub fn run(cmd: FomCommand) -> Result<ExitCode, CliError> {
@@ -22,6 +34,20 @@ pub fn run(cmd: FomCommand) -> Result<ExitCode, CliError> {
         FomCommand::Check { files } => {
             let model = cb3a_fom::load_modules(&files)?;
             print!("{}", summary(&model));
+            Ok(ExitCode::SUCCESS)
+        }
+        FomCommand::Gen { files, output, no_docs } => {
+            let model = cb3a_fom::load_modules(&files)?;
+            let opts = cb3a_codegen::Options { docs: !no_docs };
+            let generated = cb3a_codegen::generate(&model, &opts)?;
+            for warning in generated.warnings.iter().chain(&generated.notes) {
+                eprintln!("note: {warning}");
+            }
+            match output {
+                Some(path) => std::fs::write(&path, generated.source)
+                    .map_err(|e| CliError::Other(format!("{}: cannot write: {e}", path.display())))?,
+                None => print!("{}", generated.source),
+            }
             Ok(ExitCode::SUCCESS)
         }
     }
@@ -43,7 +69,7 @@ fn summary(model: &cb3a_fom::ObjectModel) -> String {
         model.datatypes.len()
     );
     for (i, class) in model.object_classes.iter().enumerate() {
-        if class.attributes.is_empty() {
+        if class.attributes.is_empty() || class.qualified_name.starts_with("HLAobjectRoot.HLAmanager") {
             continue;
         }
         let names: Vec<String> =

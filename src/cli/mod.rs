@@ -1,6 +1,7 @@
 //! Command-line front end: argument structs and dispatch.
 
 mod fom;
+mod sbed;
 
 use std::process::ExitCode;
 
@@ -22,6 +23,9 @@ pub enum Command {
     /// Read, check and generate code from FOM modules.
     #[command(subcommand)]
     Fom(fom::FomCommand),
+    /// The SBED sequencer's statecharts: draw and check them.
+    #[command(subcommand)]
+    Sbed(sbed::SbedCommand),
 }
 
 /// A failed command: the message is shown to the user as is.
@@ -29,6 +33,10 @@ pub enum Command {
 pub enum CliError {
     #[error(transparent)]
     Fom(#[from] cb3a_fom::FomError),
+    #[error(transparent)]
+    Codegen(#[from] cb3a_codegen::CodegenError),
+    #[error(transparent)]
+    Sbed(#[from] cb3a_sbed::LoadError),
     #[error("{0}")]
     Other(String),
 }
@@ -47,5 +55,6 @@ pub fn init_tracing(verbose: u8) {
 pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
     match cli.command {
         Command::Fom(cmd) => fom::run(cmd),
+        Command::Sbed(cmd) => sbed::run(cmd),
     }
 }

@@ -1,0 +1,218 @@
+//! Runs a federation in one process: every component with its own wrapper, stepped in lock
+//! step on logical time, as fast as the CPU allows (or paced for live runs).
+//!
+//! One thread drives everything in a fixed order, so a run is a pure function of the
+//! scenario: same file and seed, same log. The wrappers still go through the real
+//! middleware (the in-process RTI, or IPC through a central over loopback).
+
+use std::sync::atomic::{AtomicU32, Ordering};
+use std::time::{Duration, Instant};
+
+use crate::component::{Component, LogLine, Outcome, SimTime};
+use crate::messages::Message;
+use crate::scenario::{Middleware, Scenario};
+use crate::wrapper::{Declaration, FederationInfo, IpcWrapper, RtiWrapper, Tick, Wrapper, WrapperError};
+
+/// The UAVSim FOM, built into the binary so a run needs no file but the scenario.
+pub const UAVSIM_FOM: &str = include_str!("../../federations/uavsim/UAVSim.xml");
+
+/// How long the runner waits for the middleware to make progress before it declares the
+/// federation stuck (a federate that died, a central that went away).
+const STALL_TIMEOUT: Duration = Duration::from_secs(30);
+
+/// A run could not go on.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    #[error(transparent)]
+    Wrapper(#[from] WrapperError),
+    #[error("step at {at}: waiting for {waiting} for {timeout:?} with no progress")]
+    Stalled { at: SimTime, waiting: String, timeout: Duration },
+}
+
+/// What a finished run produced.
+pub struct RunReport {
+    /// `None` when the run hit `run.max_time` first.
+    pub outcome: Option<Outcome>,
+    pub end_time: SimTime,
+    pub steps: u64,
+    /// Every log line, in order.
+    pub log: Vec<LogLine>,
+    /// Every message delivered, as (time, receiver, kind name) in delivery order.
+    pub deliveries: Vec<(SimTime, String, &'static str)>,
+    pub wall_time: Duration,
+    /// The components, for inspection after the run (trajectories, state logs).
+    pub components: Vec<Box<dyn Component>>,
+}
+
+impl std::fmt::Debug for RunReport {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("RunReport")
+            .field("outcome", &self.outcome)
+            .field("end_time", &self.end_time)
+            .field("steps", &self.steps)
+            .field("log_lines", &self.log.len())
+            .field("wall_time", &self.wall_time)
+            .finish_non_exhaustive()
+    }
+}
+
+/// Run-time switches that do not belong in the scenario file.
+#[derive(Default)]
+pub struct RunOptions<'a> {
+    /// Called with each log line as it is written (the CLI prints them).
+    pub on_log: Option<&'a mut dyn FnMut(&LogLine)>,
+    /// Record every delivery in the report (tests comparing middlewares use it).
+    pub record_deliveries: bool,
+}
+
+struct Member {
+    component: Box<dyn Component>,
+    wrapper: Box<dyn Wrapper>,
+    inbox: Vec<Message>,
+    outbox: Vec<Message>,
+    ready: bool,
+}
+
+/// A federation name no other run in this process uses, so parallel runs (tests) sharing
+/// the process-wide RTI and IPC central never meet.
+fn unique_federation_name(scenario: &Scenario) -> String {
+    static RUNS: AtomicU32 = AtomicU32::new(0);
+    let n = RUNS.fetch_add(1, Ordering::Relaxed);
+    let safe: String = scenario.name.chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '_' }).collect();
+    format!("UAVSim_{safe}_{}_{n}", std::process::id())
+}
+
+/// The wrapper the scenario names for a component.
+pub fn wrapper_for(scenario: &Scenario, component: &str) -> Box<dyn Wrapper> {
+    match scenario.middleware_of(component) {
+        Middleware::Rti => Box::new(RtiWrapper::new(scenario.run.rti.clone())),
+        Middleware::Ipc => Box::new(IpcWrapper::new(scenario.run.ipc.clone())),
+    }
+}
+
+/// Runs the components of a scenario to the end of the mission (or `run.max_time`).
+pub fn run(
+    scenario: &Scenario,
+    components: Vec<Box<dyn Component>>,
+    mut options: RunOptions<'_>,
+) -> Result<RunReport, RunError> {
+    let started = Instant::now();
+    let step = SimTime::from_secs_f64(scenario.run.step);
+    let declarations: Vec<Declaration> = components
+        .iter()
+        .enumerate()
+        .map(|(i, c)| Declaration {
+            component: c.name().to_string(),
+            index: i as u32,
+            publishes: c.publishes(),
+            subscribes: c.subscribes(),
+        })
+        .collect();
+    let federation = FederationInfo {
+        name: unique_federation_name(scenario),
+        step,
+        members: declarations.clone(),
+        fom_name: "UAVSim.xml".into(),
+        fom_xml: UAVSIM_FOM.to_string(),
+    };
+    let mut members = Vec::with_capacity(components.len());
+    for (component, decl) in components.into_iter().zip(&declarations) {
+        let mut wrapper = wrapper_for(scenario, component.name());
+        wrapper.connect(decl, &federation)?;
+        members.push(Member { component, wrapper, inbox: Vec::new(), outbox: Vec::new(), ready: false });
+    }
+
+    let mut log = Vec::new();
+    let mut deliveries = Vec::new();
+    let mut outcome = None;
+    let max_steps = (scenario.run.max_time / scenario.run.step).ceil() as u64;
+    let mut k: u64 = 0;
+    while k <= max_steps {
+        let now = SimTime(step.micros() * k as i64);
+        deliver_all(&mut members, now, options.record_deliveries.then_some(&mut deliveries))?;
+        for m in &mut members {
+            for msg in std::mem::take(&mut m.inbox) {
+                m.component.handle(&msg, now, &mut m.outbox);
+            }
+            m.component.step(now, &mut m.outbox);
+            m.wrapper.publish_all(now, &m.outbox)?;
+            m.outbox.clear();
+            for line in m.component.drain_log() {
+                if let Some(cb) = options.on_log.as_mut() {
+                    cb(&line);
+                }
+                log.push(line);
+            }
+        }
+        if let Some(o) = members.iter().find_map(|m| m.component.outcome()) {
+            outcome = Some(o);
+            break;
+        }
+        if scenario.run.pacing > 0.0 {
+            let target = Duration::from_secs_f64(now.as_secs_f64() / scenario.run.pacing);
+            if let Some(wait) = target.checked_sub(started.elapsed()) {
+                std::thread::sleep(wait);
+            }
+        }
+        k += 1;
+    }
+    let end_time = SimTime(step.micros() * k.min(max_steps) as i64);
+    for m in &mut members {
+        if let Err(e) = m.wrapper.disconnect() {
+            tracing::warn!("{e}");
+        }
+    }
+    Ok(RunReport {
+        outcome,
+        end_time,
+        steps: k,
+        log,
+        deliveries,
+        wall_time: started.elapsed(),
+        components: members.into_iter().map(|m| m.component).collect(),
+    })
+}
+
+/// Ticks every wrapper until each has delivered everything due at `now`.
+fn deliver_all(
+    members: &mut [Member],
+    now: SimTime,
+    mut record: Option<&mut Vec<(SimTime, String, &'static str)>>,
+) -> Result<(), RunError> {
+    for m in members.iter_mut() {
+        m.ready = false;
+    }
+    let mut last_progress = Instant::now();
+    loop {
+        let mut all_ready = true;
+        for m in members.iter_mut().filter(|m| !m.ready) {
+            let inbox = &mut m.inbox;
+            let before = inbox.len();
+            let tick = m.wrapper.tick(now, &mut |msg| inbox.push(msg))?;
+            if let Some(rec) = record.as_deref_mut() {
+                for msg in &inbox[before..] {
+                    rec.push((now, m.component.name().to_string(), msg.kind().name()));
+                }
+            }
+            if inbox.len() > before {
+                last_progress = Instant::now();
+            }
+            match tick {
+                Tick::Ready => {
+                    m.ready = true;
+                    last_progress = Instant::now();
+                }
+                Tick::Pending => all_ready = false,
+            }
+        }
+        if all_ready {
+            return Ok(());
+        }
+        if last_progress.elapsed() > STALL_TIMEOUT {
+            let waiting: Vec<&str> = members.iter().filter(|m| !m.ready).map(|m| m.component.name()).collect();
+            return Err(RunError::Stalled { at: now, waiting: waiting.join(", "), timeout: STALL_TIMEOUT });
+        }
+        // Over IPC the messages are on their way through central: let its thread run.
+        std::thread::yield_now();
+    }
+}

@@ -1,0 +1,106 @@
+//! The CB3A middleware wrapper (thesis Fig. 5.3, Appendix A), made idiomatic.
+//!
+//! A component talks to the world only through a [`Wrapper`]; porting it to another
+//! middleware means handing it another wrapper, nothing else. The thesis's operations map
+//! one to one: `connect` (join, declare publications and subscriptions), `disconnect`,
+//! `tick` (let the middleware deliver what arrived), `publish` one message and
+//! `publish_all` (the thesis's "publish several"). They return `Result` with a typed error
+//! instead of 1/0.
+//!
+//! Stepped runs: the runner calls `publish_all` exactly once per step with everything the
+//! component sent in it (possibly nothing), then `tick(next_step_time)` until it returns
+//! [`Tick::Ready`]. Both wrappers then deliver a step's messages at the start of the next
+//! step, ordered by (step, sender index, sender sequence), so the same inputs give the same
+//! message sequence over either middleware.
+
+mod ipc;
+mod rti;
+
+pub use ipc::IpcWrapper;
+pub use rti::RtiWrapper;
+
+use crate::component::SimTime;
+use crate::messages::{Message, MessageKind};
+
+/// What a component declares when it connects.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Declaration {
+    /// Federate / module name; unique in the federation.
+    pub component: String,
+    /// Position in the federation's fixed component order: the deterministic tie-break.
+    pub index: u32,
+    pub publishes: Vec<MessageKind>,
+    pub subscribes: Vec<MessageKind>,
+}
+
+/// The federation as every wrapper must know it to run in lock step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FederationInfo {
+    /// Federation execution name (RTI) / message name prefix (IPC).
+    pub name: String,
+    /// Step length; the RTI lookahead.
+    pub step: SimTime,
+    /// Every component's declaration, in component order.
+    pub members: Vec<Declaration>,
+    /// The FOM text and its file name, for creating the federation execution.
+    pub fom_name: String,
+    pub fom_xml: String,
+}
+
+impl FederationInfo {
+    /// How many members publish `kind`.
+    pub fn publishers_of(&self, kind: MessageKind) -> usize {
+        self.members.iter().filter(|m| m.publishes.contains(&kind)).count()
+    }
+}
+
+/// What `tick` found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Tick {
+    /// Everything due at the requested time was delivered; the component may step.
+    Ready,
+    /// Still waiting for the middleware (grant or other members' messages).
+    Pending,
+}
+
+/// A wrapper could not do what it was asked.
+#[derive(Debug, thiserror::Error)]
+pub enum WrapperError {
+    #[error("{component}: RTI: {source}")]
+    Rti { component: String, source: cb3a_rti::RtiError },
+    #[error("{component}: IPC: {source}")]
+    Ipc { component: String, source: cb3a_ipc::IpcError },
+    /// A received message did not decode as its FOM class says.
+    #[error("{component}: received {kind:?} that does not decode: {source}")]
+    Decode { component: String, kind: MessageKind, source: cb3a_fom::codec::DecodeError },
+    /// A received message was not what this federation's protocol expects.
+    #[error("{component}: bad message {what}")]
+    Protocol { component: String, what: String },
+    /// A call made before `connect` or after `disconnect`.
+    #[error("{component}: not connected")]
+    NotConnected { component: String },
+    /// Publishing a kind not declared in `connect`.
+    #[error("{component}: publishes {kind:?} without declaring it")]
+    NotDeclared { component: String, kind: MessageKind },
+}
+
+/// The middleware wrapper every component uses.
+pub trait Wrapper {
+    /// The middleware's name, for logs and benchmark tables.
+    fn middleware(&self) -> &'static str;
+
+    /// Joins the middleware and declares what the component publishes and subscribes.
+    fn connect(&mut self, me: &Declaration, federation: &FederationInfo) -> Result<(), WrapperError>;
+
+    /// Leaves the middleware (the RTI deletes this component's objects).
+    fn disconnect(&mut self) -> Result<(), WrapperError>;
+
+    /// Publishes one message at once, outside the step protocol (live use).
+    fn publish(&mut self, msg: &Message) -> Result<(), WrapperError>;
+
+    /// Publishes everything the component sent in the step that started at `now`.
+    fn publish_all(&mut self, now: SimTime, msgs: &[Message]) -> Result<(), WrapperError>;
+
+    /// Lets the middleware deliver what is due at `until` to `deliver`, in order.
+    fn tick(&mut self, until: SimTime, deliver: &mut dyn FnMut(Message)) -> Result<Tick, WrapperError>;
+}

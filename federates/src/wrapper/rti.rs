@@ -1,0 +1,362 @@
+//! The RTI wrapper: each message kind is a FOM class (thesis §5.3, MÄK RTI wrapper).
+//!
+//! Object-class messages: the publisher publishes the class attributes and registers one
+//! object instance named `<kind><component>`; `publish` is `update_attribute_values`, and
+//! subscribers reflect. Interaction classes are sent as interactions. Every federate is
+//! time-regulating (lookahead = one step) and time-constrained, and every message carries
+//! the timestamp of the next step, so delivery is in timestamp order with the RTI's
+//! deterministic tie-break (timestamp, sender, sequence).
+
+use std::collections::BTreeMap;
+use std::time::Duration;
+
+use cb3a_rti::{
+    AttributeHandle, Callback, FomModule, InteractionClassHandle, LogicalTime, LogicalTimeInterval,
+    ObjectClassHandle, ObjectInstanceHandle, ParameterHandle, ResignAction, RtiAmbassador, RtiError,
+};
+use prost::bytes::Bytes;
+
+use super::{Declaration, FederationInfo, Tick, Wrapper, WrapperError};
+use crate::component::SimTime;
+use crate::messages::{ClassKind, Message, MessageKind};
+
+/// How long connect may wait for the RTI's answers (joins, enables, reservations).
+const CONNECT_TIMEOUT: Duration = Duration::from_secs(30);
+/// Join attempts, ticking between them, as the thesis's wrapper does.
+const JOIN_ATTEMPTS: u32 = 10;
+
+#[derive(Debug)]
+struct ObjectBinding {
+    class: ObjectClassHandle,
+    /// Attribute handle of each field index.
+    handles: Vec<AttributeHandle>,
+    /// Field index of each attribute handle.
+    index_of: BTreeMap<AttributeHandle, usize>,
+}
+
+#[derive(Debug)]
+struct InteractionBinding {
+    class: InteractionClassHandle,
+    handles: Vec<ParameterHandle>,
+    index_of: BTreeMap<ParameterHandle, usize>,
+}
+
+#[derive(Debug)]
+enum Binding {
+    Object(ObjectBinding),
+    Interaction(InteractionBinding),
+}
+
+#[derive(Debug)]
+struct Joined {
+    amb: RtiAmbassador,
+    component: String,
+    step: LogicalTimeInterval,
+    bindings: BTreeMap<MessageKind, Binding>,
+    /// The instance this component registered for each object kind it publishes.
+    instances: BTreeMap<MessageKind, ObjectInstanceHandle>,
+    /// Instances discovered: their kind, and the last state (updates may be partial).
+    discovered: BTreeMap<ObjectInstanceHandle, (MessageKind, Option<Message>)>,
+    class_kinds: BTreeMap<ObjectClassHandle, MessageKind>,
+    interaction_kinds: BTreeMap<InteractionClassHandle, MessageKind>,
+    granted: LogicalTime,
+    requested: Option<LogicalTime>,
+    scratch: Vec<(usize, Vec<u8>)>,
+}
+
+/// A wrapper over the RTI, in process (`inproc`) or over TCP (`tcp://HOST:PORT`).
+#[derive(Debug)]
+pub struct RtiWrapper {
+    endpoint: String,
+    name: String,
+    joined: Option<Joined>,
+}
+
+impl RtiWrapper {
+    pub fn new(endpoint: impl Into<String>) -> Self {
+        RtiWrapper { endpoint: endpoint.into(), name: String::new(), joined: None }
+    }
+
+    fn err(&self, source: RtiError) -> WrapperError {
+        WrapperError::Rti { component: self.name.clone(), source }
+    }
+
+    fn joined(&mut self) -> Result<&mut Joined, WrapperError> {
+        let component = self.name.clone();
+        self.joined.as_mut().ok_or(WrapperError::NotConnected { component })
+    }
+}
+
+fn bind(amb: &mut RtiAmbassador, kind: MessageKind) -> Result<Binding, RtiError> {
+    match kind.class_kind() {
+        ClassKind::Object => {
+            let class = amb.get_object_class_handle(kind.fom_class())?;
+            let handles: Vec<AttributeHandle> = kind
+                .field_names()
+                .iter()
+                .map(|n| amb.get_attribute_handle(class, n))
+                .collect::<Result<_, _>>()?;
+            let index_of = handles.iter().enumerate().map(|(i, h)| (*h, i)).collect();
+            Ok(Binding::Object(ObjectBinding { class, handles, index_of }))
+        }
+        ClassKind::Interaction => {
+            let class = amb.get_interaction_class_handle(kind.fom_class())?;
+            let handles: Vec<ParameterHandle> = kind
+                .field_names()
+                .iter()
+                .map(|n| amb.get_parameter_handle(class, n))
+                .collect::<Result<_, _>>()?;
+            let index_of = handles.iter().enumerate().map(|(i, h)| (*h, i)).collect();
+            Ok(Binding::Interaction(InteractionBinding { class, handles, index_of }))
+        }
+    }
+}
+
+/// Evokes callbacks until `pred` matches one, keeping the others for later delivery.
+fn wait_for(
+    amb: &mut RtiAmbassador,
+    kept: &mut Vec<Callback>,
+    what: &str,
+    mut pred: impl FnMut(&Callback) -> bool,
+) -> Result<(), RtiError> {
+    let found = amb.wait_for(CONNECT_TIMEOUT, &mut pred, |cb| kept.push(cb))?;
+    match found {
+        Some(_) => Ok(()),
+        None => Err(RtiError::RTIinternalError(format!("no {what} within {CONNECT_TIMEOUT:?}"))),
+    }
+}
+
+impl Wrapper for RtiWrapper {
+    fn middleware(&self) -> &'static str {
+        "rti"
+    }
+
+    fn connect(&mut self, me: &Declaration, federation: &FederationInfo) -> Result<(), WrapperError> {
+        self.name = me.component.clone();
+        let mut amb = RtiAmbassador::connect_str(&self.endpoint).map_err(|e| self.err(e))?;
+        let fom = FomModule::new(federation.fom_name.clone(), federation.fom_xml.clone());
+        match amb.create_federation_execution(&federation.name, &[fom]) {
+            Ok(()) | Err(RtiError::FederationExecutionAlreadyExists { .. }) => {}
+            Err(e) => return Err(self.err(e)),
+        }
+        let mut attempt = 0;
+        loop {
+            match amb.join_federation_execution(&me.component, &me.component, &federation.name) {
+                Ok(_) => break,
+                Err(e @ RtiError::FederationExecutionDoesNotExist { .. }) if attempt + 1 < JOIN_ATTEMPTS => {
+                    attempt += 1;
+                    tracing::debug!(component = %me.component, attempt, "join failed ({e}); retrying");
+                    amb.evoke_callbacks(Duration::from_millis(100), |_| {}).map_err(|e| self.err(e))?;
+                }
+                Err(e) => return Err(self.err(e)),
+            }
+        }
+
+        let mut kinds: Vec<MessageKind> = me.publishes.iter().chain(&me.subscribes).copied().collect();
+        kinds.sort();
+        kinds.dedup();
+        let mut bindings = BTreeMap::new();
+        for kind in kinds {
+            bindings.insert(kind, bind(&mut amb, kind).map_err(|e| self.err(e))?);
+        }
+        let mut kept = Vec::new();
+        let mut instances = BTreeMap::new();
+        for &kind in &me.publishes {
+            match bindings.get(&kind) {
+                Some(Binding::Object(b)) => {
+                    amb.publish_object_class_attributes(b.class, &b.handles).map_err(|e| self.err(e))?;
+                    let name = format!("{}{}", kind.name(), me.component);
+                    amb.reserve_object_instance_name(&name).map_err(|e| self.err(e))?;
+                    let n = name.clone();
+                    wait_for(&mut amb, &mut kept, "name reservation", |cb| match cb {
+                        Callback::ObjectInstanceNameReservationSucceeded { name } => *name == n,
+                        Callback::ObjectInstanceNameReservationFailed { name } => *name == n,
+                        _ => false,
+                    })
+                    .map_err(|e| self.err(e))?;
+                    let object =
+                        amb.register_object_instance_with_name(b.class, &name).map_err(|e| self.err(e))?;
+                    instances.insert(kind, object);
+                }
+                Some(Binding::Interaction(b)) => {
+                    amb.publish_interaction_class(b.class).map_err(|e| self.err(e))?;
+                }
+                None => {}
+            }
+        }
+        let mut class_kinds = BTreeMap::new();
+        let mut interaction_kinds = BTreeMap::new();
+        for &kind in &me.subscribes {
+            match bindings.get(&kind) {
+                Some(Binding::Object(b)) => {
+                    amb.subscribe_object_class_attributes(b.class, &b.handles).map_err(|e| self.err(e))?;
+                    class_kinds.insert(b.class, kind);
+                }
+                Some(Binding::Interaction(b)) => {
+                    amb.subscribe_interaction_class(b.class).map_err(|e| self.err(e))?;
+                    interaction_kinds.insert(b.class, kind);
+                }
+                None => {}
+            }
+        }
+        let step = LogicalTimeInterval(federation.step.micros());
+        amb.enable_time_regulation(step).map_err(|e| self.err(e))?;
+        wait_for(&mut amb, &mut kept, "timeRegulationEnabled", |cb| {
+            matches!(cb, Callback::TimeRegulationEnabled { .. })
+        })
+        .map_err(|e| self.err(e))?;
+        amb.enable_time_constrained().map_err(|e| self.err(e))?;
+        wait_for(&mut amb, &mut kept, "timeConstrainedEnabled", |cb| {
+            matches!(cb, Callback::TimeConstrainedEnabled { .. })
+        })
+        .map_err(|e| self.err(e))?;
+        let granted = amb.query_logical_time().map_err(|e| self.err(e))?;
+        let mut joined = Joined {
+            amb,
+            component: me.component.clone(),
+            step,
+            bindings,
+            instances,
+            discovered: BTreeMap::new(),
+            class_kinds,
+            interaction_kinds,
+            granted,
+            requested: None,
+            scratch: Vec::new(),
+        };
+        // Discoveries may already have arrived while we were declaring.
+        let mut sink = |_m: Message| {};
+        for cb in kept {
+            joined.on_callback(cb, &mut sink)?;
+        }
+        self.joined = Some(joined);
+        Ok(())
+    }
+
+    fn disconnect(&mut self) -> Result<(), WrapperError> {
+        let Some(mut j) = self.joined.take() else { return Ok(()) };
+        j.amb.resign_federation_execution(ResignAction::DeleteObjects).map_err(|e| self.err(e))?;
+        j.amb.disconnect().map_err(|e| self.err(e))
+    }
+
+    fn publish(&mut self, msg: &Message) -> Result<(), WrapperError> {
+        let j = self.joined()?;
+        j.send(msg, None)?;
+        j.amb.flush().map_err(|source| WrapperError::Rti { component: j.component.clone(), source })
+    }
+
+    fn publish_all(&mut self, _now: SimTime, msgs: &[Message]) -> Result<(), WrapperError> {
+        let j = self.joined()?;
+        // The earliest timestamp a regulating federate may use is its time plus lookahead.
+        let stamp = j.granted.plus(j.step);
+        for msg in msgs {
+            j.send(msg, Some(stamp))?;
+        }
+        j.amb.flush().map_err(|source| WrapperError::Rti { component: j.component.clone(), source })
+    }
+
+    fn tick(&mut self, until: SimTime, deliver: &mut dyn FnMut(Message)) -> Result<Tick, WrapperError> {
+        let j = self.joined()?;
+        let target = LogicalTime(until.micros());
+        if j.granted < target && j.requested != Some(target) {
+            j.amb.time_advance_request(target).map_err(|source| WrapperError::Rti {
+                component: j.component.clone(),
+                source,
+            })?;
+            j.requested = Some(target);
+        }
+        let mut callbacks = Vec::new();
+        j.amb
+            .evoke_callbacks(Duration::ZERO, |cb| callbacks.push(cb))
+            .map_err(|source| WrapperError::Rti { component: j.component.clone(), source })?;
+        for cb in callbacks {
+            j.on_callback(cb, deliver)?;
+        }
+        Ok(if j.granted >= target { Tick::Ready } else { Tick::Pending })
+    }
+}
+
+impl Joined {
+    fn send(&mut self, msg: &Message, time: Option<LogicalTime>) -> Result<(), WrapperError> {
+        let kind = msg.kind();
+        let component = self.component.clone();
+        self.scratch.clear();
+        msg.encode(&mut self.scratch);
+        let rti_err = |source| WrapperError::Rti { component: component.clone(), source };
+        match self.bindings.get(&kind) {
+            Some(Binding::Object(b)) => {
+                let object = *self
+                    .instances
+                    .get(&kind)
+                    .ok_or_else(|| WrapperError::NotDeclared { component: component.clone(), kind })?;
+                let values = self
+                    .scratch
+                    .drain(..)
+                    .filter_map(|(i, bytes)| b.handles.get(i).map(|h| (*h, Bytes::from(bytes))))
+                    .collect();
+                self.amb.update_attribute_values(object, values, kind.name().as_bytes(), time).map_err(rti_err)
+            }
+            Some(Binding::Interaction(b)) => {
+                let values = self
+                    .scratch
+                    .drain(..)
+                    .filter_map(|(i, bytes)| b.handles.get(i).map(|h| (*h, Bytes::from(bytes))))
+                    .collect();
+                self.amb.send_interaction(b.class, values, kind.name().as_bytes(), time).map_err(rti_err)
+            }
+            None => Err(WrapperError::NotDeclared { component, kind }),
+        }
+    }
+
+    fn on_callback(&mut self, cb: Callback, deliver: &mut dyn FnMut(Message)) -> Result<(), WrapperError> {
+        match cb {
+            Callback::DiscoverObjectInstance { object, class, .. } => {
+                if let Some(&kind) = self.class_kinds.get(&class) {
+                    self.discovered.insert(object, (kind, None));
+                }
+            }
+            Callback::RemoveObjectInstance { object, .. } => {
+                self.discovered.remove(&object);
+            }
+            Callback::ReflectAttributeValues { object, values, .. } => {
+                let Some((kind, previous)) = self.discovered.get_mut(&object) else {
+                    return Ok(()); // an instance of a class we did not subscribe as a message
+                };
+                let kind = *kind;
+                let Some(Binding::Object(b)) = self.bindings.get(&kind) else { return Ok(()) };
+                let pairs: Vec<(usize, &[u8])> =
+                    values.iter().filter_map(|(h, v)| b.index_of.get(h).map(|i| (*i, v.as_ref()))).collect();
+                let msg = kind.decode(&pairs, previous.as_ref()).map_err(|source| WrapperError::Decode {
+                    component: self.component.clone(),
+                    kind,
+                    source,
+                })?;
+                *previous = Some(msg.clone());
+                deliver(msg);
+            }
+            Callback::ReceiveInteraction { class, parameters, .. } => {
+                let Some(&kind) = self.interaction_kinds.get(&class) else { return Ok(()) };
+                let Some(Binding::Interaction(b)) = self.bindings.get(&kind) else { return Ok(()) };
+                let pairs: Vec<(usize, &[u8])> = parameters
+                    .iter()
+                    .filter_map(|(h, v)| b.index_of.get(h).map(|i| (*i, v.as_ref())))
+                    .collect();
+                let msg = kind.decode(&pairs, None).map_err(|source| WrapperError::Decode {
+                    component: self.component.clone(),
+                    kind,
+                    source,
+                })?;
+                deliver(msg);
+            }
+            Callback::TimeAdvanceGrant { time } => {
+                self.granted = time;
+                self.requested = None;
+            }
+            Callback::ProvideAttributeValueUpdate { .. } => {
+                // Every step republishes everything, so a requester gets fresh values anyway.
+            }
+            other => tracing::debug!(component = %self.component, callback = other.hla_name(), "ignored"),
+        }
+        Ok(())
+    }
+}
