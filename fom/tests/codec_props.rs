@@ -10,7 +10,7 @@
 //!   never a panic.
 #![allow(clippy::unwrap_used)]
 
-use cb3a_fom::codec::{TypeCodec, Value};
+use cb3a_fom::codec::{Profile, TypeCodec, Value};
 use cb3a_fom::{
     Alternative, ArrayData, ArrayEncoding, BasicData, BasicKind, Cardinality, DataType, Dialect, Endian,
     EnumeratedData, Enumerator, EnumeratorSelector, Field, FixedRecordData, ObjectModel, RecordEncoding,
@@ -390,7 +390,9 @@ proptest! {
         let codec = codec_for(&ty);
         let bytes = codec.encode(&value).unwrap();
         prop_assert!(bytes.len() >= codec.min_encoded_size());
-        prop_assert_eq!(codec.decode(&bytes).unwrap(), value);
+        prop_assert_eq!(&codec.decode(&bytes).unwrap(), &value);
+        let portico = codec.with_profile(Profile::PorticoCompat);
+        prop_assert_eq!(portico.decode(&portico.encode(&value).unwrap()).unwrap(), value);
     }
 
     #[test]
@@ -410,12 +412,18 @@ proptest! {
         for cut in 0..bytes.len() {
             prop_assert!(codec.decode(&bytes[..cut]).is_err(), "{} of {} octets decoded", cut, bytes.len());
         }
+        let portico = codec.with_profile(Profile::PorticoCompat);
+        let bytes = portico.encode(&value).unwrap();
+        for cut in 0..bytes.len() {
+            prop_assert!(portico.decode(&bytes[..cut]).is_err(), "Portico: {} of {} octets", cut, bytes.len());
+        }
     }
 
     #[test]
     fn garbage_never_panics(ty in ty_strategy(), garbage in proptest::collection::vec(any::<u8>(), 0..64)) {
         let codec = codec_for(&ty);
         let _ = codec.decode(&garbage);
+        let _ = codec.with_profile(Profile::PorticoCompat).decode(&garbage);
     }
 
     #[test]

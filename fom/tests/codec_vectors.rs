@@ -9,7 +9,7 @@
 
 use std::path::PathBuf;
 
-use cb3a_fom::codec::{TypeCodec, Value};
+use cb3a_fom::codec::{Profile, TypeCodec, Value};
 use cb3a_fom::{
     Alternative, ArrayData, ArrayEncoding, BasicData, BasicKind, Cardinality, DataType, Dialect, Endian,
     EnumeratedData, Enumerator, EnumeratorSelector, Field, FixedRecordData, ObjectModel, RecordEncoding,
@@ -245,10 +245,10 @@ fn unhex(text: &str) -> Result<Vec<u8>, String> {
 }
 
 /// Encodes the labelled value, compares with `bytes`, and decodes `bytes` back.
-fn check(model: &ObjectModel, label: &str, bytes: &[u8], origin: &str) {
+fn check(model: &ObjectModel, label: &str, bytes: &[u8], origin: &str, profile: Profile) {
     let (datatype, value) =
         case(label).unwrap_or_else(|| panic!("{origin}: no expectation for vector label {label:?}"));
-    let codec = TypeCodec::new(model, datatype).unwrap();
+    let codec = TypeCodec::new(model, datatype).unwrap().with_profile(profile);
     let encoded = codec.encode(&value).unwrap();
     assert_eq!(encoded, bytes, "{origin}: encoding of {label}");
     assert_eq!(codec.decode(bytes).unwrap(), value, "{origin}: decoding of {label}");
@@ -258,7 +258,7 @@ fn check(model: &ObjectModel, label: &str, bytes: &[u8], origin: &str) {
 fn hard_coded_vectors_reproduced() {
     let model = model();
     for (label, hex) in EXPECTED {
-        check(&model, label, &unhex(hex).unwrap(), "EXPECTED");
+        check(&model, label, &unhex(hex).unwrap(), "EXPECTED", Profile::Standard);
     }
 }
 
@@ -313,7 +313,7 @@ fn openrti_and_pitch_vector_files_reproduced() {
         let lines = parse_vectors(&text, file);
         assert!(!lines.is_empty(), "{file}: no vectors");
         for line in lines {
-            check(&model, &line.label, &line.bytes, file);
+            check(&model, &line.label, &line.bytes, file, Profile::Standard);
             seen.insert(line.label);
         }
     }
@@ -323,26 +323,47 @@ fn openrti_and_pitch_vector_files_reproduced() {
     }
 }
 
-/// Portico is not the reference: where it encodes a type we know, its bytes differ from ours
-/// (no record padding, counted fixed arrays, BOM in strings: fom-encoding.md §2.6).
+/// What Portico (Java, 2026) sends for the labels it was measured on: not the reference,
+/// reproduced by the opt-in [`Profile::PorticoCompat`].
+const PORTICO_EXPECTED: &[(&str, &str)] = &[
+    ("rec{octet,int32BE,float64BE}", "01000000 023ff000 00000000 00"),
+    ("fixedarray[3] of octet", "00000003 aabbcc"),
+    ("HLAASCIIstring \"hi\"", "00000002 6869"),
+    ("HLAunicodeString \"hi\"", "00000003 feff0068 0069"),
+    ("HLAboolean true", "00000001"),
+    ("vararray[1] of float64BE", "00000001 3ff00000 00000000"),
+];
+
 #[test]
-fn portico_vectors_deviate_from_the_standard() {
+fn portico_profile_reproduces_portico() {
+    let model = model();
+    for (label, hex) in PORTICO_EXPECTED {
+        check(&model, label, &unhex(hex).unwrap(), "PORTICO_EXPECTED", Profile::PorticoCompat);
+    }
+}
+
+/// Portico is not the reference: where it encodes a composite type its bytes differ from the
+/// standard's (no padding, counted fixed arrays, BOM in strings: fom-encoding.md §2.6); the
+/// Portico profile reproduces the file line by line.
+#[test]
+fn portico_vector_file_deviates_and_the_profile_matches_it() {
     let Some(dir) = vectors_dir() else { return };
     let model = model();
     let text = std::fs::read_to_string(dir.join("portico_java_2026_vectors.txt")).unwrap();
+    let lines = parse_vectors(&text, "portico");
+    assert_eq!(lines.len(), PORTICO_EXPECTED.len(), "every Portico line is hard-coded too");
     let mut deviating = 0;
-    for line in parse_vectors(&text, "portico") {
-        let Some((datatype, value)) = case(&line.label) else { continue };
-        let codec = TypeCodec::new(&model, datatype).unwrap();
-        let ours = codec.encode(&value).unwrap();
-        // Strings and booleans agree; the composite types do not.
-        if ours != line.bytes {
+    for line in &lines {
+        let (datatype, value) = case(&line.label).unwrap();
+        let standard = TypeCodec::new(&model, datatype).unwrap();
+        if standard.encode(&value).unwrap() != line.bytes {
             deviating += 1;
         }
-        // Portico's byte-order mark is accepted and dropped on decode.
+        check(&model, &line.label, &line.bytes, "portico", Profile::PorticoCompat);
+        // The standard decoder still accepts Portico's byte-order mark.
         if datatype == "HLAunicodeString" {
-            assert_eq!(codec.decode(&line.bytes).unwrap(), value, "Portico unicode string");
+            assert_eq!(standard.decode(&line.bytes).unwrap(), value, "Portico unicode string");
         }
     }
-    assert!(deviating >= 3, "expected Portico's record, fixed-array and unicode vectors to differ");
+    assert_eq!(deviating, 4, "record, fixed array, unicode string and variable array differ");
 }

@@ -1,10 +1,15 @@
 //! Decoding a [`Value`] along a compiled plan: the mirror of `encode.rs`, reading every
 //! octet the encoder writes (padding included) and checking every count against what is left.
 
-use super::dynamic::MAX_ZERO_SIZE_ELEMENTS;
+use super::dynamic::{MAX_ZERO_SIZE_ELEMENTS, Profile};
 use super::plan::{Count, IntRep, Kind, Node, VariantPlan};
 use super::value::Value;
 use super::{DecodeError, Decoder};
+
+/// Skips alignment padding, which the Portico profile has none of.
+fn skip_pad(dec: &mut Decoder<'_>, p: Profile, boundary: usize) -> Result<(), DecodeError> {
+    if p == Profile::Standard { dec.align(boundary) } else { Ok(()) }
+}
 
 fn get_int(rep: IntRep, dec: &mut Decoder<'_>) -> Result<i128, DecodeError> {
     Ok(match (rep.size, rep.big, rep.signed) {
@@ -35,9 +40,18 @@ fn get_count(
     count: Count,
     min_elem: usize,
     dec: &mut Decoder<'_>,
+    p: Profile,
 ) -> Result<usize, DecodeError> {
     match count {
         Count::Fixed(n) => {
+            // Portico counts fixed arrays too; the count must then be the cardinality.
+            if p == Profile::PorticoCompat {
+                let at = dec.position();
+                let raw = dec.get_i32_be()?;
+                if usize::try_from(raw).ok() != Some(n) {
+                    return Err(DecodeError::BadCount { at, count: i64::from(raw) });
+                }
+            }
             if min_elem == 0 && n > MAX_ZERO_SIZE_ELEMENTS {
                 return Err(DecodeError::Invalid(format!(
                     "`{}`: {n} elements of zero size exceed the limit {MAX_ZERO_SIZE_ELEMENTS}",
@@ -57,9 +71,9 @@ fn get_count(
     }
 }
 
-pub(crate) fn decode(node: &Node, dec: &mut Decoder<'_>) -> Result<Value, DecodeError> {
+pub(crate) fn decode(node: &Node, dec: &mut Decoder<'_>, p: Profile) -> Result<Value, DecodeError> {
     if !matches!(node.kind, Kind::Rest) {
-        dec.align(node.boundary)?;
+        skip_pad(dec, p, node.boundary)?;
     }
     Ok(match &node.kind {
         Kind::Int(rep) => {
@@ -76,12 +90,12 @@ pub(crate) fn decode(node: &Node, dec: &mut Decoder<'_>) -> Result<Value, Decode
         Kind::Enum(rep) => Value::Enum(enum_value(*rep, get_int(*rep, dec)?)),
         Kind::Bool(rep) => Value::Bool(get_int(*rep, dec)? != 0),
         Kind::Ascii(count) => {
-            let n = get_count(node, *count, 1, dec)?;
+            let n = get_count(node, *count, 1, dec, p)?;
             Value::String(dec.take(n)?.iter().map(|&b| char::from(b)).collect())
         }
         Kind::Unicode(count) => {
             let at = dec.position();
-            let n = get_count(node, *count, 2, dec)?;
+            let n = get_count(node, *count, 2, dec, p)?;
             let raw = dec.take(n.saturating_mul(2))?;
             let units = raw.chunks_exact(2).map(|c| u16::from_be_bytes([c[0], c[1]]));
             let mut units = units.peekable();
@@ -91,30 +105,35 @@ pub(crate) fn decode(node: &Node, dec: &mut Decoder<'_>) -> Result<Value, Decode
             Value::String(s.map_err(|e| DecodeError::BadString { at, reason: e.to_string() })?)
         }
         Kind::Octets(count) => {
-            let n = get_count(node, *count, 1, dec)?;
+            let n = get_count(node, *count, 1, dec, p)?;
             Value::Bytes(dec.take(n)?.to_vec())
         }
         Kind::Array { count, elem } => {
-            let n = get_count(node, *count, elem.min_size, dec)?;
+            let n = get_count(node, *count, elem.min_size, dec, p)?;
             let mut items = Vec::with_capacity(n.min(dec.remaining() + 1));
             for _ in 0..n {
-                items.push(decode(elem, dec)?);
+                items.push(decode(elem, dec, p)?);
             }
             Value::Array(items)
         }
         Kind::Record(fields) => {
             let mut vals = Vec::with_capacity(fields.len());
             for (_, field) in fields {
-                vals.push(decode(field, dec)?);
+                vals.push(decode(field, dec, p)?);
             }
             Value::Record(vals)
         }
-        Kind::Variant(plan) => decode_variant(node, plan, dec)?,
+        Kind::Variant(plan) => decode_variant(node, plan, dec, p)?,
         Kind::Rest => Value::Bytes(dec.take(dec.remaining())?.to_vec()),
     })
 }
 
-fn decode_variant(node: &Node, plan: &VariantPlan, dec: &mut Decoder<'_>) -> Result<Value, DecodeError> {
+fn decode_variant(
+    node: &Node,
+    plan: &VariantPlan,
+    dec: &mut Decoder<'_>,
+    p: Profile,
+) -> Result<Value, DecodeError> {
     let at = dec.position();
     let discriminant = enum_value(plan.disc, get_int(plan.disc, dec)?);
     let selected = plan.select(discriminant);
@@ -126,14 +145,14 @@ fn decode_variant(node: &Node, plan: &VariantPlan, dec: &mut Decoder<'_>) -> Res
         })?;
         let alternative = match &alt.node {
             Some(n) => {
-                dec.align(plan.alt_boundary)?;
-                Some(Box::new(decode(n, dec)?))
+                skip_pad(dec, p, plan.alt_boundary)?;
+                Some(Box::new(decode(n, dec, p)?))
             }
             None => None,
         };
         return Ok(Value::Variant { discriminant, alternative });
     }
-    dec.align(4)?;
+    skip_pad(dec, p, 4)?;
     let len_at = dec.position();
     let raw_len = dec.get_i32_be()?;
     let len = usize::try_from(raw_len)
@@ -142,9 +161,9 @@ fn decode_variant(node: &Node, plan: &VariantPlan, dec: &mut Decoder<'_>) -> Res
         .ok_or(DecodeError::BadCount { at: len_at, count: i64::from(raw_len) })?;
     let alternative = match selected.map(|a| &a.node) {
         Some(Some(n)) => {
-            dec.align(plan.alt_boundary)?;
+            skip_pad(dec, p, plan.alt_boundary)?;
             let start = dec.position();
-            let v = decode(n, dec)?;
+            let v = decode(n, dec, p)?;
             let used = dec.position() - start;
             if used > len {
                 return Err(DecodeError::Invalid(format!(
@@ -158,14 +177,14 @@ fn decode_variant(node: &Node, plan: &VariantPlan, dec: &mut Decoder<'_>) -> Res
         }
         Some(None) => {
             if len > 0 {
-                dec.align(plan.alt_boundary)?;
+                skip_pad(dec, p, plan.alt_boundary)?;
                 dec.take(len)?;
             }
             None
         }
         None => {
             if len > 0 {
-                dec.align(plan.alt_boundary)?;
+                skip_pad(dec, p, plan.alt_boundary)?;
             }
             Some(Box::new(Value::Bytes(dec.take(len)?.to_vec())))
         }

@@ -30,6 +30,20 @@ pub const MAX_ZERO_SIZE_ELEMENTS: usize = 1 << 16;
 #[derive(Debug, Clone)]
 pub struct TypeCodec {
     root: Arc<Node>,
+    profile: Profile,
+}
+
+/// Which wire rules a [`TypeCodec`] follows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Profile {
+    /// IEEE 1516.2 as OpenRTI and Pitch implement it (`fom-encoding.md` §2).
+    #[default]
+    Standard,
+    /// Opt-in, for federations with Portico-built federates: what Portico (Java, 2026) was
+    /// measured to send (§2.6): no alignment padding anywhere, an HLAinteger32BE count before
+    /// fixed arrays too, and a byte-order mark (counted) before HLAunicodeString text.
+    /// Checked only against the measured Portico vectors; not the reference.
+    PorticoCompat,
 }
 
 /// Compiles codecs for many datatypes of one model, compiling each shared datatype once.
@@ -44,7 +58,7 @@ impl<'m> CodecBuilder<'m> {
 
     /// The codec of `datatype` (see [`TypeCodec::new`]).
     pub fn codec(&mut self, datatype: &str) -> Result<TypeCodec, PlanError> {
-        Ok(TypeCodec { root: self.planner.node(datatype)? })
+        Ok(TypeCodec { root: self.planner.node(datatype)?, profile: Profile::Standard })
     }
 }
 
@@ -61,6 +75,16 @@ impl TypeCodec {
     /// does not declare them.
     pub fn new(model: &ObjectModel, datatype: &str) -> Result<Self, PlanError> {
         CodecBuilder::new(model).codec(datatype)
+    }
+
+    /// The same codec following other wire rules.
+    pub fn with_profile(mut self, profile: Profile) -> Self {
+        self.profile = profile;
+        self
+    }
+
+    pub fn profile(&self) -> Profile {
+        self.profile
     }
 
     /// The datatype's name as the model spells it.
@@ -104,7 +128,7 @@ impl TypeCodec {
     /// Appends the value at the encoder's position (aligning it first). On error the
     /// encoder holds a partial value and should be cleared.
     pub fn encode_into(&self, value: &Value, enc: &mut Encoder) -> Result<(), EncodeError> {
-        encode(&self.root, value, enc).map_err(|e| e.within(&self.root.name))
+        encode(&self.root, value, enc, self.profile).map_err(|e| e.within(&self.root.name))
     }
 
     /// Decodes a standalone attribute or parameter value; trailing bytes are an error.
@@ -117,7 +141,7 @@ impl TypeCodec {
 
     /// Reads one value at the decoder's position (aligning first).
     pub fn decode_from(&self, dec: &mut Decoder<'_>) -> Result<Value, DecodeError> {
-        decode(&self.root, dec)
+        decode(&self.root, dec, self.profile)
     }
 }
 

@@ -6,11 +6,19 @@
 //! boundaries; nothing is written after the last member.
 
 use super::Encoder;
+use super::dynamic::Profile;
 use super::plan::{Count, IntRep, Kind, Node, VariantPlan};
 use super::value::{EncodeError, EncodeErrorKind, Value};
 
 /// A receiver drops one leading U+FEFF as a byte-order mark (Portico sends one).
 const BOM: char = '\u{feff}';
+
+/// Alignment padding, which the Portico profile leaves out.
+fn pad(enc: &mut Encoder, p: Profile, boundary: usize) {
+    if p == Profile::Standard {
+        enc.align(boundary);
+    }
+}
 
 fn shape(node: &Node, expected: &'static str, found: &Value) -> EncodeError {
     EncodeError::new(EncodeErrorKind::Shape {
@@ -30,9 +38,15 @@ fn length(node: &Node, count: Count, found: usize) -> EncodeError {
 }
 
 /// Checks an element count against the datatype and writes it if the array has one.
-fn put_count(node: &Node, count: Count, n: usize, enc: &mut Encoder) -> Result<(), EncodeError> {
+fn put_count(node: &Node, count: Count, n: usize, enc: &mut Encoder, p: Profile) -> Result<(), EncodeError> {
     match count {
-        Count::Fixed(want) if want == n => Ok(()),
+        Count::Fixed(want) if want == n => {
+            if p == Profile::PorticoCompat {
+                let wire = i32::try_from(n).map_err(|_| length(node, count, n))?;
+                enc.put_i32_be(wire);
+            }
+            Ok(())
+        }
         Count::Variable { min, max } if (min..=max).contains(&n) => {
             let wire = i32::try_from(n).map_err(|_| length(node, count, n))?;
             enc.put_i32_be(wire);
@@ -84,9 +98,9 @@ fn put_enum(node: &Node, rep: IntRep, v: i64, enc: &mut Encoder) -> Result<(), E
     Ok(())
 }
 
-pub(crate) fn encode(node: &Node, value: &Value, enc: &mut Encoder) -> Result<(), EncodeError> {
+pub(crate) fn encode(node: &Node, value: &Value, enc: &mut Encoder, p: Profile) -> Result<(), EncodeError> {
     if !matches!(node.kind, Kind::Rest) {
-        enc.align(node.boundary);
+        pad(enc, p, node.boundary);
     }
     match (&node.kind, value) {
         (Kind::Int(rep), Value::Int(_) | Value::UInt(_)) => {
@@ -139,7 +153,7 @@ pub(crate) fn encode(node: &Node, value: &Value, enc: &mut Encoder) -> Result<()
         (Kind::Bool(rep), Value::Bool(b)) => put_int(*rep, u64::from(*b), enc),
         (Kind::Bool(_), v) => return Err(shape(node, "Bool", v)),
         (Kind::Ascii(count), Value::String(s)) => {
-            put_count(node, *count, s.chars().count(), enc)?;
+            put_count(node, *count, s.chars().count(), enc, p)?;
             for ch in s.chars() {
                 // Octets above 0x7F decode as Latin-1, so those characters go back the same way.
                 let b = u8::try_from(u32::from(ch)).map_err(|_| {
@@ -151,8 +165,8 @@ pub(crate) fn encode(node: &Node, value: &Value, enc: &mut Encoder) -> Result<()
         (Kind::Unicode(count), Value::String(s)) => {
             // Receivers (this one included) drop a leading U+FEFF as Portico's byte-order mark,
             // so a string that really starts with U+FEFF is sent with one more in front.
-            let escape = s.starts_with(BOM);
-            put_count(node, *count, s.encode_utf16().count() + usize::from(escape), enc)?;
+            let escape = s.starts_with(BOM) || p == Profile::PorticoCompat;
+            put_count(node, *count, s.encode_utf16().count() + usize::from(escape), enc, p)?;
             if escape {
                 enc.put_u16_be(0xFEFF);
             }
@@ -162,14 +176,14 @@ pub(crate) fn encode(node: &Node, value: &Value, enc: &mut Encoder) -> Result<()
         }
         (Kind::Ascii(_) | Kind::Unicode(_), v) => return Err(shape(node, "String", v)),
         (Kind::Octets(count), Value::Bytes(b)) => {
-            put_count(node, *count, b.len(), enc)?;
+            put_count(node, *count, b.len(), enc, p)?;
             enc.put_bytes(b);
         }
         (Kind::Octets(_), v) => return Err(shape(node, "Bytes", v)),
         (Kind::Array { count, elem }, Value::Array(items)) => {
-            put_count(node, *count, items.len(), enc)?;
+            put_count(node, *count, items.len(), enc, p)?;
             for (i, item) in items.iter().enumerate() {
-                encode(elem, item, enc).map_err(|e| e.within(&format!("[{i}]")))?;
+                encode(elem, item, enc, p).map_err(|e| e.within(&format!("[{i}]")))?;
             }
         }
         (Kind::Array { .. }, v) => return Err(shape(node, "Array", v)),
@@ -178,12 +192,12 @@ pub(crate) fn encode(node: &Node, value: &Value, enc: &mut Encoder) -> Result<()
                 return Err(length(node, Count::Fixed(fields.len()), vals.len()));
             }
             for ((name, field), v) in fields.iter().zip(vals) {
-                encode(field, v, enc).map_err(|e| e.within(name))?;
+                encode(field, v, enc, p).map_err(|e| e.within(name))?;
             }
         }
         (Kind::Record(_), v) => return Err(shape(node, "Record", v)),
         (Kind::Variant(plan), Value::Variant { discriminant, alternative }) => {
-            encode_variant(node, plan, *discriminant, alternative.as_deref(), enc)?;
+            encode_variant(node, plan, *discriminant, alternative.as_deref(), enc, p)?;
         }
         (Kind::Variant(_), v) => return Err(shape(node, "Variant", v)),
         (Kind::Rest, Value::Bytes(b)) => enc.put_bytes(b),
@@ -198,6 +212,7 @@ fn encode_variant(
     discriminant: i64,
     alternative: Option<&Value>,
     enc: &mut Encoder,
+    p: Profile,
 ) -> Result<(), EncodeError> {
     let alt_err = |alt: &str, reason| {
         EncodeError::new(EncodeErrorKind::Alternative {
@@ -215,7 +230,7 @@ fn encode_variant(
     }
     put_enum(node, plan.disc, discriminant, enc)?;
     let length_at = if plan.extendable {
-        enc.align(4);
+        pad(enc, p, 4);
         let at = enc.position();
         enc.put_i32_be(0);
         Some(at)
@@ -225,9 +240,9 @@ fn encode_variant(
     let start = match (selected, alternative) {
         (Some(alt), Some(v)) => {
             let Some(alt_node) = &alt.node else { return Err(alt_err(&alt.name, "carries no value")) };
-            enc.align(plan.alt_boundary);
+            pad(enc, p, plan.alt_boundary);
             let start = enc.position();
-            encode(alt_node, v, enc).map_err(|e| e.within(&format!("<{}>", alt.name)))?;
+            encode(alt_node, v, enc, p).map_err(|e| e.within(&format!("<{}>", alt.name)))?;
             start
         }
         (Some(alt), None) if alt.node.is_some() => return Err(alt_err(&alt.name, "needs a value")),
@@ -235,7 +250,7 @@ fn encode_variant(
         // Extendable and unknown: the raw alternative bytes kept by a decode.
         (None, Some(Value::Bytes(raw))) => {
             if !raw.is_empty() {
-                enc.align(plan.alt_boundary);
+                pad(enc, p, plan.alt_boundary);
             }
             let start = enc.position();
             enc.put_bytes(raw);

@@ -40,7 +40,7 @@ pub mod support;
 mod value;
 
 pub use buffer::{Decoder, Encoder, padding};
-pub use dynamic::{CodecBuilder, MAX_ZERO_SIZE_ELEMENTS, TypeCodec, octet_boundary};
+pub use dynamic::{CodecBuilder, MAX_ZERO_SIZE_ELEMENTS, Profile, TypeCodec, octet_boundary};
 pub use value::{EncodeError, EncodeErrorKind, PlanError, Value};
 
 /// Bytes could not be decoded as the expected datatype.

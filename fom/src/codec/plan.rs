@@ -365,7 +365,7 @@ impl<'m> Planner<'m> {
         let mut min_size = disc_size;
         if extendable {
             boundary = boundary.max(4);
-            min_size = disc_size + super::padding(disc_size, 4) + 4;
+            min_size = disc_size + 4;
         }
         let plan = VariantPlan { disc, extendable, alt_boundary, table, other, alts };
         Ok(Node { name: v.name.as_str().into(), boundary, min_size, kind: Kind::Variant(Box::new(plan)) })
