@@ -2,6 +2,7 @@
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
 pub mod component;
+pub mod components;
 pub mod flight_plan;
 pub mod messages;
 pub mod models;

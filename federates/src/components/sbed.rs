@@ -1,0 +1,539 @@
+//! The SBED sequencer (Sequencer layer): the GeoSurv II statechart hosted on the flight plan.
+//!
+//! Messages become chart events (`positionUpdate`, `obstacleDetected`, …), the chart's
+//! `<send>`s become flight, recovery and sensor commands, and the `plan.*` functions the chart
+//! calls work on the [`FlightPlan`] this component owns (shared with the registered closures
+//! through `Rc<RefCell<..>>`, since the interpreter calls them while it runs). The release
+//! point of the recovery is computed here from a wind estimate made on the wind-estimation
+//! pass. Every transition goes to the state log; those with a target also to the mission log.
+
+use std::any::Any;
+use std::cell::RefCell;
+use std::rc::Rc;
+
+use cb3a_sbed::{Event, Interpreter, Output, Time, TransitionRecord, Value};
+
+use super::{BuildError, fom_waypoint, geo_frame, to_east_north};
+use crate::component::{Component, Layer, LogLine, SimTime};
+use crate::flight_plan::FlightPlan;
+use crate::messages::{Message, MessageKind, interactions, objects, types};
+use crate::models::{G, GeoFrame, RecoveryParams};
+use crate::scenario::Scenario;
+
+const NAME: &str = "sbed";
+
+/// Time the self tests take before `systemReady` (s of logical time after start).
+pub const SELF_TEST_S: f64 = 0.5;
+
+/// The host side of the chart: the plan and what the plan functions need.
+#[derive(Debug)]
+struct Host {
+    plan: FlightPlan,
+    /// Waypoints (east, north, up) of the last `updateRoute`, for `plan.insertTemporary()`.
+    route: Vec<(f64, f64, f64)>,
+    /// Sum of wind samples (east, north) and their count, from the wind-estimation pass.
+    wind: (f64, f64, u32),
+    /// Last known position (east, north) and airspeed, for the release pass.
+    position: (f64, f64),
+    airspeed: f64,
+    /// Steady descent rate under the canopy (m/s) and the time from cut to canopy (s).
+    descent_rate: f64,
+    release_delay: f64,
+}
+
+impl Host {
+    fn current(&self) -> f64 {
+        self.plan.current_id().map_or(-1.0, f64::from)
+    }
+
+    /// The release point: upwind of the landing zone by the drift during the descent, and
+    /// short of it by the distance flown between engine cut and canopy.
+    fn release_point(&mut self) -> Result<f64, String> {
+        let zone = self.plan.current().cloned().ok_or("plan.releasePoint(): no landing zone is current")?;
+        let (we, wn, n) = self.wind;
+        let (we, wn) = if n > 0 { (we / f64::from(n), wn / f64::from(n)) } else { (0.0, 0.0) };
+        let fall = zone.altitude.max(0.0) / self.descent_rate;
+        let (re, rn) = (zone.east - we * fall, zone.north - wn * fall);
+        let (dx, dy) = (re - self.position.0, rn - self.position.1);
+        let d = dx.hypot(dy);
+        let carry = self.airspeed * self.release_delay;
+        let (re, rn) = if d > 1e-6 { (re - dx / d * carry, rn - dy / d * carry) } else { (re, rn) };
+        self.plan.insert_temporary(zone.id, &[(re, rn, zone.altitude)]).map_err(|e| e.to_string())?;
+        Ok(self.current())
+    }
+}
+
+fn id_arg(args: &[Value]) -> Option<i32> {
+    let v = args.first()?.as_f64()?;
+    (v.is_finite() && v.fract() == 0.0 && v.abs() < 2e9).then_some(v as i32)
+}
+
+fn register(interp: &mut Interpreter, host: &Rc<RefCell<Host>>) {
+    let h = Rc::clone(host);
+    interp.register_function("plan.currentId", Box::new(move |_| Ok(Value::from(h.borrow().current()))));
+    let h = Rc::clone(host);
+    interp.register_function(
+        "plan.kindOf",
+        Box::new(move |args| {
+            let kind = id_arg(args).and_then(|id| h.borrow().plan.get(id).map(|w| w.leg.as_str()));
+            Ok(Value::from(kind.unwrap_or("end")))
+        }),
+    );
+    let h = Rc::clone(host);
+    interp.register_function(
+        "plan.isTemporary",
+        Box::new(move |args| {
+            Ok(Value::from(
+                id_arg(args).and_then(|id| h.borrow().plan.get(id).map(|w| w.temporary)).unwrap_or(false),
+            ))
+        }),
+    );
+    let h = Rc::clone(host);
+    interp.register_function(
+        "plan.advance",
+        Box::new(move |_| {
+            let mut host = h.borrow_mut();
+            if let Some(id) = host.plan.current_id() {
+                host.plan.reached(id);
+            }
+            Ok(Value::from(host.current()))
+        }),
+    );
+    let h = Rc::clone(host);
+    interp.register_function(
+        "plan.insertTemporary",
+        Box::new(move |_| {
+            let mut host = h.borrow_mut();
+            let id = host.plan.current_id().ok_or("plan.insertTemporary(): the plan is finished")?;
+            let route = std::mem::take(&mut host.route);
+            host.plan.insert_temporary(id, &route).map_err(|e| e.to_string())?;
+            Ok(Value::from(host.current()))
+        }),
+    );
+    let h = Rc::clone(host);
+    interp.register_function(
+        "plan.releasePoint",
+        Box::new(move |_| h.borrow_mut().release_point().map(Value::from)),
+    );
+    let h = Rc::clone(host);
+    interp.register_function(
+        "plan.returnHome",
+        Box::new(move |_| {
+            let mut host = h.borrow_mut();
+            host.plan.return_home();
+            Ok(Value::from(host.current()))
+        }),
+    );
+}
+
+/// Sequencer component hosting the statechart.
+pub struct SbedComponent {
+    interp: Interpreter,
+    host: Rc<RefCell<Host>>,
+    frame: GeoFrame,
+    status_period: i64,
+    started: bool,
+    ready_sent: bool,
+    shutdown_sent: bool,
+    next_status: i64,
+    leaf: String,
+    position: objects::PositionUpdate,
+    fuel: f64,
+    health: types::HealthEnum,
+    /// Side of the last obstacle that triggered or fed the orbit (degrees, right positive).
+    obstacle_side: f64,
+    state_log: Vec<TransitionRecord>,
+    log: Vec<LogLine>,
+}
+
+impl SbedComponent {
+    pub fn new(scenario: &Scenario) -> Result<Self, BuildError> {
+        let chart = cb3a_sbed::load_file(scenario.resolve(&scenario.sbed.chart))?;
+        let plan = scenario.flight_plan().map_err(|e| BuildError::invalid(NAME, e))?;
+        let mut interp = Interpreter::new(chart);
+        let c = &scenario.sbed;
+        for (name, value) in [
+            ("OperationalAltitude", Value::from(c.operational_altitude)),
+            ("OrbitEnabled", Value::from(c.orbit_enabled)),
+            ("ResponseTime", Value::from(c.response_time)),
+            ("OrbitClimbRate", Value::from(c.orbit_climb_rate)),
+            ("ObstacleClearance", Value::from(c.obstacle_margin)),
+            ("BankMax", Value::from(scenario.aircraft.bank_max_deg)),
+            ("LaunchClimbRate", Value::from(scenario.aircraft.max_climb_rate)),
+            ("G", Value::from(G)),
+        ] {
+            interp.set_var(name, value);
+        }
+        if !(c.status_period.is_finite() && c.status_period > 0.0) {
+            return Err(BuildError::invalid(
+                NAME,
+                format!("sbed.status_period {} must be > 0", c.status_period),
+            ));
+        }
+        let recovery = RecoveryParams::default();
+        let host = Rc::new(RefCell::new(Host {
+            plan,
+            route: Vec::new(),
+            wind: (0.0, 0.0, 0),
+            position: (scenario.launch.east, scenario.launch.north),
+            airspeed: scenario.autopilot.cruise_airspeed,
+            descent_rate: scenario.aircraft.chute_descent_rate.max(0.1),
+            release_delay: recovery.chute_delay_s + recovery.inflation_s,
+        }));
+        register(&mut interp, &host);
+        Ok(SbedComponent {
+            interp,
+            host,
+            frame: geo_frame(scenario, NAME)?,
+            status_period: SimTime::from_secs_f64(c.status_period).micros().max(1),
+            started: false,
+            ready_sent: false,
+            shutdown_sent: false,
+            next_status: 0,
+            leaf: String::new(),
+            position: objects::PositionUpdate::default(),
+            fuel: scenario.aircraft.fuel_capacity,
+            health: types::HealthEnum::Nominal,
+            obstacle_side: 0.0,
+            state_log: Vec::new(),
+            log: Vec::new(),
+        })
+    }
+
+    /// Every transition taken so far, targetless ones included.
+    pub fn state_log(&self) -> &[TransitionRecord] {
+        &self.state_log
+    }
+
+    /// The interpreter (configuration, variables).
+    pub fn interpreter(&self) -> &Interpreter {
+        &self.interp
+    }
+
+    /// The flight plan as it stands (temporary waypoints included).
+    pub fn plan(&self) -> FlightPlan {
+        self.host.borrow().plan.clone()
+    }
+
+    /// The active leaf state.
+    pub fn active_state(&self) -> &str {
+        &self.leaf
+    }
+
+    fn note(&mut self, now: SimTime, text: String) {
+        self.log.push(LogLine { time: now, source: NAME.into(), text, json: None });
+    }
+
+    fn ensure_started(&mut self, now: SimTime, out: &mut Vec<Message>) {
+        if !self.started {
+            self.started = true;
+            let outputs = self.interp.start(Time::from_micros(now.micros()));
+            self.process(outputs, now, out);
+        }
+    }
+
+    fn deliver(&mut self, name: &str, data: Value, now: SimTime, out: &mut Vec<Message>) {
+        self.ensure_started(now, out);
+        let outputs = self.interp.send_external(Event::new(name, data), Time::from_micros(now.micros()));
+        self.process(outputs, now, out);
+    }
+
+    fn process(&mut self, outputs: Vec<Output>, now: SimTime, out: &mut Vec<Message>) {
+        for o in outputs {
+            match o {
+                Output::Send { event, target, data } => self.command(&event, &target, &data, now, out),
+                Output::Log { label, message } => {
+                    let text = match label {
+                        Some(l) => format!("[{l}] {message}"),
+                        None => message,
+                    };
+                    self.note(now, text);
+                }
+            }
+        }
+        for rec in self.interp.take_state_log() {
+            if !rec.targets.is_empty() {
+                let time = SimTime(rec.time.as_micros());
+                self.log.push(LogLine {
+                    time,
+                    source: NAME.into(),
+                    text: rec.to_line(),
+                    json: Some(rec.to_json_line()),
+                });
+            }
+            self.state_log.push(rec);
+        }
+        let leaf = self.interp.configuration().last().cloned().unwrap_or_default();
+        if leaf != self.leaf {
+            if leaf == "EmergencyRecovery" {
+                let reason =
+                    self.interp.get_var("failureReason").and_then(|v| v.as_str().map(str::to_string));
+                out.push(Message::MissionEvent(interactions::MissionEvent {
+                    kind: types::MissionEventEnum::Aborted,
+                    detail: reason.unwrap_or_default(),
+                }));
+            }
+            self.leaf = leaf;
+            // A state change is reported at once, so the ground station sees every state.
+            self.next_status = now.micros();
+        }
+        if !self.shutdown_sent && self.interp.is_in_final() {
+            self.shutdown_sent = true;
+            out.push(Message::MissionEvent(interactions::MissionEvent {
+                kind: types::MissionEventEnum::Shutdown,
+                detail: "system shutdown".into(),
+            }));
+        }
+    }
+
+    /// Maps one chart `<send>` to the message it stands for.
+    fn command(&mut self, event: &str, target: &str, data: &Value, now: SimTime, out: &mut Vec<Message>) {
+        let num = |field: &str| data.field(field).as_f64().filter(|v| v.is_finite());
+        let msg = match event {
+            "flyDirect" | "flyLeg" => {
+                let host = self.host.borrow();
+                let Some(w) = id_arg(&[data.field("waypointID")]).and_then(|id| host.plan.get(id)) else {
+                    drop(host);
+                    self.note(
+                        now,
+                        format!("{event}: waypoint {:?} is not in the plan", data.field("waypointID")),
+                    );
+                    return;
+                };
+                let target = fom_waypoint(&self.frame, w);
+                if event == "flyDirect" {
+                    Message::FlyDirect(interactions::FlyDirect { target })
+                } else {
+                    Message::FlyLeg(interactions::FlyLeg { target })
+                }
+            }
+            "flyOrbit" => {
+                let (Some(radius), Some(climb_rate), Some(target_altitude)) =
+                    (num("radius"), num("climbRate"), num("targetAltitude"))
+                else {
+                    self.note(now, format!("flyOrbit with bad data {data:?}"));
+                    return;
+                };
+                // Turn away from the obstacle; the centre is left to the autopilot (0/0).
+                let direction = if self.obstacle_side >= 0.0 {
+                    types::OrbitDirectionEnum::CounterClockwise
+                } else {
+                    types::OrbitDirectionEnum::Clockwise
+                };
+                Message::FlyOrbit(interactions::FlyOrbit {
+                    center_latitude: 0.0,
+                    center_longitude: 0.0,
+                    radius,
+                    direction,
+                    climb_rate,
+                    target_altitude,
+                })
+            }
+            "wingsLevel" => Message::WingsLevel(interactions::WingsLevel {
+                climb_rate: num("climbRate").unwrap_or(0.0),
+                target_altitude: num("targetAltitude").unwrap_or(self.position.altitude),
+            }),
+            "engineOff" => Message::EngineCommand(interactions::EngineCommand { on: false }),
+            "deployParachute" => Message::ParachuteCommand(interactions::ParachuteCommand { deploy: true }),
+            "gatherData" | "obstacleSensors" => Message::SensorCommand(interactions::SensorCommand {
+                sensor: if event == "gatherData" {
+                    types::SensorEnum::SurveySensors
+                } else {
+                    types::SensorEnum::ObstacleSensors
+                },
+                on: data.field("on").truthy(),
+            }),
+            _ => {
+                self.note(now, format!("unknown command {event} to {target}"));
+                return;
+            }
+        };
+        out.push(msg);
+    }
+
+    fn status(&self) -> objects::UavStatus {
+        let p = &self.position;
+        objects::UavStatus {
+            latitude: p.latitude,
+            longitude: p.longitude,
+            altitude: p.altitude,
+            ground_speed: p.ground_speed,
+            track: p.track,
+            fuel: self.fuel,
+            health: self.health,
+            sequencer_state: self.leaf.clone(),
+            current_waypoint: self.host.borrow().plan.current_id().unwrap_or(-1),
+            ..Default::default()
+        }
+    }
+}
+
+impl Component for SbedComponent {
+    fn name(&self) -> &str {
+        NAME
+    }
+
+    fn layer(&self) -> Layer {
+        Layer::Sequencer
+    }
+
+    fn publishes(&self) -> Vec<MessageKind> {
+        vec![
+            MessageKind::FlyDirect,
+            MessageKind::FlyLeg,
+            MessageKind::FlyOrbit,
+            MessageKind::WingsLevel,
+            MessageKind::EngineCommand,
+            MessageKind::ParachuteCommand,
+            MessageKind::SensorCommand,
+            MessageKind::UavStatus,
+            MessageKind::MissionEvent,
+        ]
+    }
+
+    fn subscribes(&self) -> Vec<MessageKind> {
+        vec![
+            MessageKind::Launch,
+            MessageKind::PositionUpdate,
+            MessageKind::AircraftState,
+            MessageKind::WaypointReached,
+            MessageKind::ObstacleDetected,
+            MessageKind::UpdateRoute,
+            MessageKind::OperatorOverride,
+            MessageKind::CriticalFailure,
+            MessageKind::MissionEvent,
+        ]
+    }
+
+    fn handle(&mut self, msg: &Message, now: SimTime, out: &mut Vec<Message>) {
+        match msg {
+            Message::Launch(_) => self.deliver("launch", Value::Undefined, now, out),
+            Message::PositionUpdate(p) => {
+                let fields = [
+                    ("latitude", p.latitude),
+                    ("longitude", p.longitude),
+                    ("altitude", p.altitude),
+                    ("heading", p.heading),
+                    ("groundSpeed", p.ground_speed),
+                    ("track", p.track),
+                    ("east", p.east),
+                    ("north", p.north),
+                ];
+                if !fields.iter().all(|(_, v)| v.is_finite()) {
+                    self.note(now, "ignored position update with non-finite values".into());
+                    return;
+                }
+                self.position = p.clone();
+                {
+                    let mut host = self.host.borrow_mut();
+                    host.position = (p.east, p.north);
+                    if self.leaf == "WindEstimationPass" {
+                        // Wind = ground velocity − air velocity (airspeed along the nose).
+                        let (trk, hdg) = (p.track.to_radians(), p.heading.to_radians());
+                        let v = host.airspeed;
+                        host.wind.0 += p.ground_speed * trk.sin() - v * hdg.sin();
+                        host.wind.1 += p.ground_speed * trk.cos() - v * hdg.cos();
+                        host.wind.2 += 1;
+                    }
+                }
+                let data = Value::object(fields.iter().map(|(k, v)| (*k, Value::from(*v))));
+                self.deliver("positionUpdate", data, now, out);
+            }
+            Message::AircraftState(s) => {
+                if s.fuel.is_finite() {
+                    self.fuel = s.fuel;
+                }
+                if s.airspeed.is_finite() && s.airspeed > 0.0 {
+                    self.host.borrow_mut().airspeed = s.airspeed;
+                }
+            }
+            Message::WaypointReached(w) => {
+                let data = Value::object([("waypointID", Value::from(f64::from(w.waypoint_id)))]);
+                self.deliver("waypointReached", data, now, out);
+            }
+            Message::ObstacleDetected(d) => {
+                if ![d.distance, d.direction, d.height].iter().all(|v| v.is_finite()) {
+                    return;
+                }
+                if !self.interp.is_in("Orbit") {
+                    self.obstacle_side = d.direction;
+                }
+                let data = Value::object([
+                    ("distance", Value::from(d.distance)),
+                    ("direction", Value::from(d.direction)),
+                    ("height", Value::from(d.height)),
+                ]);
+                self.deliver("obstacleDetected", data, now, out);
+            }
+            Message::UpdateRoute(r) => {
+                let route: Vec<(f64, f64, f64)> = r
+                    .waypoints
+                    .iter()
+                    .filter(|w| [w.latitude, w.longitude, w.altitude].iter().all(|v| v.is_finite()))
+                    .map(|w| {
+                        let (e, n) = to_east_north(&self.frame, w.latitude, w.longitude, w.altitude);
+                        (e, n, w.altitude)
+                    })
+                    .collect();
+                let count = route.len();
+                self.host.borrow_mut().route = route;
+                let data = Value::object([
+                    ("curID", Value::from(f64::from(r.cur_id))),
+                    ("count", Value::from(count as f64)),
+                ]);
+                self.deliver("updateRoute", data, now, out);
+            }
+            Message::OperatorOverride(o) => {
+                let command = match o.command {
+                    types::OverrideCommandEnum::Abort => "abort",
+                    types::OverrideCommandEnum::ReturnHome => "returnHome",
+                    types::OverrideCommandEnum::Unknown(_) => {
+                        self.note(now, "ignored unknown operator override".into());
+                        return;
+                    }
+                };
+                self.deliver(
+                    "operatorOverride",
+                    Value::object([("command", Value::from(command))]),
+                    now,
+                    out,
+                );
+            }
+            Message::CriticalFailure(f) => {
+                self.health = types::HealthEnum::Critical;
+                self.deliver(
+                    "criticalFailure",
+                    Value::object([("reason", Value::from(f.reason.as_str()))]),
+                    now,
+                    out,
+                );
+            }
+            Message::MissionEvent(e) if e.kind == types::MissionEventEnum::Landed => {
+                self.deliver("landed", Value::Undefined, now, out)
+            }
+            _ => {}
+        }
+    }
+
+    fn step(&mut self, now: SimTime, out: &mut Vec<Message>) {
+        self.ensure_started(now, out);
+        let outputs = self.interp.advance_to(Time::from_micros(now.micros()));
+        self.process(outputs, now, out);
+        if !self.ready_sent && now.as_secs_f64() + 1e-9 >= SELF_TEST_S {
+            self.ready_sent = true;
+            self.deliver("systemReady", Value::Undefined, now, out);
+        }
+        if now.micros() >= self.next_status {
+            self.next_status = (now.micros() / self.status_period + 1) * self.status_period;
+            out.push(Message::UavStatus(self.status()));
+        }
+    }
+
+    fn drain_log(&mut self) -> Vec<LogLine> {
+        std::mem::take(&mut self.log)
+    }
+
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+}
