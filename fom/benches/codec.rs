@@ -158,17 +158,25 @@ fn to_value(s: &SpatialFp) -> Value {
     )
 }
 
-/// Best of 5 runs of `n` calls, in nanoseconds per call.
-fn ns_per_op(n: u32, mut f: impl FnMut()) -> f64 {
-    (0..5)
-        .map(|_| {
-            let t = Instant::now();
-            for _ in 0..n {
-                f();
-            }
-            t.elapsed().as_nanos() as f64 / f64::from(n)
-        })
-        .fold(f64::INFINITY, f64::min)
+/// Nanoseconds per call over `n` calls.
+fn ns_per_op(n: u32, f: &mut dyn FnMut()) -> f64 {
+    let t = Instant::now();
+    for _ in 0..n {
+        f();
+    }
+    t.elapsed().as_nanos() as f64 / f64::from(n)
+}
+
+/// The best of `rounds` measurements of each case, the cases interleaved within every round
+/// so that load from other processes falls on all of them alike.
+fn best_interleaved<const N: usize>(rounds: u32, n: u32, cases: &mut [&mut dyn FnMut(); N]) -> [f64; N] {
+    let mut best = [f64::INFINITY; N];
+    for _ in 0..rounds {
+        for (b, case) in best.iter_mut().zip(cases.iter_mut()) {
+            *b = b.min(ns_per_op(n, *case));
+        }
+    }
+    best
 }
 
 fn main() {
@@ -191,23 +199,30 @@ fn main() {
     assert_eq!(decode_by_hand(&bytes), Some(sample));
 
     let mut enc = Encoder::with_capacity(64);
-    let hand_enc = ns_per_op(n, || {
-        enc.clear();
-        encode_by_hand(black_box(&sample), &mut enc);
-        black_box(enc.as_bytes());
-    });
-    let dyn_enc = ns_per_op(n, || {
-        enc.clear();
-        codec.encode_into(black_box(&value), &mut enc).unwrap();
-        black_box(enc.as_bytes());
-    });
-    let hand_dec = ns_per_op(n, || {
-        black_box(decode_by_hand(black_box(&bytes)));
-    });
-    let dyn_dec = ns_per_op(n, || {
-        black_box(codec.decode(black_box(&bytes)).unwrap());
-    });
-    println!("SpatialStruct/DRM_FPW, {} octets, {n} iterations, best of 5", bytes.len());
+    let mut enc2 = Encoder::with_capacity(64);
+    let [hand_enc, dyn_enc, hand_dec, dyn_dec] = best_interleaved(
+        7,
+        n,
+        &mut [
+            &mut || {
+                enc.clear();
+                encode_by_hand(black_box(&sample), &mut enc);
+                black_box(enc.as_bytes());
+            },
+            &mut || {
+                enc2.clear();
+                codec.encode_into(black_box(&value), &mut enc2).unwrap();
+                black_box(enc2.as_bytes());
+            },
+            &mut || {
+                black_box(decode_by_hand(black_box(&bytes)));
+            },
+            &mut || {
+                black_box(codec.decode(black_box(&bytes)).unwrap());
+            },
+        ],
+    );
+    println!("SpatialStruct/DRM_FPW, {} octets, {n} iterations, best of 7 interleaved rounds", bytes.len());
     println!(
         "encode: hand-written {hand_enc:8.1} ns/op, TypeCodec {dyn_enc:8.1} ns/op, ratio {:.2}",
         dyn_enc / hand_enc
