@@ -253,3 +253,19 @@ fn built_in_mim_agrees_with_the_standard_mim_files() {
         }
     }
 }
+
+#[test]
+fn space_fom_modules_resolve_each_other() {
+    let Some(root) = common::corpus() else { return };
+    let dir = root.join("trickhla/FOMs/SpaceFOM");
+    let files: Vec<PathBuf> = ["datatypes", "switches", "environment", "entity", "management"]
+        .iter()
+        .map(|m| dir.join(format!("SISO_SpaceFOM_{m}.xml")))
+        .collect();
+    // Alone, the entity module lacks the datatypes module's types...
+    let alone = cb3a_fom::load_modules(&files[3..4]).unwrap_err();
+    assert!(matches!(alone.kind, FomErrorKind::UnresolvedDatatype { .. }), "{alone}");
+    // ...together they form a complete federation.
+    let fom = cb3a_fom::load_modules(&files).unwrap_or_else(|e| panic!("{e}"));
+    assert!(fom.object_class("PhysicalEntity").is_some());
+}
