@@ -1,11 +1,11 @@
-//! The TCP client transport: a blocking writer with an explicit output buffer, and a
-//! reader thread that files responses by correlation id and queues callbacks.
+//! The TCP client transport, driven entirely by the caller's thread: requests are written
+//! from an explicit output buffer, and the socket is read only inside calls and evokes.
+//! No reader thread means no extra thread wake-up on the round trip, and callbacks
+//! queue in the kernel until the federate evokes them (the HLA "evoked" model).
 
-use std::collections::{BTreeMap, VecDeque};
-use std::io::{Read, Write};
+use std::collections::VecDeque;
+use std::io::{ErrorKind, Read, Write};
 use std::net::{Shutdown, TcpStream, ToSocketAddrs};
-use std::sync::{Arc, Condvar, Mutex, MutexGuard};
-use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use crate::callback::Callback;
@@ -17,36 +17,32 @@ use crate::wire::{self, FrameReader, PROTOCOL_VERSION, encode_frame, pb};
 const CALL_TIMEOUT: Duration = Duration::from_secs(60);
 /// Pipelined messages are pushed out once this many bytes are buffered.
 const FLUSH_AT: usize = 64 * 1024;
+/// Read timeout while waiting for a response (the call's own deadline is checked between).
+const READ_SLICE: Duration = Duration::from_secs(1);
 /// Service named in errors of pipelined requests reported late.
 const PIPELINED: &str = "update_attribute_values/send_interaction (pipelined)";
 
-#[derive(Debug, Default)]
-struct Inbox {
-    callbacks: VecDeque<Callback>,
-    responses: BTreeMap<u64, pb::Response>,
-    deferred: VecDeque<RtiError>,
-    closed: Option<String>,
-}
-
-#[derive(Debug, Default)]
-struct Shared {
-    inbox: Mutex<Inbox>,
-    ready: Condvar,
-}
-
-impl Shared {
-    fn lock(&self) -> Result<MutexGuard<'_, Inbox>, RtiError> {
-        self.inbox.lock().map_err(|_| RtiError::RTIinternalError("client inbox lock poisoned".into()))
-    }
+/// The socket's current read mode; switched only when it must change (each switch is a syscall).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Mode {
+    NonBlocking,
+    Blocking(Duration),
 }
 
 #[derive(Debug)]
 pub(crate) struct TcpLink {
     stream: TcpStream,
+    mode: Mode,
     out: Vec<u8>,
     next_id: u64,
-    shared: Arc<Shared>,
-    reader: Option<JoinHandle<()>>,
+    reader: FrameReader,
+    chunk: Vec<u8>,
+    callbacks: VecDeque<Callback>,
+    response: Option<pb::Response>,
+    deferred: VecDeque<RtiError>,
+    closed: Option<String>,
+    /// Protocol version of the server's `Welcome`, until `connect` takes it.
+    welcome: Option<u32>,
 }
 
 fn failed(reason: impl Into<String>) -> RtiError {
@@ -68,9 +64,22 @@ impl TcpLink {
                 Err(e) => last = format!("connect to {a}: {e}"),
             }
         }
-        let mut stream = stream.ok_or_else(|| failed(last))?;
+        let stream = stream.ok_or_else(|| failed(last))?;
         stream.set_nodelay(true).map_err(|e| failed(format!("TCP_NODELAY: {e}")))?;
-        let mut buf = Vec::new();
+        let mut link = TcpLink {
+            stream,
+            mode: Mode::Blocking(Duration::ZERO),
+
+            out: Vec::with_capacity(FLUSH_AT * 2),
+            next_id: 1,
+            reader: FrameReader::new(wire::DEFAULT_MAX_FRAME),
+            chunk: vec![0u8; 256 * 1024],
+            callbacks: VecDeque::new(),
+            response: None,
+            deferred: VecDeque::new(),
+            closed: None,
+            welcome: None,
+        };
         let hello = pb::ClientFrame {
             id: 0,
             body: Some(pb::client_frame::Body::Hello(pb::Hello {
@@ -78,49 +87,109 @@ impl TcpLink {
                 client_name: format!("cb3a-rti {}", env!("CARGO_PKG_VERSION")),
             })),
         };
-        encode_frame(&hello, &mut buf);
-        stream.write_all(&buf).map_err(|e| failed(format!("sending Hello: {e}")))?;
-        stream.set_read_timeout(Some(Duration::from_secs(10))).map_err(|e| failed(e.to_string()))?;
-        let mut reader = FrameReader::new(wire::DEFAULT_MAX_FRAME);
-        let mut chunk = [0u8; 4096];
-        let welcome = loop {
-            if let Some(frame) = reader.next::<pb::ServerFrame>().map_err(|e| failed(e.to_string()))? {
-                break frame;
+        encode_frame(&hello, &mut link.out);
+        link.flush()?;
+        let deadline = Instant::now() + Duration::from_secs(10);
+        while link.welcome.is_none() {
+            if Instant::now() >= deadline {
+                return Err(failed("no Welcome from the server within 10 s"));
             }
-            let n = stream.read(&mut chunk).map_err(|e| failed(format!("waiting for Welcome: {e}")))?;
-            if n == 0 {
-                return Err(failed("server closed the connection during the handshake"));
-            }
-            reader.push(chunk.get(..n).unwrap_or(&[]));
-        };
-        match welcome.body {
-            Some(pb::server_frame::Body::Welcome(w)) if w.protocol_version == PROTOCOL_VERSION => {}
-            Some(pb::server_frame::Body::Welcome(w)) => {
-                return Err(failed(format!("server speaks protocol {}", w.protocol_version)));
-            }
-            Some(pb::server_frame::Body::Refused(r)) => return Err(failed(format!("refused: {}", r.reason))),
-            _ => return Err(failed("server did not answer Hello with Welcome")),
+            link.read_some(READ_SLICE)?;
         }
-        stream.set_read_timeout(None).map_err(|e| failed(e.to_string()))?;
-        let shared = Arc::new(Shared::default());
-        let read_half = stream.try_clone().map_err(|e| failed(e.to_string()))?;
-        let sh = shared.clone();
-        let thread = std::thread::Builder::new()
-            .name("cb3a-rti-client".into())
-            .spawn(move || read_loop(read_half, reader, &sh))
-            .map_err(|e| failed(format!("spawning the reader thread: {e}")))?;
-        Ok(TcpLink {
-            stream,
-            out: Vec::with_capacity(FLUSH_AT * 2),
-            next_id: 1,
-            shared,
-            reader: Some(thread),
-        })
+        match link.welcome.take() {
+            Some(v) if v == PROTOCOL_VERSION => Ok(link),
+            v => Err(failed(format!("server speaks protocol {v:?}"))),
+        }
     }
 
-    fn take_deferred(&self) -> Result<(), RtiError> {
-        let mut inbox = self.shared.lock()?;
-        match inbox.deferred.pop_front() {
+    fn set_mode(&mut self, mode: Mode) -> Result<(), RtiError> {
+        if self.mode == mode {
+            return Ok(());
+        }
+        let r = match mode {
+            Mode::NonBlocking => self.stream.set_nonblocking(true),
+            Mode::Blocking(d) => self
+                .stream
+                .set_nonblocking(false)
+                .and_then(|()| self.stream.set_read_timeout(Some(d.max(Duration::from_micros(1))))),
+        };
+        r.map_err(|e| failed(format!("socket mode: {e}")))?;
+        self.mode = mode;
+        Ok(())
+    }
+
+    /// Reads what is available, waiting up to `wait` (zero: do not wait). False if nothing came.
+    fn read_some(&mut self, wait: Duration) -> Result<bool, RtiError> {
+        if let Some(reason) = &self.closed {
+            return Err(failed(format!("connection lost: {reason}")));
+        }
+        if wait.is_zero() {
+            self.set_mode(Mode::NonBlocking)?;
+        } else {
+            // Round the wait up so that repeated evokes with one max_wait reuse the setting.
+            self.set_mode(Mode::Blocking(wait))?;
+        }
+        match self.stream.read(&mut self.chunk) {
+            Ok(0) => {
+                self.closed = Some("closed by the RTI".into());
+                Err(failed("connection lost: closed by the RTI"))
+            }
+            Ok(n) => {
+                self.reader.push(self.chunk.get(..n).unwrap_or(&[]));
+                self.decode()?;
+                Ok(true)
+            }
+            Err(e)
+                if matches!(
+                    e.kind(),
+                    ErrorKind::WouldBlock | ErrorKind::TimedOut | ErrorKind::Interrupted
+                ) =>
+            {
+                Ok(false)
+            }
+            Err(e) => {
+                self.closed = Some(e.to_string());
+                Err(failed(format!("connection lost: {e}")))
+            }
+        }
+    }
+
+    /// Files every complete frame: callbacks queue, responses are kept, late errors deferred.
+    fn decode(&mut self) -> Result<(), RtiError> {
+        loop {
+            let frame = match self.reader.next::<pb::ServerFrame>() {
+                Ok(Some(f)) => f,
+                Ok(None) => return Ok(()),
+                Err(e) => {
+                    self.closed = Some(e.to_string());
+                    return Err(failed(format!("bad frame from the RTI: {e}")));
+                }
+            };
+            match frame.body {
+                Some(pb::server_frame::Body::Callback(cb)) => match wire::callback_from_pb(cb) {
+                    Some(cb) => self.callbacks.push_back(cb),
+                    None => return Err(failed("callback frame without a body")),
+                },
+                Some(pb::server_frame::Body::Response(r)) if r.id == 0 => {
+                    if let Some(pb::response::Result::Error(e)) = r.result {
+                        self.deferred.push_back(wire::error_from_pb(e, PIPELINED));
+                    }
+                }
+                Some(pb::server_frame::Body::Response(r)) => self.response = Some(r),
+                Some(pb::server_frame::Body::Welcome(w)) if self.welcome.is_none() && self.next_id == 1 => {
+                    self.welcome = Some(w.protocol_version);
+                }
+                Some(pb::server_frame::Body::Refused(r)) => {
+                    self.closed = Some(r.reason.clone());
+                    return Err(failed(format!("refused: {}", r.reason)));
+                }
+                _ => return Err(failed("unexpected frame from the RTI")),
+            }
+        }
+    }
+
+    fn take_deferred(&mut self) -> Result<(), RtiError> {
+        match self.deferred.pop_front() {
             Some(e) => Err(e),
             None => Ok(()),
         }
@@ -136,12 +205,17 @@ impl TcpLink {
         if self.out.is_empty() {
             return Ok(());
         }
+        // Writes block: a full socket buffer drains because the server reads independently.
+        // Any blocking read timeout will do (it does not affect writes).
+        if self.mode == Mode::NonBlocking {
+            self.set_mode(Mode::Blocking(READ_SLICE))?;
+        }
         let r = self.stream.write_all(&self.out);
         self.out.clear();
         r.map_err(|e| failed(format!("sending to the RTI: {e}")))
     }
 
-    /// A request with a response; waits for it.
+    /// A request with a response; waits for it, queueing callbacks that arrive first.
     pub fn call(&mut self, req: Request) -> Result<Reply, RtiError> {
         self.take_deferred()?;
         let service = req.service();
@@ -150,13 +224,12 @@ impl TcpLink {
         self.push(id, req)?;
         self.flush()?;
         let deadline = Instant::now() + CALL_TIMEOUT;
-        let mut inbox = self.shared.lock()?;
         let resp = loop {
-            if let Some(r) = inbox.responses.remove(&id) {
-                break r;
-            }
-            if let Some(reason) = &inbox.closed {
-                return Err(failed(format!("connection lost: {reason}")));
+            if let Some(r) = self.response.take() {
+                if r.id == id {
+                    break r;
+                }
+                continue;
             }
             let now = Instant::now();
             if now >= deadline {
@@ -164,12 +237,8 @@ impl TcpLink {
                     "no response to {service} within {CALL_TIMEOUT:?}"
                 )));
             }
-            inbox = match self.shared.ready.wait_timeout(inbox, deadline - now) {
-                Ok((g, _)) => g,
-                Err(_) => return Err(RtiError::RTIinternalError("client inbox lock poisoned".into())),
-            };
+            self.read_some(READ_SLICE)?;
         };
-        drop(inbox);
         match resp.result {
             Some(pb::response::Result::Error(e)) => Err(wire::error_from_pb(e, service)),
             Some(r) => wire::reply_from_pb(r).ok_or_else(|| RtiError::RTIinternalError("empty reply".into())),
@@ -189,89 +258,31 @@ impl TcpLink {
 
     pub fn fetch(&mut self, into: &mut VecDeque<Callback>, max_wait: Duration) -> Result<(), RtiError> {
         self.flush()?;
-        let deadline = Instant::now() + max_wait;
-        let mut inbox = self.shared.lock()?;
-        loop {
-            if let Some(e) = inbox.deferred.pop_front() {
-                return Err(e);
-            }
-            if !inbox.callbacks.is_empty() {
-                if into.is_empty() {
-                    std::mem::swap(&mut inbox.callbacks, into);
-                } else {
-                    into.extend(inbox.callbacks.drain(..));
-                }
-                return Ok(());
-            }
-            if let Some(reason) = &inbox.closed {
-                return Err(failed(format!("connection lost: {reason}")));
-            }
-            let now = Instant::now();
-            if now >= deadline {
-                return Ok(());
-            }
-            inbox = match self.shared.ready.wait_timeout(inbox, deadline - now) {
-                Ok((g, _)) => g,
-                Err(_) => return Err(RtiError::RTIinternalError("client inbox lock poisoned".into())),
-            };
+        self.take_deferred()?;
+        // Take whatever is already in the kernel buffer without waiting.
+        if self.callbacks.is_empty() {
+            while self.read_some(Duration::ZERO)? {}
         }
+        let deadline = Instant::now() + max_wait;
+        let mut slice = max_wait;
+        while self.callbacks.is_empty() && !slice.is_zero() {
+            self.take_deferred()?;
+            // The first wait uses max_wait itself so repeated evokes keep one socket setting.
+            self.read_some(slice)?;
+            slice = deadline.saturating_duration_since(Instant::now());
+        }
+        self.take_deferred()?;
+        if into.is_empty() {
+            std::mem::swap(&mut self.callbacks, into);
+        } else {
+            into.extend(self.callbacks.drain(..));
+        }
+        Ok(())
     }
 
     pub fn disconnect(&mut self) {
         let _ = self.flush();
         let _ = self.stream.shutdown(Shutdown::Both);
-        if let Some(t) = self.reader.take() {
-            let _ = t.join();
-        }
+        self.closed = Some("disconnected".into());
     }
-}
-
-fn read_loop(mut stream: TcpStream, mut reader: FrameReader, shared: &Shared) {
-    let mut chunk = vec![0u8; 256 * 1024];
-    let mut callbacks = Vec::new();
-    let mut responses = Vec::new();
-    let reason = 'outer: loop {
-        loop {
-            match reader.next::<pb::ServerFrame>() {
-                Ok(Some(frame)) => match frame.body {
-                    Some(pb::server_frame::Body::Callback(cb)) => match wire::callback_from_pb(cb) {
-                        Some(cb) => callbacks.push(cb),
-                        None => break 'outer "callback frame without a body".to_string(),
-                    },
-                    Some(pb::server_frame::Body::Response(r)) => responses.push(r),
-                    Some(pb::server_frame::Body::Refused(r)) => {
-                        break 'outer format!("refused: {}", r.reason);
-                    }
-                    _ => break 'outer "unexpected frame from the server".to_string(),
-                },
-                Ok(None) => break,
-                Err(e) => break 'outer e.to_string(),
-            }
-        }
-        if !callbacks.is_empty() || !responses.is_empty() {
-            let Ok(mut inbox) = shared.inbox.lock() else { return };
-            inbox.callbacks.extend(callbacks.drain(..));
-            for r in responses.drain(..) {
-                if r.id == 0 {
-                    if let Some(pb::response::Result::Error(e)) = r.result {
-                        inbox.deferred.push_back(wire::error_from_pb(e, PIPELINED));
-                    }
-                } else {
-                    inbox.responses.insert(r.id, r);
-                }
-            }
-            drop(inbox);
-            shared.ready.notify_all();
-        }
-        match stream.read(&mut chunk) {
-            Ok(0) => break "closed by the RTI".to_string(),
-            Ok(n) => reader.push(chunk.get(..n).unwrap_or(&[])),
-            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
-            Err(e) => break e.to_string(),
-        }
-    };
-    if let Ok(mut inbox) = shared.inbox.lock() {
-        inbox.closed = Some(reason);
-    }
-    shared.ready.notify_all();
 }

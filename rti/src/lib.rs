@@ -2,6 +2,7 @@
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
 mod ambassador;
+pub mod bench;
 mod callback;
 mod client;
 pub mod core;

@@ -22,7 +22,7 @@ pub enum FrameError {
 }
 
 /// Appends `msg` as one frame to `buf`.
-pub(crate) fn encode_frame<M: Message>(msg: &M, buf: &mut Vec<u8>) {
+pub fn encode_frame<M: Message>(msg: &M, buf: &mut Vec<u8>) {
     let len = msg.encoded_len();
     buf.reserve(len + 10);
     // Cannot fail: `buf` grows as needed.

@@ -5,8 +5,10 @@ mod convert;
 mod error;
 mod frame;
 
+/// The generated protocol messages (package `cb3a.rti.v1`), for clients written against
+/// the wire protocol directly.
 #[allow(clippy::all, missing_docs)]
-pub(crate) mod pb {
+pub mod pb {
     include!(concat!(env!("OUT_DIR"), "/cb3a.rti.v1.rs"));
 }
 
@@ -14,5 +16,6 @@ pub(crate) use convert::{
     callback_from_pb, callback_to_pb, reply_from_pb, reply_to_pb, request_from_pb, request_to_pb,
 };
 pub(crate) use error::{error_from_pb, error_to_pb};
+pub(crate) use frame::FrameReader;
+pub use frame::encode_frame;
 pub use frame::{DEFAULT_MAX_FRAME, FrameError, PROTOCOL_VERSION};
-pub(crate) use frame::{FrameReader, encode_frame};
