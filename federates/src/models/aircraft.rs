@@ -215,6 +215,9 @@ fn lag(x: f64, target: f64, dt: f64, tau: f64) -> f64 {
 
 impl Aircraft {
     /// An aircraft on the catapult at `position` pointing along `heading` (rad).
+    ///
+    /// Put the rail more than `collision_radius` above the ground: the first
+    /// step off the rail is checked against the terrain like any other.
     pub fn new(params: AircraftParams, position: Point3<f64>, heading: f64) -> Result<Self, AircraftError> {
         let p = &params;
         check("rate_hz", p.rate_hz, p.rate_hz > 0.0, "must be > 0")?;

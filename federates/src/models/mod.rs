@@ -6,6 +6,30 @@
 //! outputs over the wrapper interface. Positions are metres in the local
 //! east-north-up frame around home ([`GeoFrame`]); headings and courses are
 //! radians clockwise from north unless a name ends in `_deg`.
+//!
+//! One closed-loop step is: autopilot guidance from the aircraft state, the
+//! command into the airframe, one fixed step of the airframe through the world.
+//!
+//! ```
+//! use cb3a_federates::models::{
+//!     Aircraft, AircraftParams, Autopilot, AutopilotParams, Mode, Waypoint, World, WorldConfig,
+//! };
+//! use nalgebra::Point3;
+//!
+//! let world = World::new(&WorldConfig::default(), 42)?;
+//! let mut aircraft = Aircraft::new_flying(AircraftParams::default(), Point3::new(300.0, 0.0, 100.0), 0.0, 35.0)?;
+//! let mut autopilot = Autopilot::new(AutopilotParams::default())?;
+//! let end = Waypoint { id: 1, position: Point3::new(0.0, 5000.0, 120.0) };
+//! autopilot.engage(Mode::FlyLeg { start: Point3::origin(), end }, aircraft.state())?;
+//! while aircraft.time() < 60.0 {
+//!     let out = autopilot.update(aircraft.state());
+//!     aircraft.command(out.command);
+//!     assert!(aircraft.step(&world).is_none(), "nothing to hit in an empty world");
+//! }
+//! // Converging on the track from 300 m east of it.
+//! assert!(aircraft.state().position.x.abs() < 100.0);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 pub(crate) mod aircraft;
 pub(crate) mod autopilot;
