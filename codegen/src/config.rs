@@ -60,15 +60,18 @@ impl Config {
     }
 
     /// Reads the modules, generates the code and writes it if it changed. Returns the
-    /// path of the generated file.
+    /// path of the generated file. With no module but an `out_name`, the output is the
+    /// standard MIM alone.
     pub fn generate(&self) -> Result<PathBuf, CodegenError> {
-        let first = self.modules.first().ok_or(CodegenError::NoModules)?;
         for m in &self.modules {
             self.say(&format!("cargo:rerun-if-changed={}", m.display()));
         }
-        let name = match &self.out_name {
-            Some(n) => n.clone(),
-            None => first.file_stem().and_then(|s| s.to_str()).map(str::to_string).unwrap_or_default(),
+        let name = match (&self.out_name, self.modules.first()) {
+            (Some(n), _) => n.clone(),
+            (None, Some(first)) => {
+                first.file_stem().and_then(|s| s.to_str()).map(str::to_string).unwrap_or_default()
+            }
+            (None, None) => return Err(CodegenError::NoModules),
         };
         if name.is_empty() || name.contains(['/', '\\']) || name == "." || name == ".." {
             return Err(CodegenError::BadOutName(name));

@@ -5,8 +5,8 @@ use std::path::PathBuf;
 /// Code could not be generated or written.
 #[derive(Debug, thiserror::Error)]
 pub enum CodegenError {
-    /// `Config::generate` was called without any `fom_module`.
-    #[error("no FOM module given: call Config::fom_module(path) at least once")]
+    /// `Config::generate` was called with neither a `fom_module` nor an `out_name`.
+    #[error("no FOM module given: call Config::fom_module(path), or out_name(..) for the MIM alone")]
     NoModules,
     /// The output name would not be a plain file name in `OUT_DIR`.
     #[error("output name `{0}` is not a plain file name (no path separators)")]

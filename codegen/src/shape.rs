@@ -61,6 +61,11 @@ pub enum Shape {
     Variant {
         extendable: bool,
     },
+    /// RPR `RPRnullTerminatedArray` of octets: the bytes up to a zero octet.
+    NullTerminated,
+    /// RPR `RPRpaddingTo32Array` / `RPRpaddingTo64Array`: zero octets up to the next 4- or
+    /// 8-octet boundary; carries no value.
+    PaddingTo(usize),
     /// Anything the standard codec cannot lay out: raw bytes to the end of the value.
     Opaque {
         why: String,
@@ -140,7 +145,12 @@ impl Shapes {
                     return opaque(&format!("array element type `{}` is not declared", a.element_type));
                 };
                 match (&a.encoding, a.cardinality.as_slice()) {
-                    (ArrayEncoding::Custom(enc), _) => opaque(&format!("custom array encoding `{enc}`")),
+                    (ArrayEncoding::Custom(enc), _) => match enc.as_str() {
+                        "RPRnullTerminatedArray" if self.is_octet(model, elem) => Shape::NullTerminated,
+                        "RPRpaddingTo32Array" => Shape::PaddingTo(4),
+                        "RPRpaddingTo64Array" => Shape::PaddingTo(8),
+                        _ => opaque(&format!("custom array encoding `{enc}`")),
+                    },
                     (_, [_, _, ..]) => opaque("multi-dimensional array"),
                     (ArrayEncoding::Fixed, [Cardinality::Fixed(n)]) if self.is_octet(model, elem) => {
                         Shape::FixedBytes { n: *n }
@@ -357,6 +367,7 @@ impl Shapes {
         let m = match (self.shapes.get(i), model.datatypes.get(i)) {
             (Some(Shape::Num(n) | Shape::Bool(n) | Shape::Enum(n)), _) => n.bytes,
             (Some(Shape::RawBasic { bytes }), _) => *bytes,
+            (Some(Shape::NullTerminated), _) => 1,
             (Some(Shape::Alias(t)), _) => self.min_of(model, *t, memo, depth + 1),
             (Some(Shape::AsciiString | Shape::UnicodeString | Shape::Bytes | Shape::VarArray { .. }), _) => 4,
             (Some(Shape::FixedBytes { n }), _) => usize::try_from(*n).unwrap_or(usize::MAX),

@@ -40,6 +40,20 @@ fn padding_follows_the_run_time_position_after_a_string() {
 }
 
 #[test]
+fn rpr_padding_and_null_terminated_arrays_have_their_layout() {
+    let r = types::RprLike { a: 1, pad: types::Pad32, id: types::ObjectId(b"x".to_vec()), b: 0x0102 };
+    assert_eq!(round_trip(&r), hex("01 000000 | 7800 | 0201"));
+    let longer = types::RprLike { id: types::ObjectId(b"xy".to_vec()), ..r };
+    assert_eq!(round_trip(&longer), hex("01 000000 | 787900 | 00 | 0201"));
+}
+
+#[test]
+fn a_record_without_fields_is_empty_on_the_wire() {
+    assert!(round_trip(&types::EmptyStruct {}).is_empty());
+    assert!(types::EmptyStruct::from_hla_bytes(&[0]).is_err());
+}
+
+#[test]
 fn little_endian_basics_encode_little_endian() {
     let l = types::LittleStruct { x: 0x0102_0304, y: 0x0102, ok: true };
     assert_eq!(round_trip(&l), hex("04030201 | 0201 | 0000 | 00000001"));

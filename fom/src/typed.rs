@@ -92,6 +92,25 @@ pub fn decode_rest(dec: &mut Decoder<'_>) -> Result<Vec<u8>, DecodeError> {
     Ok(dec.take(dec.remaining())?.to_vec())
 }
 
+/// RPR's `RPRnullTerminatedArray` of octets: the bytes, then a zero octet. A zero inside
+/// `bytes` would end the value early for the receiver, so the bytes are cut there.
+pub fn encode_null_terminated(bytes: &[u8], enc: &mut Encoder) {
+    let end = bytes.iter().position(|&b| b == 0).unwrap_or(bytes.len());
+    enc.put_bytes(bytes.get(..end).unwrap_or_default());
+    enc.put_u8(0);
+}
+
+/// Reads octets up to and including the zero terminator; returns them without it.
+pub fn decode_null_terminated(dec: &mut Decoder<'_>) -> Result<Vec<u8>, DecodeError> {
+    let mut out = Vec::new();
+    loop {
+        match dec.get_u8()? {
+            0 => return Ok(out),
+            b => out.push(b),
+        }
+    }
+}
+
 /// Writes the tail of an HLAextendableVariantRecord after its discriminant: padding to 4,
 /// the HLAinteger32BE byte length of the alternative, padding to the largest alternative
 /// boundary, the alternative. An empty alternative (`NA`) is the length 0 and nothing else.
@@ -141,6 +160,19 @@ mod tests {
         let bytes = [0, 0, 0, 9, 1];
         let mut dec = Decoder::new(&bytes);
         assert!(decode_extendable_body(&mut dec, 1).is_err());
+    }
+
+    #[test]
+    fn null_terminated_arrays_end_at_the_zero() {
+        let mut enc = Encoder::new();
+        encode_null_terminated(b"ab", &mut enc);
+        encode_null_terminated(b"c\0d", &mut enc);
+        assert_eq!(enc.as_bytes(), b"ab\0c\0");
+        let bytes = enc.into_bytes();
+        let mut dec = Decoder::new(&bytes);
+        assert_eq!(decode_null_terminated(&mut dec), Ok(b"ab".to_vec()));
+        assert_eq!(decode_null_terminated(&mut dec), Ok(b"c".to_vec()));
+        assert!(decode_null_terminated(&mut Decoder::new(b"no end")).is_err());
     }
 
     #[test]

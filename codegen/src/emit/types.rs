@@ -50,9 +50,12 @@ fn rust_type(ctx: &Ctx<'_>, i: usize) -> String {
         Shape::FixedArray { elem, .. } | Shape::VarArray { elem } => {
             format!("::std::vec::Vec<{}>", ctx.type_ident(*elem))
         }
-        Shape::Enum(_) | Shape::Record | Shape::Variant { .. } | Shape::Opaque { .. } => {
-            ctx.type_ident(i).to_string()
-        }
+        Shape::Enum(_)
+        | Shape::Record
+        | Shape::Variant { .. }
+        | Shape::Opaque { .. }
+        | Shape::NullTerminated
+        | Shape::PaddingTo(_) => ctx.type_ident(i).to_string(),
     }
 }
 
@@ -67,10 +70,13 @@ fn definition(ctx: &Ctx<'_>, i: usize, dt: &DataType, out: &mut String) {
         DataType::VariantRecord(v) => &v.semantics,
     };
     let mut heading = format!("{} ({})", dt.name(), dt.table());
-    if let Shape::Opaque { why } = shape(ctx, i) {
-        heading.push_str(&format!(
+    match shape(ctx, i) {
+        Shape::Opaque { why } => heading.push_str(&format!(
             "\nOpaque: {why}. The value's bytes as received (after alignment), for a hand-written codec."
-        ));
+        )),
+        Shape::NullTerminated => heading.push_str("\nThe octets before the zero terminator."),
+        Shape::PaddingTo(b) => heading.push_str(&format!("\nZero octets up to the next {b}-octet boundary.")),
+        _ => {}
     }
     doc(out, "    ", &heading, semantics, ctx.docs);
     let b = boundary(ctx, i);
@@ -91,9 +97,13 @@ fn definition(ctx: &Ctx<'_>, i: usize, dt: &DataType, out: &mut String) {
         }
         (Shape::Enum(n), DataType::Enumerated(e)) => enumeration(ctx, i, e, *n, out),
         (Shape::Variant { .. }, DataType::VariantRecord(v)) => variant_type(ctx, i, v, out),
-        (Shape::Opaque { .. }, _) => {
+        (Shape::Opaque { .. } | Shape::NullTerminated, _) => {
             let _ = writeln!(out, "    #[derive(Debug, Clone, PartialEq, Eq, Default)]");
             let _ = writeln!(out, "    pub struct {id}(pub ::std::vec::Vec<u8>);");
+        }
+        (Shape::PaddingTo(_), _) => {
+            let _ = writeln!(out, "    #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]");
+            let _ = writeln!(out, "    pub struct {id};");
         }
         _ => {
             let _ = writeln!(out, "    pub type {id} = {};", rust_type(ctx, i));
@@ -429,6 +439,13 @@ fn functions(ctx: &Ctx<'_>, i: usize, dt: &DataType, out: &mut String) {
             )
         }
         (Shape::Record, DataType::FixedRecord(r)) => record_fns(ctx, i, r, &ae, &ad),
+        (Shape::NullTerminated, _) => (
+            format!("{RT}::encode_null_terminated(&v.0, e)"),
+            format!("{RT}::decode_null_terminated(d).map(super::{id})"),
+        ),
+        (Shape::PaddingTo(b), _) => {
+            (format!("let _ = v; e.align({b});"), format!("d.align({b})?; Ok(super::{id})"))
+        }
         (Shape::Enum(n), _) => {
             (format!("{ae}{}", put(*n, "v.to_raw()")), format!("{ad}{}.map(super::{id}::from_raw)", get(*n)))
         }
@@ -471,7 +488,9 @@ fn record_fns(
         let _ = write!(dec, "{fid}: {fd}(d)?, ");
     }
     if r.fields.is_empty() {
+        // Nothing to read or write, and nothing to align: keep the parameters used.
         enc.push_str("let _ = (v, e);");
+        dec.insert_str(0, "let _ = &d; ");
     }
     dec.push_str("})");
     (enc, dec)

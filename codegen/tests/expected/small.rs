@@ -355,6 +355,66 @@ pub mod types {
         fn decode_from(dec: &mut ::cb3a_fom::__codegen::Decoder<'_>) -> ::core::result::Result<Self, ::cb3a_fom::__codegen::DecodeError> { codec::decode_GrowingVariant(dec) }
     }
     #[doc = "```text"]
+    #[doc = "Pad32 (arrayData)"]
+    #[doc = "Zero octets up to the next 4-octet boundary."]
+    #[doc = "```"]
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+    pub struct Pad32;
+    impl ::cb3a_fom::__codegen::HlaCodec for Pad32 {
+        const OCTET_BOUNDARY: usize = 1;
+        fn encode_into(&self, enc: &mut ::cb3a_fom::__codegen::Encoder) { codec::encode_Pad32(self, enc) }
+        fn decode_from(dec: &mut ::cb3a_fom::__codegen::Decoder<'_>) -> ::core::result::Result<Self, ::cb3a_fom::__codegen::DecodeError> { codec::decode_Pad32(dec) }
+    }
+    #[doc = "```text"]
+    #[doc = "ObjectId (arrayData)"]
+    #[doc = "The octets before the zero terminator."]
+    #[doc = "```"]
+    #[derive(Debug, Clone, PartialEq, Eq, Default)]
+    pub struct ObjectId(pub ::std::vec::Vec<u8>);
+    impl ::cb3a_fom::__codegen::HlaCodec for ObjectId {
+        const OCTET_BOUNDARY: usize = 1;
+        fn encode_into(&self, enc: &mut ::cb3a_fom::__codegen::Encoder) { codec::encode_ObjectId(self, enc) }
+        fn decode_from(dec: &mut ::cb3a_fom::__codegen::Decoder<'_>) -> ::core::result::Result<Self, ::cb3a_fom::__codegen::DecodeError> { codec::decode_ObjectId(dec) }
+    }
+    #[doc = "```text"]
+    #[doc = "RprLike (fixedRecordData)"]
+    #[doc = "```"]
+    #[derive(Debug, Clone, PartialEq, Default)]
+    pub struct RprLike {
+        #[doc = "```text"]
+        #[doc = "a (HLAoctet)"]
+        #[doc = "```"]
+        pub a: HlaOctet,
+        #[doc = "```text"]
+        #[doc = "pad (Pad32)"]
+        #[doc = "```"]
+        pub pad: Pad32,
+        #[doc = "```text"]
+        #[doc = "id (ObjectId)"]
+        #[doc = "```"]
+        pub id: ObjectId,
+        #[doc = "```text"]
+        #[doc = "b (HLAinteger16LE)"]
+        #[doc = "```"]
+        pub b: HlaInteger16Le,
+    }
+    impl ::cb3a_fom::__codegen::HlaCodec for RprLike {
+        const OCTET_BOUNDARY: usize = 2;
+        fn encode_into(&self, enc: &mut ::cb3a_fom::__codegen::Encoder) { codec::encode_RprLike(self, enc) }
+        fn decode_from(dec: &mut ::cb3a_fom::__codegen::Decoder<'_>) -> ::core::result::Result<Self, ::cb3a_fom::__codegen::DecodeError> { codec::decode_RprLike(dec) }
+    }
+    #[doc = "```text"]
+    #[doc = "EmptyStruct (fixedRecordData)"]
+    #[doc = "```"]
+    #[derive(Debug, Clone, PartialEq, Default)]
+    pub struct EmptyStruct {
+    }
+    impl ::cb3a_fom::__codegen::HlaCodec for EmptyStruct {
+        const OCTET_BOUNDARY: usize = 1;
+        fn encode_into(&self, enc: &mut ::cb3a_fom::__codegen::Encoder) { codec::encode_EmptyStruct(self, enc) }
+        fn decode_from(dec: &mut ::cb3a_fom::__codegen::Decoder<'_>) -> ::core::result::Result<Self, ::cb3a_fom::__codegen::DecodeError> { codec::decode_EmptyStruct(dec) }
+    }
+    #[doc = "```text"]
     #[doc = "Vehicle (simpleData)"]
     #[doc = "```"]
     pub type Vehicle = HlaInteger32Be;
@@ -408,6 +468,14 @@ pub mod types {
         pub fn decode_RangeVariant(d: &mut ::cb3a_fom::__codegen::Decoder<'_>) -> ::core::result::Result<super::RangeVariant, ::cb3a_fom::__codegen::DecodeError> { d.align(4)?; let disc = decode_RangeEnum8(d)?; let raw: i64 = i64::from(disc.to_raw()); Ok(match raw { 1 | 2 | 3 => super::RangeVariant::Near(disc, { d.align(4)?; decode_HlaInteger32Be(d)? }), 6 => super::RangeVariant::Myself({ d.align(4)?; decode_HlaAsciiString(d)? }), _ => super::RangeVariant::Unknown(disc, ::cb3a_fom::__codegen::decode_rest(d)?), }) }
         pub fn encode_GrowingVariant(v: &super::GrowingVariant, e: &mut ::cb3a_fom::__codegen::Encoder) { e.align(8); match v { super::GrowingVariant::Wide(x) => { encode_ColourEnum16(&super::ColourEnum16::Red, e); ::cb3a_fom::__codegen::encode_extendable_body(&::cb3a_fom::__codegen::encode_value(x, encode_HlaFloat64Be), 8, e); } super::GrowingVariant::Small(x) => { encode_ColourEnum16(&super::ColourEnum16::Blue, e); ::cb3a_fom::__codegen::encode_extendable_body(&::cb3a_fom::__codegen::encode_value(x, encode_HlaInteger16Le), 8, e); } super::GrowingVariant::Unknown(disc, raw) => { encode_ColourEnum16(disc, e); ::cb3a_fom::__codegen::encode_extendable_body(raw, 8, e); } } }
         pub fn decode_GrowingVariant(d: &mut ::cb3a_fom::__codegen::Decoder<'_>) -> ::core::result::Result<super::GrowingVariant, ::cb3a_fom::__codegen::DecodeError> { d.align(8)?; let disc = decode_ColourEnum16(d)?; let body = ::cb3a_fom::__codegen::decode_extendable_body(d, 8)?; let _ = body; let raw: i64 = i64::from(disc.to_raw()); Ok(match raw { 1 => super::GrowingVariant::Wide(::cb3a_fom::__codegen::decode_value(body, decode_HlaFloat64Be)?), 3 => super::GrowingVariant::Small(::cb3a_fom::__codegen::decode_value(body, decode_HlaInteger16Le)?), _ => super::GrowingVariant::Unknown(disc, body.to_vec()), }) }
+        pub fn encode_Pad32(v: &super::Pad32, e: &mut ::cb3a_fom::__codegen::Encoder) { let _ = v; e.align(4); }
+        pub fn decode_Pad32(d: &mut ::cb3a_fom::__codegen::Decoder<'_>) -> ::core::result::Result<super::Pad32, ::cb3a_fom::__codegen::DecodeError> { d.align(4)?; Ok(super::Pad32) }
+        pub fn encode_ObjectId(v: &super::ObjectId, e: &mut ::cb3a_fom::__codegen::Encoder) { ::cb3a_fom::__codegen::encode_null_terminated(&v.0, e) }
+        pub fn decode_ObjectId(d: &mut ::cb3a_fom::__codegen::Decoder<'_>) -> ::core::result::Result<super::ObjectId, ::cb3a_fom::__codegen::DecodeError> { ::cb3a_fom::__codegen::decode_null_terminated(d).map(super::ObjectId) }
+        pub fn encode_RprLike(v: &super::RprLike, e: &mut ::cb3a_fom::__codegen::Encoder) { e.align(2); encode_HlaOctet(&v.a, e); encode_Pad32(&v.pad, e); encode_ObjectId(&v.id, e); encode_HlaInteger16Le(&v.b, e);  }
+        pub fn decode_RprLike(d: &mut ::cb3a_fom::__codegen::Decoder<'_>) -> ::core::result::Result<super::RprLike, ::cb3a_fom::__codegen::DecodeError> { d.align(2)?; Ok(super::RprLike { a: decode_HlaOctet(d)?, pad: decode_Pad32(d)?, id: decode_ObjectId(d)?, b: decode_HlaInteger16Le(d)?, }) }
+        pub fn encode_EmptyStruct(v: &super::EmptyStruct, e: &mut ::cb3a_fom::__codegen::Encoder) { let _ = (v, e); }
+        pub fn decode_EmptyStruct(d: &mut ::cb3a_fom::__codegen::Decoder<'_>) -> ::core::result::Result<super::EmptyStruct, ::cb3a_fom::__codegen::DecodeError> { let _ = &d; Ok(super::EmptyStruct { }) }
         pub fn encode_Vehicle(v: &super::Vehicle, e: &mut ::cb3a_fom::__codegen::Encoder) { encode_HlaInteger32Be(v, e) }
         pub fn decode_Vehicle(d: &mut ::cb3a_fom::__codegen::Decoder<'_>) -> ::core::result::Result<super::Vehicle, ::cb3a_fom::__codegen::DecodeError> { decode_HlaInteger32Be(d) }
     }

@@ -212,6 +212,16 @@ pub fn small_model() -> ObjectModel {
             ],
             VariantEncoding::Extendable,
         ),
+        // RPR's custom encodings with a known layout.
+        array("Pad32", "HLAoctet", Dynamic, ArrayEncoding::Custom("RPRpaddingTo32Array".into())),
+        array("ObjectId", "HLAASCIIchar", Dynamic, ArrayEncoding::Custom("RPRnullTerminatedArray".into())),
+        record(
+            "RprLike",
+            &[("a", "HLAoctet"), ("pad", "Pad32"), ("id", "ObjectId"), ("b", "HLAinteger16LE")],
+            "",
+        ),
+        // NETN has records without fields.
+        record("EmptyStruct", &[], ""),
         // A datatype named like a class, in its own namespace.
         simple("Vehicle", "HLAinteger32BE"),
     ];
