@@ -121,6 +121,37 @@ fn orbit_radius_is_held_within_5_percent() {
 }
 
 #[test]
+fn orbit_radius_is_held_within_5_percent_in_a_crosswind() {
+    let cfg = WorldConfig {
+        wind: WindConfig { speed: 5.0, from_deg: 300.0, gust: None },
+        ..WorldConfig::default()
+    };
+    let world = World::new(&cfg, 1).unwrap();
+    let mut ac =
+        Aircraft::new_flying(AircraftParams::default(), Point3::new(0.0, -700.0, 200.0), 0.0, 35.0).unwrap();
+    let mut ap = Autopilot::new(AutopilotParams::default()).unwrap();
+    // Downwind the ground speed is 40 m/s: leave room above R_min for it.
+    let radius = ap.min_turn_radius() * 1.5;
+    let mode = Mode::FlyOrbit {
+        centre: Point3::origin(),
+        radius,
+        direction: OrbitDirection::Clockwise,
+        vertical: Vertical::Altitude(200.0),
+    };
+    ap.engage(mode, ac.state()).unwrap();
+    let mut t = 0.0;
+    let mut worst: f64 = 0.0;
+    fly(&mut ac, &mut ap, &world, 300.0, |a, _| {
+        t += a.dt();
+        if t > 100.0 {
+            let d = a.state().position.xy().coords.norm();
+            worst = worst.max((d - radius).abs() / radius);
+        }
+    });
+    assert!(worst < 0.05, "radius error {:.1} % in wind", worst * 100.0);
+}
+
+#[test]
 fn orbit_tighter_than_turn_radius_is_refused() {
     let ac = Aircraft::new_flying(AircraftParams::default(), Point3::origin(), 0.0, 35.0).unwrap();
     let mut ap = Autopilot::new(AutopilotParams::default()).unwrap();

@@ -186,3 +186,39 @@ proptest::proptest! {
         }
     }
 }
+
+proptest::proptest! {
+    /// Ground impact on a random height field is the first point where the path
+    /// comes down to the surface: clear before it (checked by dense sampling),
+    /// touching at it, and `None` only when the whole path stays clear.
+    #[test]
+    fn ground_contact_on_height_fields_is_the_first_touch(
+        heights in proptest::collection::vec(0.0f64..80.0, 16),
+        a in (-50.0f64..350.0, -50.0f64..350.0, 20.0f64..120.0),
+        b in (-50.0f64..350.0, -50.0f64..350.0, -10.0f64..120.0),
+    ) {
+        let terrain = cb3a_federates::models::TerrainConfig {
+            flat_height: 0.0,
+            height_field: Some(cb3a_federates::models::HeightFieldConfig {
+                origin_east: 0.0, origin_north: 0.0, spacing: 100.0, cols: 4, rows: 4, heights,
+            }),
+        };
+        let w = World::new(&WorldConfig { terrain, ..WorldConfig::default() }, 1).unwrap();
+        let (pa, pb) = (Point3::new(a.0, a.1, a.2), Point3::new(b.0, b.1, b.2));
+        let gap = |t: f64| {
+            let p = pa + (pb - pa) * t;
+            p.z - 1.0 - w.terrain().height_at(p.x, p.y)
+        };
+        proptest::prop_assume!(gap(0.0) > 1e-6);
+        let hit = w.sweep(&pa, &pb, 1.0);
+        let end = hit.as_ref().map_or(1.0, |h| h.fraction);
+        for i in 0..2000 {
+            let t = end * i as f64 / 2000.0;
+            proptest::prop_assert!(gap(t) > -1e-6, "below ground at t={} before the reported contact {:?}", t, hit);
+        }
+        if let Some(h) = hit {
+            proptest::prop_assert_eq!(h.target, HitTarget::Ground);
+            proptest::prop_assert!(gap(h.fraction).abs() < 1e-6, "gap {} at contact", gap(h.fraction));
+        }
+    }
+}
