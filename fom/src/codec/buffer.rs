@@ -16,8 +16,10 @@ pub struct Encoder {
 macro_rules! put_num {
     ($($be:ident, $le:ident, $t:ty;)*) => {$(
         #[doc = concat!("Writes a big-endian `", stringify!($t), "` (no alignment).")]
+        #[inline]
         pub fn $be(&mut self, v: $t) { self.buf.extend_from_slice(&v.to_be_bytes()); }
         #[doc = concat!("Writes a little-endian `", stringify!($t), "` (no alignment).")]
+        #[inline]
         pub fn $le(&mut self, v: $t) { self.buf.extend_from_slice(&v.to_le_bytes()); }
     )*};
 }
@@ -32,11 +34,13 @@ impl Encoder {
     }
 
     /// Current offset from the start of the value.
+    #[inline]
     pub fn position(&self) -> usize {
         self.buf.len()
     }
 
     /// Pads with zeros up to the next multiple of `boundary` (1, 2, 4 or 8).
+    #[inline]
     pub fn align(&mut self, boundary: usize) {
         let pad = padding(self.buf.len(), boundary);
         if pad > 0 {
@@ -44,10 +48,12 @@ impl Encoder {
         }
     }
 
+    #[inline]
     pub fn put_u8(&mut self, v: u8) {
         self.buf.push(v);
     }
 
+    #[inline]
     pub fn put_bytes(&mut self, v: &[u8]) {
         self.buf.extend_from_slice(v);
     }
@@ -94,8 +100,10 @@ pub struct Decoder<'a> {
 macro_rules! get_num {
     ($($be:ident, $le:ident, $t:ty, $n:literal;)*) => {$(
         #[doc = concat!("Reads a big-endian `", stringify!($t), "` (no alignment).")]
+        #[inline]
         pub fn $be(&mut self) -> Result<$t, DecodeError> { Ok(<$t>::from_be_bytes(self.array::<$n>()?)) }
         #[doc = concat!("Reads a little-endian `", stringify!($t), "` (no alignment).")]
+        #[inline]
         pub fn $le(&mut self) -> Result<$t, DecodeError> { Ok(<$t>::from_le_bytes(self.array::<$n>()?)) }
     )*};
 }
@@ -106,10 +114,12 @@ impl<'a> Decoder<'a> {
     }
 
     /// Current offset from the start of the value.
+    #[inline]
     pub fn position(&self) -> usize {
         self.pos
     }
 
+    #[inline]
     pub fn remaining(&self) -> usize {
         self.buf.len() - self.pos
     }
@@ -117,6 +127,7 @@ impl<'a> Decoder<'a> {
     /// Skips padding up to the next multiple of `boundary`. Padding content is not checked
     /// (senders must write zeros; receivers tolerate anything, as OpenRTI and Pitch do).
     /// Padding that runs past the end is an error: an encoder only pads before a member.
+    #[inline]
     pub fn align(&mut self, boundary: usize) -> Result<(), DecodeError> {
         let pad = padding(self.pos, boundary);
         self.take(pad)?;
@@ -124,23 +135,25 @@ impl<'a> Decoder<'a> {
     }
 
     /// Takes the next `n` bytes.
+    #[inline]
     pub fn take(&mut self, n: usize) -> Result<&'a [u8], DecodeError> {
-        let end = self.pos.checked_add(n).filter(|&e| e <= self.buf.len()).ok_or(DecodeError::Truncated {
-            at: self.pos,
-            needed: n,
-            available: self.buf.len() - self.pos,
+        // `ok_or_else`: this runs for every field read, and the error is the rare case.
+        let end = self.pos.checked_add(n).filter(|&e| e <= self.buf.len()).ok_or_else(|| {
+            DecodeError::Truncated { at: self.pos, needed: n, available: self.buf.len() - self.pos }
         })?;
         let out = &self.buf[self.pos..end];
         self.pos = end;
         Ok(out)
     }
 
+    #[inline]
     fn array<const N: usize>(&mut self) -> Result<[u8; N], DecodeError> {
         let mut out = [0u8; N];
         out.copy_from_slice(self.take(N)?);
         Ok(out)
     }
 
+    #[inline]
     pub fn get_u8(&mut self) -> Result<u8, DecodeError> {
         Ok(self.array::<1>()?[0])
     }
@@ -180,6 +193,7 @@ impl<'a> Decoder<'a> {
 }
 
 /// Zero bytes needed after `offset` to reach a multiple of `boundary`.
+#[inline]
 pub fn padding(offset: usize, boundary: usize) -> usize {
     if boundary <= 1 {
         0
