@@ -21,6 +21,9 @@ use crate::scenario::Scenario;
 
 const NAME: &str = "aircraft";
 
+/// Height of the catapult rail above the collision sphere's lowest point (m).
+pub const RAIL_HEIGHT_M: f64 = 1.0;
+
 /// One sample of the flown path, taken at the end of each runner step.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrajectoryPoint {
@@ -60,10 +63,14 @@ impl AircraftComponent {
         let world = World::new(&scenario.world, component_seed(scenario.seed, "world"))
             .map_err(|e| BuildError::invalid(NAME, e))?;
         let site = scenario.launch;
-        let ground = world.terrain().height_at(site.east, site.north);
+        // The rail holds the aircraft clear of the ground: its collision sphere must not touch
+        // the terrain the moment it leaves the rail.
+        let rail = world.terrain().height_at(site.east, site.north)
+            + scenario.aircraft.collision_radius.max(0.0)
+            + RAIL_HEIGHT_M;
         let aircraft = Aircraft::new(
             scenario.aircraft.clone(),
-            Point3::new(site.east, site.north, ground),
+            Point3::new(site.east, site.north, rail),
             site.heading.to_radians(),
         )
         .map_err(|e| BuildError::invalid(NAME, e))?;

@@ -140,6 +140,10 @@ pub struct SbedComponent {
     position: objects::PositionUpdate,
     fuel: f64,
     health: types::HealthEnum,
+    /// Lowest altitude for flight commands after an orbit, until the waypoint is reached:
+    /// the orbit climbed above the obstacle, and going back down to the waypoint's altitude
+    /// before passing it would fly into it (or straight back into the orbit).
+    altitude_floor: Option<f64>,
     /// Side of the last obstacle that triggered or fed the orbit (degrees, right positive).
     obstacle_side: f64,
     state_log: Vec<TransitionRecord>,
@@ -194,6 +198,7 @@ impl SbedComponent {
             position: objects::PositionUpdate::default(),
             fuel: scenario.aircraft.fuel_capacity,
             health: types::HealthEnum::Nominal,
+            altitude_floor: None,
             obstacle_side: 0.0,
             state_log: Vec::new(),
             log: Vec::new(),
@@ -239,6 +244,14 @@ impl SbedComponent {
     }
 
     fn process(&mut self, outputs: Vec<Output>, now: SimTime, out: &mut Vec<Message>) {
+        // Before mapping the commands: the resume command leaving an orbit must carry the floor.
+        if self.leaf == "Orbit" && !self.interp.is_in("Orbit") {
+            let top =
+                self.interp.get_var("orbitTargetAltitude").and_then(Value::as_f64).filter(|t| t.is_finite());
+            if let Some(t) = top {
+                self.altitude_floor = Some(self.altitude_floor.map_or(t + 1.0, |f| f.max(t + 1.0)));
+            }
+        }
         for o in outputs {
             match o {
                 Output::Send { event, target, data } => self.command(&event, &target, &data, now, out),
@@ -300,7 +313,10 @@ impl SbedComponent {
                     );
                     return;
                 };
-                let target = fom_waypoint(&self.frame, w);
+                let mut target = fom_waypoint(&self.frame, w);
+                if let Some(floor) = self.altitude_floor {
+                    target.altitude = target.altitude.max(floor);
+                }
                 if event == "flyDirect" {
                     Message::FlyDirect(interactions::FlyDirect { target })
                 } else {
@@ -448,8 +464,12 @@ impl Component for SbedComponent {
                 }
             }
             Message::WaypointReached(w) => {
+                let before = self.host.borrow().plan.current_id();
                 let data = Value::object([("waypointID", Value::from(f64::from(w.waypoint_id)))]);
                 self.deliver("waypointReached", data, now, out);
+                if self.host.borrow().plan.current_id() != before && !self.interp.is_in("Orbit") {
+                    self.altitude_floor = None;
+                }
             }
             Message::ObstacleDetected(d) => {
                 if ![d.distance, d.direction, d.height].iter().all(|v| v.is_finite()) {
