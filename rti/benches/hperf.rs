@@ -1,9 +1,18 @@
-//! `cargo bench -p cb3a-rti --bench hperf` (add `-- --long` for bigger runs).
+//! `cargo bench -p cb3a-rti --bench hperf` (add `-- --long` for bigger runs,
+//! `-- --inproc` or `-- --tcp` for one transport only).
 //! Prints throughput and round-trip figures with the raw TCP floor of the same run.
 
 fn main() {
-    let long = std::env::args().any(|a| a == "--long");
+    let args: Vec<String> = std::env::args().collect();
+    let has = |f: &str| args.iter().any(|a| a == f);
+    let long = has("--long");
     let mut cfg = cb3a_rti::bench::BenchConfig::default();
+    if has("--inproc") {
+        cfg.tcp = false;
+    }
+    if has("--tcp") {
+        cfg.in_process = false;
+    }
     if long {
         cfg.loops *= 10;
         cfg.tcp_loops *= 5;

@@ -126,8 +126,10 @@ impl TcpLink {
         if wait.is_zero() {
             self.set_mode(Mode::NonBlocking)?;
         } else {
-            // Round the wait up so that repeated evokes with one max_wait reuse the setting.
-            self.set_mode(Mode::Blocking(wait))?;
+            // Waits are rounded up to a power of two milliseconds so that shrinking
+            // remainders of one deadline reuse the socket setting (each change is a syscall).
+            let ms = u64::try_from(wait.as_millis()).unwrap_or(u64::MAX).max(1).next_power_of_two();
+            self.set_mode(Mode::Blocking(Duration::from_millis(ms)))?;
         }
         match self.stream.read(&mut self.chunk) {
             Ok(0) => {
@@ -259,17 +261,20 @@ impl TcpLink {
     pub fn fetch(&mut self, into: &mut VecDeque<Callback>, max_wait: Duration) -> Result<(), RtiError> {
         self.flush()?;
         self.take_deferred()?;
-        // Take whatever is already in the kernel buffer without waiting.
         if self.callbacks.is_empty() {
-            while self.read_some(Duration::ZERO)? {}
-        }
-        let deadline = Instant::now() + max_wait;
-        let mut slice = max_wait;
-        while self.callbacks.is_empty() && !slice.is_zero() {
-            self.take_deferred()?;
-            // The first wait uses max_wait itself so repeated evokes keep one socket setting.
-            self.read_some(slice)?;
-            slice = deadline.saturating_duration_since(Instant::now());
+            if max_wait.is_zero() {
+                // Take whatever is already in the kernel buffer without waiting.
+                while self.read_some(Duration::ZERO)? {}
+            } else {
+                // A blocking read returns at once when data is there: no mode switch needed.
+                let deadline = Instant::now() + max_wait;
+                let mut slice = max_wait;
+                while self.callbacks.is_empty() && !slice.is_zero() {
+                    self.take_deferred()?;
+                    self.read_some(slice)?;
+                    slice = deadline.saturating_duration_since(Instant::now());
+                }
+            }
         }
         self.take_deferred()?;
         if into.is_empty() {

@@ -219,9 +219,12 @@ async fn read_frames(
 
 async fn writer(mut wr: OwnedWriteHalf, mut rx: mpsc::UnboundedReceiver<Vec<u8>>) {
     while let Some(mut buf) = rx.recv().await {
-        // Coalesce whatever else is queued into one write.
-        while let Ok(more) = rx.try_recv() {
-            buf.extend_from_slice(&more);
+        // Coalesce small queued buffers into one write; big ones go as they are.
+        while buf.len() < 64 * 1024 {
+            match rx.try_recv() {
+                Ok(more) => buf.extend_from_slice(&more),
+                Err(_) => break,
+            }
         }
         if wr.write_all(&buf).await.is_err() {
             return;
@@ -273,7 +276,9 @@ async fn actor(rti: InProcessRti, wake: Arc<Notify>, mut rx: mpsc::UnboundedRece
         rti.notify_local();
         for peer in peers.values_mut() {
             if !peer.out.is_empty() {
-                let _ = peer.writer.send(std::mem::take(&mut peer.out));
+                // Keep a buffer of the same size for the next round: no regrowth by doubling.
+                let fresh = Vec::with_capacity(peer.out.len());
+                let _ = peer.writer.send(std::mem::replace(&mut peer.out, fresh));
             }
         }
     }

@@ -155,32 +155,53 @@ impl Federation {
         let Some(Some(obj)) = objects.get((object.0 - 1) as usize) else {
             return Err(RtiError::ObjectInstanceNotKnown { object });
         };
-        for &(fh, known_as) in &obj.known_by {
+        let mut values = Some(values);
+        let last = obj.known_by.len().saturating_sub(1);
+        for (i, &(fh, known_as)) in obj.known_by.iter().enumerate() {
+            let Some(all) = values.as_ref() else { break };
             let Some(Some(recv)) = federates.get_mut((fh.0 - 1) as usize) else { continue };
             let Some(sub) = recv.subscribed.get(&known_as) else { continue };
-            let mut parts: [(OrderType, AttributeValues); 2] =
-                [(OrderType::TimeStamp, Vec::new()), (OrderType::Receive, Vec::new())];
-            for (a, v) in &values {
+            let reflect = |values: AttributeValues, order| Callback::ReflectAttributeValues {
+                object,
+                values,
+                tag: tag.clone(),
+                order,
+                time,
+                producer: h,
+            };
+            let msg = |cb| Message { time: time.unwrap_or_default(), sender: h, seq, cb };
+            if !tso || all_tso {
+                // One order for the whole update: filter once, and hand the request's own
+                // vector to the last receiver when it subscribes to everything.
+                let order = if all_tso { OrderType::TimeStamp } else { OrderType::Receive };
+                let unfiltered = all.iter().all(|(a, _)| sub.binary_search(a).is_ok());
+                let vals = if unfiltered && i == last {
+                    values.take().unwrap_or_default()
+                } else if unfiltered {
+                    all.clone()
+                } else {
+                    all.iter().filter(|(a, _)| sub.binary_search(a).is_ok()).cloned().collect()
+                };
+                if !vals.is_empty() {
+                    msg(reflect(vals, order)).route(log, out, recv, order);
+                }
+                continue;
+            }
+            let (mut ts_part, mut ro_part) = (Vec::new(), Vec::new());
+            for (a, v) in all {
                 if sub.binary_search(a).is_err() {
                     continue;
                 }
-                let ts = all_tso
-                    || (tso && tables.attributes.get(a.0 as usize).is_some_and(|i| i.timestamp_order));
-                parts[usize::from(!ts)].1.push((*a, v.clone()));
-            }
-            for (order, vals) in parts {
-                if vals.is_empty() {
-                    continue;
+                if tables.attributes.get(a.0 as usize).is_some_and(|i| i.timestamp_order) {
+                    ts_part.push((*a, v.clone()));
+                } else {
+                    ro_part.push((*a, v.clone()));
                 }
-                let cb = Callback::ReflectAttributeValues {
-                    object,
-                    values: vals,
-                    tag: tag.clone(),
-                    order,
-                    time,
-                    producer: h,
-                };
-                Message { time: time.unwrap_or_default(), sender: h, seq, cb }.route(log, out, recv, order);
+            }
+            for (order, vals) in [(OrderType::TimeStamp, ts_part), (OrderType::Receive, ro_part)] {
+                if !vals.is_empty() {
+                    msg(reflect(vals, order)).route(log, out, recv, order);
+                }
             }
         }
         if tso {

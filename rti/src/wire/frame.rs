@@ -1,6 +1,7 @@
 //! Frames: a protobuf varint byte length, then that many bytes of one message.
 
 use prost::Message;
+use prost::bytes::{Buf, BytesMut};
 
 /// Version sent in `Hello` and `Welcome`; a server refuses any other.
 pub const PROTOCOL_VERSION: u32 = 1;
@@ -29,38 +30,34 @@ pub fn encode_frame<M: Message>(msg: &M, buf: &mut Vec<u8>) {
     let _ = msg.encode_length_delimited(buf);
 }
 
-/// Accumulates stream bytes and cuts them into messages.
+/// Accumulates stream bytes and cuts them into messages. Frames are decoded from shared
+/// `Bytes`, so attribute values in a decoded message point into the read buffer instead
+/// of being copied.
 #[derive(Debug)]
 pub(crate) struct FrameReader {
-    buf: Vec<u8>,
-    start: usize,
+    buf: BytesMut,
     max: usize,
 }
 
 impl FrameReader {
     pub fn new(max: usize) -> Self {
-        FrameReader { buf: Vec::with_capacity(64 * 1024), start: 0, max }
+        FrameReader { buf: BytesMut::with_capacity(64 * 1024), max }
     }
 
     /// Appends bytes read from the stream.
     pub fn push(&mut self, bytes: &[u8]) {
-        if self.start > 0 && self.start == self.buf.len() {
-            self.buf.clear();
-            self.start = 0;
-        } else if self.start > 64 * 1024 && self.start > self.buf.len() / 2 {
-            self.buf.drain(..self.start);
-            self.start = 0;
+        if self.buf.capacity() - self.buf.len() < bytes.len() {
+            self.buf.reserve(bytes.len().max(64 * 1024));
         }
         self.buf.extend_from_slice(bytes);
     }
 
     /// The next complete message, if buffered.
     pub fn next<M: Message + Default>(&mut self) -> Result<Option<M>, FrameError> {
-        let avail = self.buf.get(self.start..).unwrap_or(&[]);
         let mut len: u64 = 0;
         let mut header = 0;
         loop {
-            let Some(&b) = avail.get(header) else { return Ok(None) };
+            let Some(&b) = self.buf.get(header) else { return Ok(None) };
             if header == 9 && b > 1 {
                 return Err(FrameError::BadLength);
             }
@@ -77,10 +74,12 @@ impl FrameReader {
             return Err(FrameError::TooLarge { len, max: self.max });
         }
         let len = len as usize;
-        let Some(body) = avail.get(header..header + len) else { return Ok(None) };
-        let msg = M::decode(body).map_err(|e| FrameError::Decode(e.to_string()))?;
-        self.start += header + len;
-        Ok(Some(msg))
+        if self.buf.len() < header + len {
+            return Ok(None);
+        }
+        self.buf.advance(header);
+        let body = self.buf.split_to(len).freeze();
+        M::decode(body).map(Some).map_err(|e| FrameError::Decode(e.to_string()))
     }
 }
 
