@@ -198,3 +198,52 @@ impl Names {
 fn safe_type(s: String) -> String {
     if s == "Self" { "Self_".to_string() } else { s }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn duplicate_leaf_classes_take_as_many_parent_segments_as_needed() {
+        let mim = [
+            "HLAinteractionRoot",
+            "HLAinteractionRoot.HLAmanager.HLAfederate.HLAadjust",
+            "HLAinteractionRoot.HLAmanager.HLAfederate.HLAadjust.HLAsetSwitches",
+            "HLAinteractionRoot.HLAmanager.HLAfederation.HLAadjust",
+            "HLAinteractionRoot.HLAmanager.HLAfederation.HLAadjust.HLAsetSwitches",
+            "HLAinteractionRoot.Move",
+        ];
+        assert_eq!(
+            Names::classes(mim.into_iter()),
+            [
+                "HlaInteractionRoot",
+                "HlaFederateHlaAdjust",
+                "HlaFederateHlaAdjustHlaSetSwitches",
+                "HlaFederationHlaAdjust",
+                "HlaFederationHlaAdjustHlaSetSwitches",
+                "Move",
+            ]
+        );
+    }
+
+    #[test]
+    fn identical_paths_still_get_distinct_identifiers() {
+        let mut model = ObjectModel::empty(cb3a_fom::Dialect::Ieee1516_2010);
+        for q in ["A", "A"] {
+            model.object_classes.push(cb3a_fom::ObjectClass {
+                name: q.into(),
+                qualified_name: q.into(),
+                parent: None,
+                sharing: cb3a_fom::Sharing::Neither,
+                semantics: String::new(),
+                attributes: Vec::new(),
+                location: cb3a_fom::Location::default(),
+            });
+        }
+        let names = Names::assign(&model);
+        let idents: Vec<&str> = names.objects.iter().map(|c| c.ident.as_str()).collect();
+        assert_eq!(idents, ["A", "A_2"]);
+        let updates: Vec<&str> = names.objects.iter().map(|c| c.update.as_str()).collect();
+        assert_eq!(updates, ["AUpdate", "A_2Update"]);
+    }
+}

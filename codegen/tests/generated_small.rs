@@ -120,11 +120,13 @@ fn object_class_keeps_fom_names_and_inherited_attributes_first() {
 
 #[test]
 fn updates_carry_any_subset_by_index() {
-    let mut state = objects::Result::default();
-    state.r#type = types::RangeEnum8::_80lm;
-    state.position = types::Result { a: 1, b: 2, c: 1.0 };
-    state.colour = types::ColourEnum16::Unknown(77);
-    state.payload = vec![1, 2, 3];
+    let state = objects::Result {
+        r#type: types::RangeEnum8::_80lm,
+        position: types::Result { a: 1, b: 2, c: 1.0 },
+        colour: types::ColourEnum16::Unknown(77),
+        payload: vec![1, 2, 3],
+        ..Default::default()
+    };
     let mut wire = Vec::new();
     state.to_update().encode_attributes(&mut wire);
     assert_eq!(wire.len(), 6);

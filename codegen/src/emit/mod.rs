@@ -6,6 +6,7 @@
 
 mod classes;
 mod types;
+mod variant;
 
 use std::fmt::Write as _;
 
