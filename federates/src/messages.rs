@@ -178,9 +178,7 @@ mod tests {
 
     #[test]
     fn a_partial_update_keeps_the_other_attributes() {
-        let mut gps = objects::Gpsensor::default();
-        gps.latitude = 45.0;
-        gps.longitude = -75.0;
+        let gps = objects::Gpsensor { latitude: 45.0, longitude: -75.0, ..Default::default() };
         let before = Message::Gps(gps.clone());
         let lat_index = objects::Gpsensor::ATTRIBUTE_NAMES.iter().position(|n| *n == "Latitude").unwrap();
         let mut enc = cb3a_fom::codec::Encoder::new();

@@ -90,10 +90,37 @@ pub fn wrapper_for(scenario: &Scenario, component: &str) -> Box<dyn Wrapper> {
     }
 }
 
-/// Runs the components of a scenario to the end of the mission (or `run.max_time`).
+/// Runs the components of a scenario to the end of the mission (or `run.max_time`), all in
+/// this process.
 pub fn run(
     scenario: &Scenario,
     components: Vec<Box<dyn Component>>,
+    options: RunOptions<'_>,
+) -> Result<RunReport, RunError> {
+    let name = unique_federation_name(scenario);
+    run_with(scenario, components, None, name, options)
+}
+
+/// Runs one component of a scenario in this process; the others run elsewhere (their own
+/// processes, on this machine or others) against the same RTI or IPC central. `all` are
+/// every component of the scenario (their declarations define the federation); only
+/// `local` is driven here. The federation is named after the scenario so all processes
+/// meet in it.
+pub fn run_one(
+    scenario: &Scenario,
+    all: Vec<Box<dyn Component>>,
+    local: &str,
+    options: RunOptions<'_>,
+) -> Result<RunReport, RunError> {
+    let safe: String = scenario.name.chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '_' }).collect();
+    run_with(scenario, all, Some(local), format!("UAVSim_{safe}"), options)
+}
+
+fn run_with(
+    scenario: &Scenario,
+    components: Vec<Box<dyn Component>>,
+    local: Option<&str>,
+    federation_name: String,
     mut options: RunOptions<'_>,
 ) -> Result<RunReport, RunError> {
     let started = Instant::now();
@@ -109,7 +136,7 @@ pub fn run(
         })
         .collect();
     let federation = FederationInfo {
-        name: unique_federation_name(scenario),
+        name: federation_name,
         step,
         members: declarations.clone(),
         fom_name: "UAVSim.xml".into(),
@@ -117,6 +144,9 @@ pub fn run(
     };
     let mut members = Vec::with_capacity(components.len());
     for (component, decl) in components.into_iter().zip(&declarations) {
+        if local.is_some_and(|l| l != decl.component) {
+            continue;
+        }
         let mut wrapper = wrapper_for(scenario, component.name());
         wrapper.connect(decl, &federation)?;
         members.push(Member { component, wrapper, inbox: Vec::new(), outbox: Vec::new(), ready: false });

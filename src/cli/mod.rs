@@ -1,7 +1,10 @@
 //! Command-line front end: argument structs and dispatch.
 
+mod bench;
 mod fom;
+mod run;
 mod sbed;
+mod servers;
 
 use std::process::ExitCode;
 
@@ -20,6 +23,18 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    /// Run a scenario: the whole federation in this process, as fast as the CPU allows.
+    Run(run::RunArgs),
+    /// Run one component of a scenario as its own process against a running RTI or central.
+    Federate(run::FederateArgs),
+    /// Serve the RTI over TCP (for federates in other processes or on other machines).
+    Rti(servers::RtiArgs),
+    /// The CMU-IPC-compatible middleware.
+    #[command(subcommand)]
+    Ipc(servers::IpcCommand),
+    /// Benchmarks of the middleware (each prints its baseline from the same run).
+    #[command(subcommand)]
+    Bench(bench::BenchCommand),
     /// Read, check and generate code from FOM modules.
     #[command(subcommand)]
     Fom(fom::FomCommand),
@@ -37,6 +52,16 @@ pub enum CliError {
     Codegen(#[from] cb3a_codegen::CodegenError),
     #[error(transparent)]
     Sbed(#[from] cb3a_sbed::LoadError),
+    #[error(transparent)]
+    Scenario(#[from] cb3a_federates::scenario::ScenarioError),
+    #[error(transparent)]
+    Build(#[from] cb3a_federates::components::BuildError),
+    #[error(transparent)]
+    Run(#[from] cb3a_federates::runner::RunError),
+    #[error(transparent)]
+    Rti(#[from] cb3a_rti::RtiError),
+    #[error(transparent)]
+    Ipc(#[from] cb3a_ipc::IpcError),
     #[error("{0}")]
     Other(String),
 }
@@ -54,6 +79,11 @@ pub fn init_tracing(verbose: u8) {
 
 pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
     match cli.command {
+        Command::Run(args) => run::run(args),
+        Command::Federate(args) => run::federate(args),
+        Command::Rti(args) => servers::run_rti(args),
+        Command::Ipc(cmd) => servers::run_ipc(cmd),
+        Command::Bench(cmd) => bench::run(cmd),
         Command::Fom(cmd) => fom::run(cmd),
         Command::Sbed(cmd) => sbed::run(cmd),
     }

@@ -1,0 +1,94 @@
+//! `cb3a bench ...`: the middleware benchmarks, each printing its baseline from the same run.
+//!
+//! FOM parsing/generation and the route planner have `cargo bench` targets instead
+//! (`cargo bench -p cb3a-fom`, `-p cb3a-codegen`, `-p cb3a-federates`).
+
+use std::process::ExitCode;
+use std::time::Duration;
+
+use clap::Subcommand;
+
+use super::CliError;
+
+#[derive(Debug, Subcommand)]
+pub enum BenchCommand {
+    /// RTI throughput and ping/ack latency (hperf-style), in-process and over loopback TCP.
+    Rti {
+        /// Objects updated per loop.
+        #[arg(long, default_value_t = 100)]
+        objects: usize,
+        /// Loops per throughput run.
+        #[arg(long, default_value_t = 2000)]
+        loops: usize,
+        /// Round trips per latency run.
+        #[arg(long, default_value_t = 2000)]
+        pings: usize,
+    },
+    /// IPC routed round trip and throughput through our central.
+    Ipc {
+        #[arg(long, default_value_t = 5000)]
+        round_trips: usize,
+    },
+    /// One table comparing the middlewares a CB3A wrapper can use.
+    Wrappers,
+}
+
+pub fn run(cmd: BenchCommand) -> Result<ExitCode, CliError> {
+    match cmd {
+        BenchCommand::Rti { objects, loops, pings } => {
+            let cfg = cb3a_rti::bench::BenchConfig { objects, loops, tcp_loops: loops, pings, ..Default::default() };
+            print!("{}", cb3a_rti::bench::run_hperf(&cfg)?);
+        }
+        BenchCommand::Ipc { round_trips } => {
+            let cfg = cb3a_ipc::bench::BenchConfig { round_trips, ..Default::default() };
+            print!("{}", cb3a_ipc::bench::run(&cfg)?);
+        }
+        BenchCommand::Wrappers => print!("{}", wrappers()?),
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn us(d: Option<Duration>) -> String {
+    d.map_or("-".into(), |d| format!("{:.1}", d.as_secs_f64() * 1e6))
+}
+
+/// Runs both benchmarks back to back and lays their rows side by side.
+fn wrappers() -> Result<String, CliError> {
+    use std::fmt::Write;
+    let rti_cfg = cb3a_rti::bench::BenchConfig { payloads: vec![100], ..Default::default() };
+    let rti = cb3a_rti::bench::run_hperf(&rti_cfg)?;
+    let ipc = cb3a_ipc::bench::run(&cb3a_ipc::bench::BenchConfig::default())?;
+    let floor_us = rti.raw_tcp.as_ref().map(|l| l.median_us).unwrap_or(f64::NAN);
+    let mut out = String::new();
+    let _ = writeln!(out, "{:<34} {:>10} {:>12} {:>12} {:>14} {:>10}", "path", "wire B", "RTT med µs", "RTT p99 µs", "msg/s", "RTT/raw");
+    let mut row = |name: &str, wire: String, med: Option<f64>, p99: Option<f64>, rate: Option<f64>| {
+        let _ = writeln!(
+            out,
+            "{:<34} {:>10} {:>12} {:>12} {:>14} {:>10}",
+            name,
+            wire,
+            med.map_or("-".into(), |v| format!("{v:.1}")),
+            p99.map_or("-".into(), |v| format!("{v:.1}")),
+            rate.map_or("-".into(), |v| format!("{v:.0}")),
+            med.map_or("-".into(), |v| format!("{:.2}x", v / floor_us)),
+        );
+    };
+    if let Some(raw) = &rti.raw_tcp {
+        row("raw TCP ping-pong (floor)", "-".into(), Some(raw.median_us), Some(raw.p99_us), None);
+    }
+    for r in &ipc.rows {
+        row(
+            &r.name,
+            r.wire_bytes.to_string(),
+            r.median.map(|d| d.as_secs_f64() * 1e6),
+            r.p99.map(|d| d.as_secs_f64() * 1e6),
+            r.msgs_per_sec,
+        );
+    }
+    for l in &rti.latency {
+        let rate = rti.throughput.iter().find(|t| t.transport == l.transport).map(|t| t.per_second());
+        row(&format!("RTI {} (100 B)", l.transport), "-".into(), Some(l.median_us), Some(l.p99_us), rate);
+    }
+    let _ = writeln!(out, "IPC raw TCP floor in its own run: {} µs", us(Some(ipc.floor)));
+    Ok(out)
+}

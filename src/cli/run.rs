@@ -1,0 +1,146 @@
+//! `cb3a run SCENARIO` (a whole federation in one process) and `cb3a federate NAME`
+//! (one component as its own process, against a running RTI or IPC central).
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Args, ValueEnum};
+
+use cb3a_federates::component::{LogLine, Outcome};
+use cb3a_federates::runner::{self, RunOptions};
+use cb3a_federates::scenario::{Middleware, Scenario};
+
+use super::CliError;
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum MiddlewareArg {
+    Rti,
+    Ipc,
+}
+
+impl From<MiddlewareArg> for Middleware {
+    fn from(m: MiddlewareArg) -> Self {
+        match m {
+            MiddlewareArg::Rti => Middleware::Rti,
+            MiddlewareArg::Ipc => Middleware::Ipc,
+        }
+    }
+}
+
+/// Settings shared by `run` and `federate` that override the scenario file.
+#[derive(Debug, Args)]
+pub struct Overrides {
+    /// Middleware for every component (overrides `run.middleware` and `run.wrappers`).
+    #[arg(long, value_enum)]
+    pub middleware: Option<MiddlewareArg>,
+    /// RTI endpoint: `inproc` or `tcp://HOST:PORT`.
+    #[arg(long)]
+    pub rti: Option<String>,
+    /// IPC central: `inproc` or `HOST:PORT`.
+    #[arg(long)]
+    pub ipc: Option<String>,
+    /// Seed of every random source (overrides the scenario's).
+    #[arg(long)]
+    pub seed: Option<u64>,
+}
+
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Scenario file (see federations/README.md).
+    pub scenario: PathBuf,
+    #[command(flatten)]
+    pub overrides: Overrides,
+    /// Also write the mission log as JSON lines to this file.
+    #[arg(long)]
+    pub log_json: Option<PathBuf>,
+    /// Print only the outcome, not every state transition.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+fn load(path: &PathBuf, o: &Overrides) -> Result<Scenario, CliError> {
+    let mut scenario = Scenario::load(path)?;
+    if let Some(m) = o.middleware {
+        scenario.run.middleware = m.into();
+        scenario.run.wrappers.clear();
+    }
+    if let Some(rti) = &o.rti {
+        scenario.run.rti = rti.clone();
+    }
+    if let Some(ipc) = &o.ipc {
+        scenario.run.ipc = ipc.clone();
+    }
+    if let Some(seed) = o.seed {
+        scenario.seed = seed;
+    }
+    Ok(scenario)
+}
+
+pub fn run(args: RunArgs) -> Result<ExitCode, CliError> {
+    let scenario = load(&args.scenario, &args.overrides)?;
+    let components = cb3a_federates::components::build(&scenario)?;
+    let mut json = match &args.log_json {
+        Some(p) => Some(std::io::BufWriter::new(
+            std::fs::File::create(p).map_err(|e| CliError::Other(format!("{}: {e}", p.display())))?,
+        )),
+        None => None,
+    };
+    let quiet = args.quiet;
+    let mut print = |line: &LogLine| {
+        if !quiet {
+            println!("{:>10}  {:<10} {}", line.time.to_string(), line.source, line.text);
+        }
+        if let (Some(w), Some(j)) = (json.as_mut(), &line.json) {
+            let _ = writeln!(w, "{j}");
+        }
+    };
+    println!("scenario {} ({}), seed {}", scenario.name, scenario.path.display(), scenario.seed);
+    let report = runner::run(&scenario, components, RunOptions { on_log: Some(&mut print), ..Default::default() })?;
+    let speed = report.end_time.as_secs_f64() / report.wall_time.as_secs_f64().max(1e-9);
+    println!(
+        "ran {} steps ({} simulated) in {:.2?}: {:.0}x real time",
+        report.steps, report.end_time, report.wall_time, speed
+    );
+    match &report.outcome {
+        Some(o @ Outcome::Completed { .. }) => {
+            println!("outcome: {o}");
+            Ok(ExitCode::SUCCESS)
+        }
+        Some(o) => {
+            println!("outcome: {o}");
+            Ok(ExitCode::from(2))
+        }
+        None => {
+            println!("outcome: none by run.max_time = {} s", scenario.run.max_time);
+            Ok(ExitCode::from(3))
+        }
+    }
+}
+
+#[derive(Debug, Args)]
+pub struct FederateArgs {
+    /// Component to run: gcs, sbed, planner, autopilot, recovery, gps, detector, aircraft.
+    pub name: String,
+    /// Scenario file shared by every process of the federation.
+    #[arg(long)]
+    pub scenario: PathBuf,
+    #[command(flatten)]
+    pub overrides: Overrides,
+}
+
+/// Runs one component as its own process: start `cb3a rti --listen ADDR` (or `cb3a ipc
+/// central`) first, then one `cb3a federate NAME --scenario FILE --rti tcp://ADDR` per
+/// component, on any machines that reach the server.
+pub fn federate(args: FederateArgs) -> Result<ExitCode, CliError> {
+    let scenario = load(&args.scenario, &args.overrides)?;
+    let all = cb3a_federates::components::build(&scenario)?;
+    let name = args.name.clone();
+    let mut print = |line: &LogLine| println!("{:>10}  {:<10} {}", line.time.to_string(), line.source, line.text);
+    let report = runner::run_one(&scenario, all, &args.name, RunOptions { on_log: Some(&mut print), ..Default::default() })?;
+    println!("{name}: ran {} steps to {} in {:.2?}", report.steps, report.end_time, report.wall_time);
+    if let Some(o) = &report.outcome {
+        println!("outcome: {o}");
+    }
+    Ok(ExitCode::SUCCESS)
+}

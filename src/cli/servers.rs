@@ -1,0 +1,55 @@
+//! `cb3a rti` and `cb3a ipc central`: the middleware servers, for runs across processes
+//! and machines.
+
+use std::process::ExitCode;
+
+use clap::{Args, Subcommand};
+
+use super::CliError;
+
+/// `cb3a rti`: serve the RTI over TCP.
+#[derive(Debug, Args)]
+pub struct RtiArgs {
+    /// Address to listen on. Loopback by default; use 0.0.0.0:PORT to serve other machines.
+    #[arg(long, default_value = "127.0.0.1:8989")]
+    pub listen: String,
+    /// Largest protocol frame accepted, in bytes; a larger one closes that connection.
+    #[arg(long, default_value_t = 16 * 1024 * 1024)]
+    pub max_frame: usize,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum IpcCommand {
+    /// Run a CMU-IPC-compatible central (routed mode).
+    Central {
+        /// TCP port (CMU IPC's default is 1381).
+        #[arg(long, short, default_value_t = cb3a_ipc::central::DEFAULT_PORT)]
+        port: u16,
+        /// Interface to bind. Loopback by default; 0.0.0.0 serves other machines.
+        #[arg(long, default_value = "127.0.0.1")]
+        bind: std::net::IpAddr,
+    },
+}
+
+pub fn run_rti(args: RtiArgs) -> Result<ExitCode, CliError> {
+    let config = cb3a_rti::ServerConfig { max_frame: args.max_frame, ..Default::default() };
+    eprintln!("cb3a RTI listening on {} (federates connect with tcp://{})", args.listen, args.listen);
+    cb3a_rti::run_server(&args.listen, config)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+pub fn run_ipc(cmd: IpcCommand) -> Result<ExitCode, CliError> {
+    match cmd {
+        IpcCommand::Central { port, bind } => {
+            let config = cb3a_ipc::CentralConfig {
+                addr: std::net::SocketAddr::new(bind, port),
+                ..Default::default()
+            };
+            let handle = cb3a_ipc::start_central(&config)
+                .map_err(|e| CliError::Other(format!("central on {}: {e}", config.addr)))?;
+            eprintln!("cb3a IPC central listening on {}", handle.addr());
+            handle.wait();
+            Ok(ExitCode::SUCCESS)
+        }
+    }
+}
