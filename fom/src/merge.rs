@@ -30,11 +30,15 @@ pub fn merge(modules: &[ObjectModel]) -> Result<ObjectModel, FomError> {
     }
     for m in modules {
         out.sources.extend(m.sources.iter().cloned());
-        merge_objects(&mut out, &mut objects, m)?;
-        merge_interactions(&mut out, &mut interactions, m)?;
+        // A 1516-2000 FOM embeds the 2000 edition of the MIM, which differs from the built-in
+        // 2010 MIM in details (dimensions, some types): there the built-in one stands.
+        let mim_wins = m.dialect == Dialect::Ieee1516_2000;
+        merge_objects(&mut out, &mut objects, m, mim_wins)?;
+        merge_interactions(&mut out, &mut interactions, m, mim_wins)?;
         for dt in &m.datatypes {
             match types.get(dt.name()).and_then(|&i| out.datatypes.get(i)) {
-                Some(first) if same_datatype(first, dt) => {}
+                Some(first)
+                    if same_datatype(first, dt) || (mim_wins && is_mim_location(first.location())) => {}
                 Some(first) => return Err(conflict("datatype", dt.name(), first.location(), dt.location())),
                 None => {
                     types.insert(dt.name().to_string(), out.datatypes.len());
@@ -45,6 +49,7 @@ pub fn merge(modules: &[ObjectModel]) -> Result<ObjectModel, FomError> {
         for d in &m.dimensions {
             match out.dimensions.iter().find(|e| e.name == d.name) {
                 Some(e) if e.datatype == d.datatype && e.upper_bound == d.upper_bound => {}
+                Some(e) if mim_wins && is_mim_location(&e.location) => {}
                 Some(e) => return Err(conflict("dimension", &d.name, &e.location, &d.location)),
                 None => out.dimensions.push(d.clone()),
             }
@@ -89,10 +94,15 @@ fn conflict(what: &'static str, name: &str, first: &Location, second: &Location)
     )
 }
 
+fn is_mim_location(at: &Location) -> bool {
+    &*at.file == crate::mim::MIM_FILE
+}
+
 fn merge_objects(
     out: &mut ObjectModel,
     index: &mut HashMap<String, usize>,
     m: &ObjectModel,
+    mim_wins: bool,
 ) -> Result<(), FomError> {
     for c in &m.object_classes {
         let target = match index.get(&c.qualified_name) {
@@ -116,7 +126,7 @@ fn merge_objects(
         }
         for a in &c.attributes {
             match class.attributes.iter().find(|b| b.name == a.name) {
-                Some(b) if same_attribute(b, a) => {}
+                Some(b) if same_attribute(b, a) || (mim_wins && is_mim_location(&b.location)) => {}
                 Some(b) => {
                     return Err(conflict(
                         "attribute",
@@ -136,6 +146,7 @@ fn merge_interactions(
     out: &mut ObjectModel,
     index: &mut HashMap<String, usize>,
     m: &ObjectModel,
+    mim_wins: bool,
 ) -> Result<(), FomError> {
     for c in &m.interaction_classes {
         let target = match index.get(&c.qualified_name) {
@@ -159,7 +170,7 @@ fn merge_interactions(
         }
         for p in &c.parameters {
             match class.parameters.iter().find(|q| q.name == p.name) {
-                Some(q) if q.datatype == p.datatype => {}
+                Some(q) if q.datatype == p.datatype || (mim_wins && is_mim_location(&q.location)) => {}
                 Some(q) => {
                     return Err(conflict(
                         "parameter",

@@ -137,3 +137,20 @@ fn fed_files_become_models_without_datatypes() {
         .unwrap_err();
     assert!(err.to_string().contains("`(FED` opened at line 1 is never closed"), "{err}");
 }
+
+#[test]
+fn undeclared_transportation_and_dimension_are_named() {
+    let with = |transport: &str, dims: &str| {
+        format!(
+            "<objectModel>\n<objects><objectClass name=\"HLAobjectRoot\">\n<attribute name=\"a\" dataType=\"HLAoctet\" transportation=\"{transport}\" dimensions=\"{dims}\"/>\n</objectClass></objects></objectModel>"
+        )
+    };
+    let load =
+        |text: String| cb3a_fom::merge(&[cb3a_fom::standard_mim(), parse_str(&text, "t.xml").unwrap()]);
+    load(with("HLAbestEffort", "HLAfederate")).unwrap();
+    let err = load(with("HLAcarrierPigeon", "NA")).unwrap_err();
+    assert_eq!(err.kind, FomErrorKind::Undefined { what: "transportation", name: "HLAcarrierPigeon".into() });
+    assert_eq!(err.location.line, 3);
+    let err = load(with("HLAreliable", "Altitude")).unwrap_err();
+    assert_eq!(err.kind, FomErrorKind::Undefined { what: "dimension", name: "Altitude".into() });
+}

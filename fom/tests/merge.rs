@@ -269,3 +269,18 @@ fn space_fom_modules_resolve_each_other() {
     let fom = cb3a_fom::load_modules(&files).unwrap_or_else(|e| panic!("{e}"));
     assert!(fom.object_class("PhysicalEntity").is_some());
 }
+
+/// A 1516-2000 FOM carries the 2000 edition of the MIM (no MOM dimensions, older types);
+/// loading it keeps the built-in 2010 MIM's definitions instead of calling them conflicts.
+#[test]
+fn rpr_1516_2000_fom_loads_over_the_2010_mim() {
+    let Some(root) = common::corpus() else { return };
+    let path = root.join("rpr2.0-siso/annexB-informative/RPR_FOM_v2.0_1516-2000.xml");
+    let fom = cb3a_fom::load_modules(&[&path]).unwrap_or_else(|e| panic!("{e}"));
+    let federate = fom.object_class("HLAmanager.HLAfederate").unwrap();
+    let handle =
+        fom.object_classes[federate].attributes.iter().find(|a| a.name == "HLAfederateHandle").unwrap();
+    assert_eq!(&*handle.location.file, "<built-in HLAstandardMIM.xml>");
+    assert!(fom.object_class("BaseEntity.PhysicalEntity.Platform.Aircraft").is_some());
+    // A 2010 module gets no such licence: see identical_redefinitions_merge_and_different_ones_name_both_files.
+}

@@ -49,13 +49,41 @@ fn require_basic(m: &ObjectModel, name: &str, used_by: String, at: &Location) ->
     }
 }
 
+/// Transportation and dimension names must be declared by some module (the MIM declares
+/// HLAreliable and HLAbestEffort). HLA 1.3 files have neither table, so they are exempt.
+fn delivery(
+    m: &ObjectModel,
+    transportation: &str,
+    dimensions: &[String],
+    at: &Location,
+) -> Result<(), FomError> {
+    if at.file.ends_with(".fed") {
+        return Ok(());
+    }
+    if !m.transportations.iter().any(|t| t.name == transportation) {
+        return Err(FomError::new(
+            at.clone(),
+            FomErrorKind::Undefined { what: "transportation", name: transportation.into() },
+        ));
+    }
+    if let Some(d) = dimensions.iter().find(|d| !m.dimensions.iter().any(|x| &x.name == *d)) {
+        return Err(FomError::new(
+            at.clone(),
+            FomErrorKind::Undefined { what: "dimension", name: d.clone() },
+        ));
+    }
+    Ok(())
+}
+
 pub(super) fn references(m: &ObjectModel) -> Result<(), FomError> {
     for c in &m.object_classes {
         for a in &c.attributes {
             resolve(m, &a.datatype, || format!("attribute {}.{}", c.qualified_name, a.name), &a.location)?;
+            delivery(m, &a.transportation, &a.dimensions, &a.location)?;
         }
     }
     for c in &m.interaction_classes {
+        delivery(m, &c.transportation, &c.dimensions, &c.location)?;
         for p in &c.parameters {
             resolve(m, &p.datatype, || format!("parameter {}.{}", c.qualified_name, p.name), &p.location)?;
         }
