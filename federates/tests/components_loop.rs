@@ -349,3 +349,71 @@ speed = 30.0
     let lines: Vec<_> = bus.log.iter().filter(|l| l.source == "sbed" && l.json.is_some()).collect();
     assert!(lines.iter().any(|l| l.text.contains("-> SystemShutdown")), "{lines:#?}");
 }
+
+#[test]
+fn the_planner_climbs_over_a_low_mast_before_sbed_needs_to_orbit() {
+    // A long-range detector lets the planner answer first (thesis scenario 2, groups 1 and 2).
+    let s = scenario(&format!(
+        "{LAUNCH}
+[detector]
+range_m = 800.0
+{}
+[[plan]]
+id = 1
+leg = \"route\"
+east = 0.0
+north = 3000.0
+altitude = 60.0
+speed = 30.0
+[[plan]]
+id = 2
+leg = \"recovery\"
+east = 0.0
+north = 0.0
+altitude = 60.0
+speed = 30.0
+",
+        tower(3, "low mast", 0.0, 1800.0, 75.0)
+    ));
+    let mut bus = Bus::new(&s);
+    bus.run_until(300.0, |b| b.reached().contains(&1));
+    assert_eq!(bus.outcome(), None, "log: {:#?}", bus.log);
+    let routes: Vec<_> = bus.sent.iter().filter(|(_, m)| m.kind() == MessageKind::UpdateRoute).collect();
+    assert!(!routes.is_empty(), "the planner never answered");
+    let accepted = bus.sbed().state_log().iter().any(|r| r.event.as_deref() == Some("updateRoute"));
+    assert!(accepted, "SBED did not take the planner's route");
+    assert!(bus.sbed().plan().waypoints().iter().any(|w| w.temporary));
+    assert!(!bus.states_entered().iter().any(|s| s == "Orbit"), "{:?}", bus.states_entered());
+    assert!(bus.reached().contains(&1));
+    assert!(bus.aircraft().min_clearance()[&3] > 10.0);
+}
+
+#[test]
+fn the_same_scenario_and_seed_give_the_same_messages_to_the_last_bit() {
+    let run = || {
+        let s = scenario(&format!(
+            "{LAUNCH}
+[gps.noise]
+horizontal_m = 2.0
+[world.wind]
+speed = 4.0
+from_deg = 250.0
+gust = {{ intensity = 1.5, min_period = 2.0, max_period = 9.0, components = 3 }}
+[[plan]]
+id = 1
+leg = \"route\"
+east = 500.0
+north = 900.0
+altitude = 60.0
+speed = 30.0
+"
+        ));
+        let mut bus = Bus::new(&s);
+        bus.run_until(40.0, |_| false);
+        bus.sent
+    };
+    let (a, b) = (run(), run());
+    assert!(a.len() > 1000);
+    assert!(a.iter().any(|(_, m)| m.kind() == MessageKind::Gps));
+    assert!(a == b, "two runs of one scenario differ");
+}
