@@ -1,4 +1,5 @@
-//! Generates one module per FOM. The awkward small FOM shipped here is always generated;
+//! Generates one module per FOM. The awkward small FOM shipped here and the project's UAVSim
+//! FOM are always generated;
 //! RPR FOM 2.0, the MIM alone and NETN+RPR only when FOM_CORPUS names the corpus (relative
 //! paths are taken from the workspace root, as CI sets `FOM_CORPUS=../shared/foms`).
 
@@ -21,9 +22,14 @@ fn main() {
 
 fn run(here: &Path) -> Result<(), cb3a_codegen::CodegenError> {
     cb3a_codegen::Config::new().fom_module(here.join("fom/awkward.xml")).out_name("awkward").generate()?;
+    // The project's own FOM lives in the repository: always generated.
+    cb3a_codegen::Config::new()
+        .fom_module(here.join("../../../federations/uavsim/UAVSim.xml"))
+        .out_name("uavsim")
+        .generate()?;
     let Some(corpus) = std::env::var_os("FOM_CORPUS").map(PathBuf::from) else {
         println!(
-            "cargo:warning=FOM_CORPUS is not set: only the awkward test FOM is generated (set FOM_CORPUS=../shared/foms for RPR, MIM and NETN)"
+            "cargo:warning=FOM_CORPUS is not set: only the awkward test FOM and UAVSim are generated (set FOM_CORPUS=../shared/foms for RPR, MIM and NETN)"
         );
         return Ok(());
     };

@@ -7,6 +7,11 @@ pub mod awkward {
     cb3a_fom::include_fom!("awkward");
 }
 
+/// The project's UAVSim FOM (`federations/uavsim/UAVSim.xml`).
+pub mod uavsim {
+    cb3a_fom::include_fom!("uavsim");
+}
+
 /// RPR FOM 2.0, monolithic 1516-2010 file, merged with the MIM.
 #[cfg(fom_corpus)]
 pub mod rpr {

@@ -55,6 +55,26 @@ fn awkward_names_compile_and_round_trip() {
     assert_eq!(interactions::Result::decode_parameters(&pairs).unwrap(), r);
 }
 
+#[test]
+fn the_project_fom_generates_the_gps_sensor_class() {
+    use cb3a_codegen_corpus_compile::uavsim::objects::{Gpsensor, GpsensorUpdate};
+    assert_eq!(
+        <Gpsensor as HlaObjectClass>::ATTRIBUTE_NAMES,
+        [
+            "HLAprivilegeToDeleteObject",
+            "Longitude",
+            "Latitude",
+            "Altitude",
+            "Heading",
+            "GroundSpeed",
+            "Track"
+        ]
+    );
+    let update = GpsensorUpdate { latitude: Some(1.0), ..Default::default() };
+    let wire = update_round_trip(&update);
+    assert_eq!(wire, [(2, 1.0f64.to_be_bytes().to_vec())]);
+}
+
 #[cfg(fom_corpus)]
 mod corpus {
     use super::*;
