@@ -121,6 +121,9 @@ pub enum RtiError {
     /// A handle value did not name a federate of this federation.
     #[error("InvalidFederateHandle: {federate}")]
     InvalidFederateHandle { federate: FederateHandle },
+    /// Received bytes did not decode into the generated type (typed layer).
+    #[error("CouldNotDecode: {class}: {message}")]
+    CouldNotDecode { class: String, message: String },
     /// Something inside the RTI (or its transport) failed; the text says what.
     #[error("RTIinternalError: {0}")]
     RTIinternalError(String),
@@ -168,6 +171,7 @@ impl RtiError {
             InvalidLocalSettingsDesignator { .. } => "InvalidLocalSettingsDesignator",
             AlreadyConnected => "AlreadyConnected",
             InvalidFederateHandle { .. } => "InvalidFederateHandle",
+            CouldNotDecode { .. } => "CouldNotDecode",
             RTIinternalError(_) => "RTIinternalError",
         }
     }

@@ -10,6 +10,7 @@ mod endpoint;
 mod error;
 mod inproc;
 mod server;
+mod typed;
 mod types;
 pub mod wire;
 
@@ -22,4 +23,5 @@ pub use server::{
     ServerConfig, ServerHandle, run_server, serve, serve_rti, spawn_server, spawn_server_for,
     spawn_server_with,
 };
+pub use typed::{InteractionClassBinding, ObjectClassBinding};
 pub use types::*;
