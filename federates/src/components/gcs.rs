@@ -61,6 +61,11 @@ impl GcsComponent {
         })
     }
 
+    /// Whether the launch command has been sent.
+    pub fn launched(&self) -> bool {
+        self.launched
+    }
+
     /// Every status report received, in order.
     pub fn statuses(&self) -> &[objects::UavStatus] {
         &self.statuses
