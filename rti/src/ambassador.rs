@@ -16,6 +16,7 @@ use crate::core::{AdvanceKind, FomSource, Reply, Request};
 use crate::endpoint::Endpoint;
 use crate::error::RtiError;
 use crate::inproc::InProcLink;
+use crate::pacing::Pacer;
 use crate::types::{
     AttributeHandle, AttributeValues, FederateHandle, FederationExecutionInformation, FederationOptions,
     FomModule, InteractionClassHandle, LogicalTime, LogicalTimeInterval, ObjectClassHandle,
@@ -35,6 +36,7 @@ pub struct RtiAmbassador {
     link: Link,
     queue: VecDeque<Callback>,
     federate: Option<FederateHandle>,
+    pacer: Option<Pacer>,
 }
 
 fn unexpected(service: &'static str, r: Reply) -> RtiError {
@@ -59,7 +61,7 @@ impl RtiAmbassador {
             Endpoint::InProcess(rti) => Link::InProc(rti.connect()?),
             Endpoint::Tcp(addr) => Link::Tcp(Box::new(TcpLink::connect(addr)?)),
         };
-        Ok(RtiAmbassador { link, queue: VecDeque::new(), federate: None })
+        Ok(RtiAmbassador { link, queue: VecDeque::new(), federate: None, pacer: None })
     }
 
     /// Connects to an endpoint given as text (`inproc`, `tcp://127.0.0.1:PORT`).
@@ -442,7 +444,19 @@ impl RtiAmbassador {
     }
 
     fn advance(&mut self, kind: AdvanceKind, time: LogicalTime) -> Result<(), RtiError> {
+        if let Some(p) = &self.pacer {
+            p.wait_for(time);
+        }
         self.done(Request::TimeAdvance { kind, time })
+    }
+
+    /// Paces this federate's time advances against the wall clock for live runs:
+    /// `Some(1.0)` = real time, `Some(10.0)` = ten times faster, `None` (the default) = as
+    /// fast as possible. The clock starts now, at the current logical time.
+    pub fn set_pacing(&mut self, factor: Option<f64>) -> Result<(), RtiError> {
+        let origin = if self.federate.is_some() { self.query_logical_time()? } else { LogicalTime::ZERO };
+        self.pacer = factor.and_then(|f| Pacer::new(f, origin));
+        Ok(())
     }
 
     /// Returns at once; `TimeAdvanceGrant` arrives as a callback.

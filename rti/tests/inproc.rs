@@ -171,3 +171,23 @@ fn delivery_log_off_by_default_and_federation_must_exist() {
     assert_eq!(a.delivery_log("nolog").unwrap(), "");
     assert_eq!(a.delivery_log("nope").unwrap_err().hla_name(), "FederationExecutionDoesNotExist");
 }
+
+#[test]
+fn pacing_holds_advances_to_the_wall_clock_and_is_off_by_default() {
+    let ep = ep();
+    let mut feds = scenarios::tm_federates(&ep, "paced", &[10]);
+    let f = &mut feds[0];
+    // Unpaced: 1000 s of logical time go by at once.
+    let t0 = std::time::Instant::now();
+    f.rti.time_advance_request(t(1_000_000_000)).unwrap();
+    f.wait_grant(1_000_000_000);
+    assert!(t0.elapsed() < std::time::Duration::from_secs(5));
+    // 100x real time: 3 s of logical time take at least 30 ms.
+    f.rti.set_pacing(Some(100.0)).unwrap();
+    let t0 = std::time::Instant::now();
+    for k in 1..=3 {
+        f.rti.time_advance_request(t(1_000_000_000 + k * 1_000_000)).unwrap();
+        f.wait_grant(1_000_000_000 + k * 1_000_000);
+    }
+    assert!(t0.elapsed() >= std::time::Duration::from_millis(30), "{:?}", t0.elapsed());
+}

@@ -64,3 +64,29 @@ fn bad_fom_is_error_reading_fdd_with_the_parser_text() {
     assert_eq!(module, "broken.xml");
     assert!(!message.is_empty());
 }
+
+#[test]
+fn fom_modules_travel_as_xml_and_are_parsed_by_the_rti() {
+    // A plain server (no in-process backing): the federation is created from XML text.
+    let s = spawn_server("127.0.0.1:0").unwrap();
+    let ep = s.endpoint();
+    let mut a = RtiAmbassador::connect(&ep).unwrap();
+    a.create_federation_execution("xml", &[FomModule::new("rti-test.xml", util::FOM_XML)]).unwrap();
+    let mut p = util::Fed::join(&ep, "xml", "p");
+    let mut q = util::Fed::join(&ep, "xml", "q");
+    let h = util::handles(&mut p.rti);
+    assert_eq!(p.rti.get_object_class_name(h.aircraft).unwrap(), "HLAobjectRoot.Vehicle.Aircraft");
+    p.rti.publish_object_class_attributes(h.aircraft, &[h.position, h.altitude]).unwrap();
+    q.rti.subscribe_object_class_attributes(h.vehicle, &[h.position]).unwrap();
+    let o = p.rti.register_object_instance(h.aircraft).unwrap();
+    let d = q.wait(|c| matches!(c, Callback::DiscoverObjectInstance { .. }));
+    assert_eq!(
+        d,
+        Callback::DiscoverObjectInstance {
+            object: o,
+            class: h.vehicle,
+            name: format!("HLAobject{}", o.0),
+            producer: p.rti.federate_handle().unwrap()
+        }
+    );
+}
