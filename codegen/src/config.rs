@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::{CodegenError, Options, generate};
+use crate::{CodegenError, Generated, Options, generate};
 
 /// Builder used from `build.rs`; see the crate docs.
 #[derive(Debug, Clone, Default)]
@@ -14,6 +14,7 @@ pub struct Config {
     out_dir: Option<PathBuf>,
     options: Options,
     cargo_messages: bool,
+    quiet_mim: bool,
 }
 
 impl Config {
@@ -53,6 +54,14 @@ impl Config {
         self
     }
 
+    /// Leaves out the warnings for clashes inside the standard MIM itself (its duplicate
+    /// leaf names such as `HLAadjust`, resolved the same way for every federation), so a
+    /// user crate's build shows only the clashes its own modules cause. Off by default.
+    pub fn quiet_mim(mut self, on: bool) -> Self {
+        self.quiet_mim = on;
+        self
+    }
+
     /// Whether to print `cargo:` directives on stdout (on by default; off for tools).
     pub fn cargo_messages(mut self, on: bool) -> Self {
         self.cargo_messages = on;
@@ -82,12 +91,21 @@ impl Config {
         };
         let model = cb3a_fom::load_modules(&self.modules).map_err(Box::new)?;
         let generated = generate(&model, &self.options)?;
-        for w in &generated.warnings {
+        for w in self.warnings(&generated)? {
             self.say(&format!("cargo:warning=cb3a-codegen ({name}): {w}"));
         }
         let path = dir.join(format!("{name}.rs"));
         write_if_changed(&path, &generated.source)?;
         Ok(path)
+    }
+
+    /// The clash warnings to report, without the MIM's own when `quiet_mim` is set.
+    fn warnings(&self, generated: &Generated) -> Result<Vec<String>, CodegenError> {
+        let mim = match self.quiet_mim {
+            true => generate(&cb3a_fom::standard_mim(), &self.options)?.warnings,
+            false => Vec::new(),
+        };
+        Ok(generated.warnings.iter().filter(|w| !mim.contains(w)).cloned().collect())
     }
 
     fn say(&self, line: &str) {
@@ -122,6 +140,18 @@ mod tests {
         assert_eq!(std::fs::metadata(&path).unwrap().modified().unwrap(), before);
         write_if_changed(&path, "b").unwrap();
         assert_eq!(std::fs::read_to_string(&path).unwrap(), "b");
+    }
+
+    #[test]
+    fn quiet_mim_drops_only_the_standard_mim_clashes() {
+        let mim = generate(&cb3a_fom::standard_mim(), &Options::default()).unwrap();
+        assert!(mim.warnings.iter().any(|w| w.contains("HLAadjust")), "{:?}", mim.warnings);
+        let mut with_own = mim.clone();
+        with_own.warnings.push("enumerator of `X` `a-b` is `AB_2` (`AB` was taken)".into());
+        let loud = Config::new().warnings(&with_own).unwrap();
+        assert_eq!(loud.len(), mim.warnings.len() + 1);
+        let quiet = Config::new().quiet_mim(true).warnings(&with_own).unwrap();
+        assert_eq!(quiet, ["enumerator of `X` `a-b` is `AB_2` (`AB` was taken)"]);
     }
 
     #[test]

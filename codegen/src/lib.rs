@@ -35,7 +35,8 @@
 //!
 //! `Config` merges the modules after the standard MIM (`cb3a_fom::load_modules`), writes
 //! `$OUT_DIR/<out_name>.rs` only when its content changed, prints `cargo:rerun-if-changed`
-//! for every module and one `cargo:warning` per identifier clash it resolved.
+//! for every module and one `cargo:warning` per identifier clash it resolved
+//! (`.quiet_mim(true)` leaves out the standard MIM's own, which every federation shares).
 //! [`generate_source`] does the same from a model in memory (the CLI's `cb3a fom gen`).
 //!
 //! # What is generated

@@ -26,6 +26,7 @@ fn run(here: &Path) -> Result<(), cb3a_codegen::CodegenError> {
     cb3a_codegen::Config::new()
         .fom_module(here.join("../../../federations/uavsim/UAVSim.xml"))
         .out_name("uavsim")
+        .quiet_mim(true)
         .generate()?;
     let Some(corpus) = std::env::var_os("FOM_CORPUS").map(PathBuf::from) else {
         println!(
