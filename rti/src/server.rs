@@ -4,6 +4,7 @@
 use std::collections::BTreeMap;
 use std::net::SocketAddr;
 use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::thread::JoinHandle;
 use std::time::Duration;
 
@@ -40,7 +41,7 @@ impl Default for ServerConfig {
 }
 
 enum Event {
-    Open { writer: mpsc::UnboundedSender<Vec<u8>>, kill: oneshot::Sender<()>, reply: oneshot::Sender<ConnId> },
+    Open { writer: Outlet, kill: oneshot::Sender<()>, reply: oneshot::Sender<ConnId> },
     Frames(ConnId, Vec<Inbound>),
     Close(ConnId, String),
 }
@@ -157,12 +158,15 @@ async fn connection(
     wr.write_all(&buf).await.map_err(|e| e.to_string())?;
 
     let (wtx, wrx) = mpsc::unbounded_channel();
+    let wr = Arc::new(wr);
+    let queued = Arc::new(AtomicUsize::new(0));
+    let outlet = Outlet { socket: wr.clone(), queue: wtx, queued: queued.clone() };
     let (kill_tx, kill_rx) = oneshot::channel();
     let (reply_tx, reply_rx) = oneshot::channel();
-    tx.send(Event::Open { writer: wtx, kill: kill_tx, reply: reply_tx })
+    tx.send(Event::Open { writer: outlet, kill: kill_tx, reply: reply_tx })
         .map_err(|_| "RTI stopped".to_string())?;
     let conn = reply_rx.await.map_err(|_| "RTI stopped".to_string())?;
-    tokio::spawn(writer(wr, wrx));
+    tokio::spawn(writer(wr, wrx, queued));
     let result = read_frames(rd, reader, chunk, conn, &tx, kill_rx).await;
     let reason = match &result {
         Ok(()) => "connection closed".to_string(),
@@ -217,24 +221,55 @@ async fn read_frames(
     }
 }
 
-async fn writer(mut wr: OwnedWriteHalf, mut rx: mpsc::UnboundedReceiver<Vec<u8>>) {
-    while let Some(mut buf) = rx.recv().await {
-        // Coalesce small queued buffers into one write; big ones go as they are.
-        while buf.len() < 64 * 1024 {
-            match rx.try_recv() {
-                Ok(more) => buf.extend_from_slice(&more),
-                Err(_) => break,
+/// Writes what the actor could not write directly (the socket was full), in order.
+async fn writer(wr: Arc<OwnedWriteHalf>, mut rx: mpsc::UnboundedReceiver<Vec<u8>>, queued: Arc<AtomicUsize>) {
+    while let Some(buf) = rx.recv().await {
+        let mut off = 0;
+        while off < buf.len() {
+            if wr.writable().await.is_err() {
+                return;
+            }
+            match wr.try_write(buf.get(off..).unwrap_or(&[])) {
+                Ok(n) => off += n,
+                Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => {}
+                Err(_) => return,
             }
         }
-        if wr.write_all(&buf).await.is_err() {
-            return;
-        }
+        queued.fetch_sub(buf.len(), Ordering::AcqRel);
     }
-    let _ = wr.shutdown().await;
+    // Dropping the last handle on the write half shuts it down.
+}
+
+/// Where the actor sends a connection's bytes: straight into the socket when nothing is
+/// queued (saving a task hop on every round trip), else behind the queued bytes.
+struct Outlet {
+    socket: Arc<OwnedWriteHalf>,
+    queue: mpsc::UnboundedSender<Vec<u8>>,
+    /// Bytes handed to the writer task and not yet written.
+    queued: Arc<AtomicUsize>,
+}
+
+impl Outlet {
+    fn send(&self, buf: Vec<u8>) {
+        let mut rest = buf;
+        if self.queued.load(Ordering::Acquire) == 0 {
+            match self.socket.try_write(&rest) {
+                Ok(n) if n == rest.len() => return,
+                Ok(n) => {
+                    rest.drain(..n);
+                }
+                Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => {}
+                // The reader side will see the failure and close the connection.
+                Err(_) => return,
+            }
+        }
+        self.queued.fetch_add(rest.len(), Ordering::AcqRel);
+        let _ = self.queue.send(rest);
+    }
 }
 
 struct Peer {
-    writer: mpsc::UnboundedSender<Vec<u8>>,
+    writer: Outlet,
     kill: Option<oneshot::Sender<()>>,
     out: Vec<u8>,
 }
@@ -278,7 +313,7 @@ async fn actor(rti: InProcessRti, wake: Arc<Notify>, mut rx: mpsc::UnboundedRece
             if !peer.out.is_empty() {
                 // Keep a buffer of the same size for the next round: no regrowth by doubling.
                 let fresh = Vec::with_capacity(peer.out.len());
-                let _ = peer.writer.send(std::mem::replace(&mut peer.out, fresh));
+                peer.writer.send(std::mem::replace(&mut peer.out, fresh));
             }
         }
     }
@@ -312,7 +347,7 @@ fn handle_event(core: &mut Core, peers: &mut BTreeMap<ConnId, Peer>, ev: Event) 
                         tracing::warn!(conn = conn.0, %reason, "protocol error; closing the connection");
                         if let Some(mut p) = peers.remove(&conn) {
                             if !p.out.is_empty() {
-                                let _ = p.writer.send(std::mem::take(&mut p.out));
+                                p.writer.send(std::mem::take(&mut p.out));
                             }
                             if let Some(k) = p.kill.take() {
                                 let _ = k.send(());
