@@ -53,3 +53,13 @@ fn output_is_deterministic() {
     assert_eq!(a, b);
     assert!(a.starts_with("// @generated"));
 }
+
+#[test]
+fn semantics_can_be_left_out_but_fom_names_stay_in_the_docs() {
+    let model = small_model::small_model();
+    let with = cb3a_codegen::generate_source(&model, &cb3a_codegen::Options::default()).unwrap();
+    let without = cb3a_codegen::generate_source(&model, &cb3a_codegen::Options { docs: false }).unwrap();
+    assert!(with.contains("A record named like std's Result."));
+    assert!(!without.contains("A record named like std's Result."));
+    assert!(without.contains("#[doc = \"Result (fixedRecordData)\"]"));
+}
