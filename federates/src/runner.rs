@@ -159,7 +159,10 @@ fn run_with(
     let mut k: u64 = 0;
     while k <= max_steps {
         let now = SimTime(step.micros() * k as i64);
-        deliver_all(&mut members, now, options.record_deliveries.then_some(&mut deliveries))?;
+        if deliver_all(&mut members, now, options.record_deliveries.then_some(&mut deliveries))? == Tick::Ended {
+            tracing::info!(at = %now, "a member left the federation; the run ends");
+            break;
+        }
         for m in &mut members {
             for msg in std::mem::take(&mut m.inbox) {
                 m.component.handle(&msg, now, &mut m.outbox);
@@ -203,12 +206,13 @@ fn run_with(
     })
 }
 
-/// Ticks every wrapper until each has delivered everything due at `now`.
+/// Ticks every wrapper until each has delivered everything due at `now`; `Ended` when a
+/// wrapper saw the federation lose a member.
 fn deliver_all(
     members: &mut [Member],
     now: SimTime,
     mut record: Option<&mut Vec<(SimTime, String, &'static str)>>,
-) -> Result<(), RunError> {
+) -> Result<Tick, RunError> {
     for m in members.iter_mut() {
         m.ready = false;
     }
@@ -233,10 +237,11 @@ fn deliver_all(
                     last_progress = Instant::now();
                 }
                 Tick::Pending => all_ready = false,
+                Tick::Ended => return Ok(Tick::Ended),
             }
         }
         if all_ready {
-            return Ok(());
+            return Ok(Tick::Ready);
         }
         if last_progress.elapsed() > STALL_TIMEOUT {
             let waiting: Vec<&str> = members.iter().filter(|m| !m.ready).map(|m| m.component.name()).collect();

@@ -33,9 +33,15 @@ pub enum IpcCommand {
 
 pub fn run_rti(args: RtiArgs) -> Result<ExitCode, CliError> {
     let config = cb3a_rti::ServerConfig { max_frame: args.max_frame, ..Default::default() };
-    eprintln!("cb3a RTI listening on {} (federates connect with tcp://{})", args.listen, args.listen);
-    cb3a_rti::run_server(&args.listen, config)?;
-    Ok(ExitCode::SUCCESS)
+    let server = cb3a_rti::spawn_server_with(&args.listen, config)?;
+    // The first stdout line is the bound address, so scripts can listen on port 0.
+    println!("cb3a RTI listening on tcp://{}", server.local_addr());
+    use std::io::Write;
+    let _ = std::io::stdout().flush();
+    loop {
+        // The server runs on its own thread until the process is stopped.
+        std::thread::park();
+    }
 }
 
 pub fn run_ipc(cmd: IpcCommand) -> Result<ExitCode, CliError> {

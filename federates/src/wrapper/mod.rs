@@ -59,8 +59,12 @@ impl FederationInfo {
 pub enum Tick {
     /// Everything due at the requested time was delivered; the component may step.
     Ready,
-    /// Still waiting for the middleware (grant or other members' messages).
+    /// Still waiting for the middleware (grant, other members' messages, or members that
+    /// have not joined yet).
     Pending,
+    /// A member left the federation: the run is over for everyone (separate-process runs
+    /// end this way when the ground station resigns with the outcome).
+    Ended,
 }
 
 /// A wrapper could not do what it was asked.

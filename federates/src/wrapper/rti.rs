@@ -62,7 +62,15 @@ struct Joined {
     granted: LogicalTime,
     requested: Option<LogicalTime>,
     scratch: Vec<(usize, Vec<u8>)>,
+    federation: String,
+    /// Members the federation has when complete; nobody advances before all have joined.
+    expected_members: u32,
+    started: bool,
+    ticks: u64,
 }
+
+/// How often (in ticks) a running federate checks that nobody has left.
+const MEMBERSHIP_CHECK_PERIOD: u64 = 64;
 
 /// A wrapper over the RTI, in process (`inproc`) or over TCP (`tcp://HOST:PORT`).
 #[derive(Debug)]
@@ -223,6 +231,10 @@ impl Wrapper for RtiWrapper {
             granted,
             requested: None,
             scratch: Vec::new(),
+            federation: federation.name.clone(),
+            expected_members: u32::try_from(federation.members.len()).unwrap_or(u32::MAX),
+            started: false,
+            ticks: 0,
         };
         // Discoveries may already have arrived while we were declaring.
         let mut sink = |_m: Message| {};
@@ -257,6 +269,18 @@ impl Wrapper for RtiWrapper {
 
     fn tick(&mut self, until: SimTime, deliver: &mut dyn FnMut(Message)) -> Result<Tick, WrapperError> {
         let j = self.joined()?;
+        j.ticks += 1;
+        // Separate processes join at different moments: hold time still until every member
+        // is in (no one may run ahead alone), and end when one has left.
+        if !j.started || j.ticks % MEMBERSHIP_CHECK_PERIOD == 0 {
+            let members = j.members()?;
+            match (j.started, members >= j.expected_members) {
+                (false, false) => return Ok(Tick::Pending),
+                (false, true) => j.started = true,
+                (true, false) => return Ok(Tick::Ended),
+                (true, true) => {}
+            }
+        }
         let target = LogicalTime(until.micros());
         if j.granted < target && j.requested != Some(target) {
             j.amb.time_advance_request(target).map_err(|source| WrapperError::Rti {
@@ -277,6 +301,14 @@ impl Wrapper for RtiWrapper {
 }
 
 impl Joined {
+    fn members(&mut self) -> Result<u32, WrapperError> {
+        let list = self
+            .amb
+            .list_federation_executions()
+            .map_err(|source| WrapperError::Rti { component: self.component.clone(), source })?;
+        Ok(list.iter().find(|f| f.name == self.federation).map_or(0, |f| f.federate_count))
+    }
+
     fn send(&mut self, msg: &Message, time: Option<LogicalTime>) -> Result<(), WrapperError> {
         let kind = msg.kind();
         let component = self.component.clone();
