@@ -8,7 +8,8 @@ use std::time::{Duration, Instant};
 
 const BIN: &str = env!("CARGO_BIN_EXE_cb3a");
 const MISSION: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/federations/geosurv2/mission.toml");
-const COMPONENTS: &[&str] = &["gcs", "sbed", "planner", "autopilot", "recovery", "gps", "detector", "aircraft"];
+const COMPONENTS: &[&str] =
+    &["gcs", "sbed", "planner", "autopilot", "recovery", "gps", "detector", "aircraft"];
 
 /// Kills the child when the test ends, passed or not.
 struct Guard(Child);
@@ -75,8 +76,16 @@ fn the_mission_runs_with_every_federate_in_its_own_process() {
     assert!(gcs.contains("outcome: completed"), "ground station saw no completed outcome:\n{gcs}");
     let sbed = read("sbed");
     for state in ["Launch", "FlyRoute", "FlySurvey", "WindEstimationPass", "Release", "SystemShutdown"] {
-        assert!(sbed.contains(&format!("enter {state}")) || sbed.contains(&format!(", {state}")), "SBED never entered {state}");
+        assert!(
+            sbed.contains(&format!("enter {state}")) || sbed.contains(&format!(", {state}")),
+            "SBED never entered {state}"
+        );
     }
-    let landing = read("aircraft").lines().find(|l| l.contains("landed under the parachute")).unwrap().trim().to_string();
+    let landing = read("aircraft")
+        .lines()
+        .find(|l| l.contains("landed under the parachute"))
+        .unwrap()
+        .trim()
+        .to_string();
     assert_eq!(landing, in_process_landing_line(), "separate processes must land where one process does");
 }

@@ -160,7 +160,8 @@ impl FlightPlan {
     /// (operator "return home"). Returns false when the plan has no home or recovery part.
     pub fn return_home(&mut self) -> bool {
         let ahead = self.current.min(self.waypoints.len());
-        match self.waypoints[ahead..].iter().position(|w| matches!(w.leg, LegKind::Home | LegKind::Recovery)) {
+        match self.waypoints[ahead..].iter().position(|w| matches!(w.leg, LegKind::Home | LegKind::Recovery))
+        {
             Some(offset) => {
                 self.current = ahead + offset;
                 true
@@ -214,13 +215,17 @@ mod tests {
 
     #[test]
     fn duplicate_ids_are_rejected() {
-        assert_eq!(FlightPlan::new(vec![wp(1, LegKind::Route), wp(1, LegKind::Survey)]), Err(PlanError::DuplicateId(1)));
+        assert_eq!(
+            FlightPlan::new(vec![wp(1, LegKind::Route), wp(1, LegKind::Survey)]),
+            Err(PlanError::DuplicateId(1))
+        );
     }
 
     #[test]
     fn return_home_skips_to_the_home_leg() {
         let mut plan =
-            FlightPlan::new(vec![wp(1, LegKind::Route), wp(2, LegKind::Survey), wp(3, LegKind::Home)]).unwrap();
+            FlightPlan::new(vec![wp(1, LegKind::Route), wp(2, LegKind::Survey), wp(3, LegKind::Home)])
+                .unwrap();
         assert!(plan.return_home());
         assert_eq!(plan.current_id(), Some(3));
     }

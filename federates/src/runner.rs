@@ -78,7 +78,8 @@ struct Member {
 fn unique_federation_name(scenario: &Scenario) -> String {
     static RUNS: AtomicU32 = AtomicU32::new(0);
     let n = RUNS.fetch_add(1, Ordering::Relaxed);
-    let safe: String = scenario.name.chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '_' }).collect();
+    let safe: String =
+        scenario.name.chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '_' }).collect();
     format!("UAVSim_{safe}_{}_{n}", std::process::id())
 }
 
@@ -112,7 +113,8 @@ pub fn run_one(
     local: &str,
     options: RunOptions<'_>,
 ) -> Result<RunReport, RunError> {
-    let safe: String = scenario.name.chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '_' }).collect();
+    let safe: String =
+        scenario.name.chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '_' }).collect();
     run_with(scenario, all, Some(local), format!("UAVSim_{safe}"), options)
 }
 
@@ -159,7 +161,9 @@ fn run_with(
     let mut k: u64 = 0;
     while k <= max_steps {
         let now = SimTime(step.micros() * k as i64);
-        if deliver_all(&mut members, now, options.record_deliveries.then_some(&mut deliveries))? == Tick::Ended {
+        if deliver_all(&mut members, now, options.record_deliveries.then_some(&mut deliveries))?
+            == Tick::Ended
+        {
             tracing::info!(at = %now, "a member left the federation; the run ends");
             break;
         }
@@ -244,7 +248,8 @@ fn deliver_all(
             return Ok(Tick::Ready);
         }
         if last_progress.elapsed() > STALL_TIMEOUT {
-            let waiting: Vec<&str> = members.iter().filter(|m| !m.ready).map(|m| m.component.name()).collect();
+            let waiting: Vec<&str> =
+                members.iter().filter(|m| !m.ready).map(|m| m.component.name()).collect();
             return Err(RunError::Stalled { at: now, waiting: waiting.join(", "), timeout: STALL_TIMEOUT });
         }
         // Over IPC the messages are on their way through central: let its thread run.

@@ -218,8 +218,8 @@ impl Scenario {
     /// Reads and checks a scenario file.
     pub fn load(path: impl AsRef<Path>) -> Result<Scenario, ScenarioError> {
         let path = path.as_ref();
-        let text =
-            std::fs::read_to_string(path).map_err(|source| ScenarioError::Io { path: path.to_path_buf(), source })?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|source| ScenarioError::Io { path: path.to_path_buf(), source })?;
         Self::parse(&text, path)
     }
 
@@ -256,7 +256,10 @@ impl Scenario {
         }
         for (i, w) in self.plan.iter().enumerate() {
             if w.leg == LegKind::Survey && w.start.is_none() {
-                return Err(self.invalid(&format!("plan[{i}].start"), format!("survey waypoint {} needs a start", w.id)));
+                return Err(self.invalid(
+                    &format!("plan[{i}].start"),
+                    format!("survey waypoint {} needs a start", w.id),
+                ));
             }
             if w.speed.is_nan() || w.speed <= 0.0 {
                 return Err(self.invalid(&format!("plan[{i}].speed"), "must be positive"));

@@ -36,7 +36,13 @@ pub enum BenchCommand {
 pub fn run(cmd: BenchCommand) -> Result<ExitCode, CliError> {
     match cmd {
         BenchCommand::Rti { objects, loops, pings } => {
-            let cfg = cb3a_rti::bench::BenchConfig { objects, loops, tcp_loops: loops, pings, ..Default::default() };
+            let cfg = cb3a_rti::bench::BenchConfig {
+                objects,
+                loops,
+                tcp_loops: loops,
+                pings,
+                ..Default::default()
+            };
             print!("{}", cb3a_rti::bench::run_hperf(&cfg)?);
         }
         BenchCommand::Ipc { round_trips } => {
@@ -60,7 +66,11 @@ fn wrappers() -> Result<String, CliError> {
     let ipc = cb3a_ipc::bench::run(&cb3a_ipc::bench::BenchConfig::default())?;
     let floor_us = rti.raw_tcp.as_ref().map(|l| l.median_us).unwrap_or(f64::NAN);
     let mut out = String::new();
-    let _ = writeln!(out, "{:<34} {:>10} {:>12} {:>12} {:>14} {:>10}", "path", "wire B", "RTT med µs", "RTT p99 µs", "msg/s", "RTT/raw");
+    let _ = writeln!(
+        out,
+        "{:<34} {:>10} {:>12} {:>12} {:>14} {:>10}",
+        "path", "wire B", "RTT med µs", "RTT p99 µs", "msg/s", "RTT/raw"
+    );
     let mut row = |name: &str, wire: String, med: Option<f64>, p99: Option<f64>, rate: Option<f64>| {
         let _ = writeln!(
             out,

@@ -96,7 +96,8 @@ pub fn run(args: RunArgs) -> Result<ExitCode, CliError> {
         }
     };
     println!("scenario {} ({}), seed {}", scenario.name, scenario.path.display(), scenario.seed);
-    let report = runner::run(&scenario, components, RunOptions { on_log: Some(&mut print), ..Default::default() })?;
+    let report =
+        runner::run(&scenario, components, RunOptions { on_log: Some(&mut print), ..Default::default() })?;
     let speed = report.end_time.as_secs_f64() / report.wall_time.as_secs_f64().max(1e-9);
     println!(
         "ran {} steps ({} simulated) in {:.2?}: {:.0}x real time",
@@ -136,8 +137,14 @@ pub fn federate(args: FederateArgs) -> Result<ExitCode, CliError> {
     let scenario = load(&args.scenario, &args.overrides)?;
     let all = cb3a_federates::components::build(&scenario)?;
     let name = args.name.clone();
-    let mut print = |line: &LogLine| println!("{:>10}  {:<10} {}", line.time.to_string(), line.source, line.text);
-    let report = runner::run_one(&scenario, all, &args.name, RunOptions { on_log: Some(&mut print), ..Default::default() })?;
+    let mut print =
+        |line: &LogLine| println!("{:>10}  {:<10} {}", line.time.to_string(), line.source, line.text);
+    let report = runner::run_one(
+        &scenario,
+        all,
+        &args.name,
+        RunOptions { on_log: Some(&mut print), ..Default::default() },
+    )?;
     println!("{name}: ran {} steps to {} in {:.2?}", report.steps, report.end_time, report.wall_time);
     if let Some(o) = &report.outcome {
         println!("outcome: {o}");

@@ -47,10 +47,8 @@ pub fn run_rti(args: RtiArgs) -> Result<ExitCode, CliError> {
 pub fn run_ipc(cmd: IpcCommand) -> Result<ExitCode, CliError> {
     match cmd {
         IpcCommand::Central { port, bind } => {
-            let config = cb3a_ipc::CentralConfig {
-                addr: std::net::SocketAddr::new(bind, port),
-                ..Default::default()
-            };
+            let config =
+                cb3a_ipc::CentralConfig { addr: std::net::SocketAddr::new(bind, port), ..Default::default() };
             let handle = cb3a_ipc::start_central(&config)
                 .map_err(|e| CliError::Other(format!("central on {}: {e}", config.addr)))?;
             eprintln!("cb3a IPC central listening on {}", handle.addr());

@@ -101,7 +101,9 @@ impl Wrapper for IpcWrapper {
         let expected_per_step = me
             .subscribes
             .iter()
-            .map(|&k| federation.members.iter().filter(|m| m.index != me.index && m.publishes.contains(&k)).count())
+            .map(|&k| {
+                federation.members.iter().filter(|m| m.index != me.index && m.publishes.contains(&k)).count()
+            })
             .sum();
         self.conn = Some(Connected {
             module,

@@ -283,10 +283,9 @@ impl Wrapper for RtiWrapper {
         }
         let target = LogicalTime(until.micros());
         if j.granted < target && j.requested != Some(target) {
-            j.amb.time_advance_request(target).map_err(|source| WrapperError::Rti {
-                component: j.component.clone(),
-                source,
-            })?;
+            j.amb
+                .time_advance_request(target)
+                .map_err(|source| WrapperError::Rti { component: j.component.clone(), source })?;
             j.requested = Some(target);
         }
         let mut callbacks = Vec::new();
@@ -326,7 +325,9 @@ impl Joined {
                     .drain(..)
                     .filter_map(|(i, bytes)| b.handles.get(i).map(|h| (*h, Bytes::from(bytes))))
                     .collect();
-                self.amb.update_attribute_values(object, values, kind.name().as_bytes(), time).map_err(rti_err)
+                self.amb
+                    .update_attribute_values(object, values, kind.name().as_bytes(), time)
+                    .map_err(rti_err)
             }
             Some(Binding::Interaction(b)) => {
                 let values = self
