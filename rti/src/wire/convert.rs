@@ -540,3 +540,99 @@ pub(crate) fn callback_from_pb(cb: pb::Callback) -> Option<Callback> {
         C::TimeAdvanceGrant(t) => Callback::TimeAdvanceGrant { time: LogicalTime(t) },
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::wire::{FrameReader, encode_frame};
+    use proptest::prelude::*;
+
+    fn values() -> impl Strategy<Value = Vec<(u32, Vec<u8>)>> {
+        proptest::collection::vec((any::<u32>(), proptest::collection::vec(any::<u8>(), 0..64)), 0..6)
+    }
+
+    fn callback() -> impl Strategy<Value = Callback> {
+        let time = proptest::option::of(any::<i64>().prop_map(LogicalTime));
+        let order = prop_oneof![Just(OrderType::Receive), Just(OrderType::TimeStamp)];
+        prop_oneof![
+            (
+                any::<u64>(),
+                values(),
+                proptest::collection::vec(any::<u8>(), 0..8),
+                order.clone(),
+                time.clone(),
+                any::<u32>()
+            )
+                .prop_map(|(o, v, tag, order, time, p)| Callback::ReflectAttributeValues {
+                    object: ObjectInstanceHandle(o),
+                    values: v.into_iter().map(|(a, b)| (AttributeHandle(a), Bytes::from(b))).collect(),
+                    tag: Bytes::from(tag),
+                    order,
+                    time,
+                    producer: FederateHandle(p),
+                }),
+            (any::<u32>(), values(), order.clone(), time.clone(), any::<u32>()).prop_map(
+                |(c, v, order, time, p)| {
+                    Callback::ReceiveInteraction {
+                        class: InteractionClassHandle(c),
+                        parameters: v
+                            .into_iter()
+                            .map(|(a, b)| (ParameterHandle(a), Bytes::from(b)))
+                            .collect(),
+                        tag: Bytes::new(),
+                        order,
+                        time,
+                        producer: FederateHandle(p),
+                    }
+                }
+            ),
+            (any::<u64>(), any::<u32>(), ".{0,12}", any::<u32>()).prop_map(|(o, c, name, p)| {
+                Callback::DiscoverObjectInstance {
+                    object: ObjectInstanceHandle(o),
+                    class: ObjectClassHandle(c),
+                    name,
+                    producer: FederateHandle(p),
+                }
+            }),
+            any::<i64>().prop_map(|t| Callback::TimeAdvanceGrant { time: LogicalTime(t) }),
+            (".{0,12}", proptest::collection::vec(any::<u32>(), 0..4)).prop_map(|(label, f)| {
+                Callback::FederationSynchronized {
+                    label,
+                    failed: f.into_iter().map(FederateHandle).collect(),
+                }
+            }),
+        ]
+    }
+
+    proptest! {
+        #[test]
+        fn callbacks_round_trip_through_frames(cbs in proptest::collection::vec(callback(), 1..8), cut in 1usize..50) {
+            let mut bytes = Vec::new();
+            for cb in &cbs {
+                let frame = pb::ServerFrame { body: Some(pb::server_frame::Body::Callback(callback_to_pb(cb.clone()))) };
+                encode_frame(&frame, &mut bytes);
+            }
+            let mut reader = FrameReader::new(1 << 20);
+            let mut back = Vec::new();
+            for chunk in bytes.chunks(cut) {
+                reader.push(chunk);
+                while let Some(f) = reader.next::<pb::ServerFrame>().unwrap() {
+                    let Some(pb::server_frame::Body::Callback(c)) = f.body else { panic!("not a callback") };
+                    back.push(callback_from_pb(c).unwrap());
+                }
+            }
+            prop_assert_eq!(back, cbs);
+        }
+
+        #[test]
+        fn arbitrary_bytes_never_panic_the_decoder(bytes in proptest::collection::vec(any::<u8>(), 0..200)) {
+            let mut reader = FrameReader::new(1 << 16);
+            reader.push(&bytes);
+            while let Ok(Some(f)) = reader.next::<pb::ClientFrame>() {
+                if let Some(body) = f.body {
+                    let _ = request_from_pb(body);
+                }
+            }
+        }
+    }
+}
