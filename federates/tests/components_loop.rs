@@ -287,10 +287,10 @@ fn the_inverted_v_with_the_orbit_is_flown_over() {
     );
 }
 
-#[test]
-fn a_small_mission_runs_to_completion() {
+fn small_mission(wind: &str) -> Bus {
     let s = scenario(&format!(
         "{LAUNCH}
+{wind}
 [[plan]]
 id = 1
 leg = \"route\"
@@ -324,6 +324,19 @@ speed = 30.0
     ));
     let mut bus = Bus::new(&s);
     bus.run_until(600.0, |_| false);
+    bus
+}
+
+/// Where the aircraft came to rest, as distance from the landing zone of [`small_mission`].
+fn miss_distance(bus: &Bus) -> f64 {
+    let end = bus.aircraft().trajectory().last().unwrap().clone();
+    assert_eq!(end.phase, cb3a_federates::messages::types::FlightPhaseEnum::Landed);
+    (end.east - 400.0).hypot(end.north - 200.0)
+}
+
+#[test]
+fn a_small_mission_runs_to_completion() {
+    let bus = small_mission("");
     match bus.outcome() {
         Some(Outcome::Completed { .. }) => {}
         other => panic!("expected completion, got {other:?}; states {:?}", bus.states_entered()),
@@ -342,9 +355,8 @@ speed = 30.0
         ],
     );
     assert_eq!(&bus.reached()[..4], &[1, 2, 3, 4]);
-    // Landed under the canopy, not far from the landing zone.
-    let end = bus.aircraft().trajectory().last().unwrap().clone();
-    assert!((end.east - 400.0).hypot(end.north - 200.0) < 400.0, "landed at {},{}", end.east, end.north);
+    // Landed under the canopy on the landing zone.
+    assert!(miss_distance(&bus) < 10.0, "landed {} m from the zone", miss_distance(&bus));
     // Every targeted transition went to the mission log as text and JSON.
     let lines: Vec<_> = bus.log.iter().filter(|l| l.source == "sbed" && l.json.is_some()).collect();
     assert!(lines.iter().any(|l| l.text.contains("-> SystemShutdown")), "{lines:#?}");
@@ -416,4 +428,12 @@ speed = 30.0
     assert!(a.len() > 1000);
     assert!(a.iter().any(|(_, m)| m.kind() == MessageKind::Gps));
     assert!(a == b, "two runs of one scenario differ");
+}
+
+#[test]
+fn the_release_point_allows_for_the_wind_measured_on_the_first_pass() {
+    // 6 m/s from the west: a release over the zone itself would drift ~100 m east.
+    let bus = small_mission("[world.wind]\nspeed = 6.0\nfrom_deg = 270.0\n");
+    assert!(matches!(bus.outcome(), Some(Outcome::Completed { .. })), "{:?}", bus.outcome());
+    assert!(miss_distance(&bus) < 30.0, "landed {} m from the zone", miss_distance(&bus));
 }

@@ -17,13 +17,19 @@ use super::{BuildError, fom_waypoint, geo_frame, to_east_north};
 use crate::component::{Component, Layer, LogLine, SimTime};
 use crate::flight_plan::FlightPlan;
 use crate::messages::{Message, MessageKind, interactions, objects, types};
-use crate::models::{G, GeoFrame, RecoveryParams};
+use crate::models::{G, GeoFrame, RecoveryParams, min_turn_radius};
 use crate::scenario::Scenario;
 
 const NAME: &str = "sbed";
 
 /// Time the self tests take before `systemReady` (s of logical time after start).
 pub const SELF_TEST_S: f64 = 0.5;
+
+/// Waypoint id of the run-in start: the host's own, never in the plan nor seen by the chart.
+pub const RUN_IN_ID: i32 = i32::MAX;
+
+/// Length of the release run-in, in minimum turn radii: room to turn back and settle on it.
+pub const RUN_IN_TURN_RADII: f64 = 8.0;
 
 /// The host side of the chart: the plan and what the plan functions need.
 #[derive(Debug)]
@@ -33,12 +39,21 @@ struct Host {
     route: Vec<(f64, f64, f64)>,
     /// Sum of wind samples (east, north) and their count, from the wind-estimation pass.
     wind: (f64, f64, u32),
-    /// Last known position (east, north) and airspeed, for the release pass.
+    /// Last known position (east, north), track (rad) and airspeed, for the release pass.
     position: (f64, f64),
+    track: f64,
     airspeed: f64,
-    /// Steady descent rate under the canopy (m/s) and the time from cut to canopy (s).
+    /// Bank limit (rad), for the turn radius of the run-in.
+    bank_max: f64,
+    /// Steady descent rate under the canopy (m/s), its time constant and the delay from engine
+    /// cut to canopy release (s).
     descent_rate: f64,
-    release_delay: f64,
+    chute_tau: f64,
+    chute_delay: f64,
+    /// The release point's id and the start of its run-in track, once computed.
+    run_in: Option<(i32, (f64, f64))>,
+    /// The autopilot's waypoint acceptance radius (m).
+    acceptance: f64,
 }
 
 impl Host {
@@ -46,19 +61,28 @@ impl Host {
         self.plan.current_id().map_or(-1.0, f64::from)
     }
 
-    /// The release point: upwind of the landing zone by the drift during the descent, and
-    /// short of it by the distance flown between engine cut and canopy.
+    /// The release point, for a second pass over the zone in the opposite direction of the
+    /// wind-estimation pass: upwind of the zone by the drift during the descent, and short of
+    /// it by the distance carried between engine cut and a full canopy. The pass is flown as a
+    /// straight run-in track of [`RUN_IN_TURN_RADII`] turn radii ending at the release point,
+    /// so the canopy opens on a known heading. The aircraft is past the release point when
+    /// this is called (it is short of the zone it just flew over), so the host first sends it
+    /// out to the run-in start (waypoint [`RUN_IN_ID`], which the chart never sees) and then
+    /// along the track; the chart's one `flyDirect` stands for both.
     fn release_point(&mut self) -> Result<f64, String> {
         let zone = self.plan.current().cloned().ok_or("plan.releasePoint(): no landing zone is current")?;
         let (we, wn, n) = self.wind;
         let (we, wn) = if n > 0 { (we / f64::from(n), wn / f64::from(n)) } else { (0.0, 0.0) };
-        let fall = zone.altitude.max(0.0) / self.descent_rate;
-        let (re, rn) = (zone.east - we * fall, zone.north - wn * fall);
-        let (dx, dy) = (re - self.position.0, rn - self.position.1);
-        let d = dx.hypot(dy);
-        let carry = self.airspeed * self.release_delay;
-        let (re, rn) = if d > 1e-6 { (re - dx / d * carry, rn - dy / d * carry) } else { (re, rn) };
+        let fall = zone.altitude.max(0.0) / self.descent_rate + self.chute_tau;
+        // The autopilot reports arrival `acceptance` metres early; that counts as carry too.
+        let carry = self.airspeed * (self.chute_delay + self.chute_tau) - self.acceptance;
+        // u: the estimation pass's direction; the release pass flies -u.
+        let (ue, un) = (self.track.sin(), self.track.cos());
+        let (re, rn) = (zone.east - we * fall + ue * carry, zone.north - wn * fall + un * carry);
+        let run_in = RUN_IN_TURN_RADII * min_turn_radius(self.airspeed.max(1.0), self.bank_max);
         self.plan.insert_temporary(zone.id, &[(re, rn, zone.altitude)]).map_err(|e| e.to_string())?;
+        let id = self.plan.current_id().ok_or("plan.releasePoint(): release point not inserted")?;
+        self.run_in = Some((id, (re + ue * run_in, rn + un * run_in)));
         Ok(self.current())
     }
 }
@@ -140,6 +164,8 @@ pub struct SbedComponent {
     position: objects::PositionUpdate,
     fuel: f64,
     health: types::HealthEnum,
+    /// The release track, flown once the run-in start is reached.
+    release_leg: Option<types::Waypoint>,
     /// Lowest altitude for flight commands after an orbit, until the waypoint is reached:
     /// the orbit climbed above the obstacle, and going back down to the waypoint's altitude
     /// before passing it would fly into it (or straight back into the orbit).
@@ -180,9 +206,14 @@ impl SbedComponent {
             route: Vec::new(),
             wind: (0.0, 0.0, 0),
             position: (scenario.launch.east, scenario.launch.north),
+            track: scenario.launch.heading.to_radians(),
             airspeed: scenario.autopilot.cruise_airspeed,
+            bank_max: scenario.aircraft.bank_max_deg.to_radians(),
             descent_rate: scenario.aircraft.chute_descent_rate.max(0.1),
-            release_delay: recovery.chute_delay_s + recovery.inflation_s,
+            chute_tau: scenario.aircraft.chute_tau.max(0.0),
+            chute_delay: recovery.chute_delay_s,
+            run_in: None,
+            acceptance: scenario.autopilot.acceptance_radius,
         }));
         register(&mut interp, &host);
         Ok(SbedComponent {
@@ -198,6 +229,7 @@ impl SbedComponent {
             position: objects::PositionUpdate::default(),
             fuel: scenario.aircraft.fuel_capacity,
             health: types::HealthEnum::Nominal,
+            release_leg: None,
             altitude_floor: None,
             obstacle_side: 0.0,
             state_log: Vec::new(),
@@ -317,7 +349,24 @@ impl SbedComponent {
                 if let Some(floor) = self.altitude_floor {
                     target.altitude = target.altitude.max(floor);
                 }
-                if event == "flyDirect" {
+                // The release pass: out to the run-in start, then the track to the release point.
+                let run_in = host.run_in.filter(|(id, _)| *id == w.id).map(|(_, p)| p);
+                drop(host);
+                if let Some((e, n)) = run_in {
+                    // Out to the run-in start first; the track follows when it is reached.
+                    let (lat, lon) = super::to_lat_lon(&self.frame, e, n, target.altitude);
+                    let start = types::Waypoint {
+                        id: RUN_IN_ID,
+                        latitude: lat,
+                        longitude: lon,
+                        start_latitude: lat,
+                        start_longitude: lon,
+                        ..target.clone()
+                    };
+                    (target.start_latitude, target.start_longitude) = (lat, lon);
+                    self.release_leg = Some(target);
+                    Message::FlyDirect(interactions::FlyDirect { target: start })
+                } else if event == "flyDirect" {
                     Message::FlyDirect(interactions::FlyDirect { target })
                 } else {
                     Message::FlyLeg(interactions::FlyLeg { target })
@@ -443,6 +492,7 @@ impl Component for SbedComponent {
                 {
                     let mut host = self.host.borrow_mut();
                     host.position = (p.east, p.north);
+                    host.track = p.track.to_radians();
                     if self.leaf == "WindEstimationPass" {
                         // Wind = ground velocity − air velocity (airspeed along the nose).
                         let (trk, hdg) = (p.track.to_radians(), p.heading.to_radians());
@@ -461,6 +511,12 @@ impl Component for SbedComponent {
                 }
                 if s.airspeed.is_finite() && s.airspeed > 0.0 {
                     self.host.borrow_mut().airspeed = s.airspeed;
+                }
+            }
+            Message::WaypointReached(w) if w.waypoint_id == RUN_IN_ID => {
+                if let Some(target) = self.release_leg.take() {
+                    self.note(now, format!("run-in start reached: release track to waypoint {}", target.id));
+                    out.push(Message::FlyLeg(interactions::FlyLeg { target }));
                 }
             }
             Message::WaypointReached(w) => {
