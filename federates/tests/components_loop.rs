@@ -437,3 +437,53 @@ fn the_release_point_allows_for_the_wind_measured_on_the_first_pass() {
     assert!(matches!(bus.outcome(), Some(Outcome::Completed { .. })), "{:?}", bus.outcome());
     assert!(miss_distance(&bus) < 30.0, "landed {} m from the zone", miss_distance(&bus));
 }
+
+#[test]
+fn a_waypoint_reached_during_the_orbit_advances_the_plan_without_breaking_the_orbit() {
+    // Thesis scenario 5: the mast stands just past the end of a leg, so the orbit begins
+    // before the leg's end waypoint and carries the aircraft over it.
+    let s = scenario(&format!(
+        "{LAUNCH}
+[planner]
+planning_delay_s = 500.0
+{}
+[[plan]]
+id = 1
+leg = \"route\"
+east = 0.0
+north = 1400.0
+altitude = 60.0
+speed = 30.0
+[[plan]]
+id = 2
+leg = \"route\"
+east = 0.0
+north = 3000.0
+altitude = 60.0
+speed = 30.0
+[[plan]]
+id = 3
+leg = \"recovery\"
+east = 0.0
+north = 0.0
+altitude = 60.0
+speed = 30.0
+",
+        tower(5, "end-of-leg mast", 0.0, 1650.0, 85.0)
+    ));
+    let mut bus = Bus::new(&s);
+    bus.run_until(300.0, |b| b.reached().contains(&2));
+    assert_eq!(bus.outcome(), None, "log: {:#?}", bus.log);
+    let log = bus.sbed().state_log();
+    let in_orbit = log
+        .iter()
+        .position(|r| r.event.as_deref() == Some("waypointReached") && r.source == "Orbit")
+        .unwrap_or_else(|| panic!("waypoint 1 not reached during the orbit: {:?}", bus.states_entered()));
+    assert!(log[in_orbit].targets.is_empty() && log[in_orbit].exited.is_empty(), "the orbit was left");
+    // The orbit ended by its own rule, through the junction to the next waypoint.
+    let exit = log[in_orbit..].iter().find(|r| r.exited.iter().any(|s| s == "Orbit")).unwrap();
+    assert_eq!(exit.event, None);
+    assert_eq!(exit.targets, vec!["Dispatch".to_string()]);
+    assert_eq!(bus.reached(), vec![1, 2]);
+    assert!(bus.aircraft().min_clearance()[&5] > 10.0);
+}
