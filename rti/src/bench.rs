@@ -81,6 +81,10 @@ pub struct Latency {
 #[derive(Debug, Clone, Default)]
 pub struct BenchReport {
     pub throughput: Vec<Throughput>,
+    /// Floors of the same run, per payload: a bare in-memory queue of the same payloads
+    /// (`transport` "raw queue") and a raw loopback TCP stream of length-prefixed messages
+    /// ("raw tcp"). Each RTI row is printed as a fraction of its floor.
+    pub floors: Vec<Throughput>,
     pub latency: Vec<Latency>,
     /// The raw TCP ping-pong of the same run: the floor for the RTI's TCP round trip.
     pub raw_tcp: Option<Latency>,
@@ -88,17 +92,23 @@ pub struct BenchReport {
 
 impl fmt::Display for BenchReport {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        writeln!(f, "throughput (reflections received per second)")?;
-        for t in &self.throughput {
-            writeln!(
+        writeln!(f, "throughput (reflections received per second; floors measured in the same run)")?;
+        for t in self.throughput.iter().chain(&self.floors) {
+            write!(
                 f,
-                "  {:<10} {:>5} B  {:>10} reflections in {:>8.3} s = {:>12.0} /s",
+                "  {:<10} {:>5} B  {:>10} messages in {:>8.3} s = {:>12.0} /s",
                 t.transport,
                 t.payload,
                 t.reflections,
                 t.seconds,
                 t.per_second()
             )?;
+            let floor_name = if t.transport == "tcp" { "raw tcp" } else { "raw queue" };
+            let floor = self.floors.iter().find(|x| x.transport == floor_name && x.payload == t.payload);
+            if let Some(fl) = floor.filter(|_| !t.transport.starts_with("raw")) {
+                write!(f, "  = {:.3} of {floor_name}", t.per_second() / fl.per_second().max(1e-9))?;
+            }
+            writeln!(f)?;
         }
         writeln!(f, "round trip (ping/ack)")?;
         let floor = self.raw_tcp.as_ref().map(|r| r.median_us);
@@ -376,18 +386,83 @@ fn raw_tcp_latency(cfg: &BenchConfig) -> Result<Latency, RtiError> {
     Ok(stats("raw tcp", samples))
 }
 
+/// The in-memory floor: the same payloads through a bare queue, no RTI.
+fn raw_queue_throughput(cfg: &BenchConfig, payload: usize) -> Throughput {
+    let bytes = Bytes::from(vec![0xA5u8; payload]);
+    let mut q: std::collections::VecDeque<Vec<(AttributeHandle, Bytes)>> = std::collections::VecDeque::new();
+    let mut got = 0u64;
+    let start = Instant::now();
+    for _ in 0..cfg.loops {
+        for _ in 0..cfg.objects {
+            q.push_back(vec![(AttributeHandle(0), bytes.clone())]);
+        }
+        while let Some(v) = q.pop_front() {
+            got += std::hint::black_box(v).len() as u64;
+        }
+    }
+    Throughput { transport: "raw queue", payload, reflections: got, seconds: start.elapsed().as_secs_f64() }
+}
+
+/// The TCP floor: length-prefixed messages of the payload size streamed over loopback,
+/// written in the same 64 KiB batches the client uses.
+fn raw_tcp_throughput(cfg: &BenchConfig, payload: usize) -> Result<Throughput, RtiError> {
+    let io = |e: std::io::Error| RtiError::RTIinternalError(format!("raw TCP bench: {e}"));
+    let listener = TcpListener::bind("127.0.0.1:0").map_err(io)?;
+    let addr = listener.local_addr().map_err(io)?;
+    let count = (cfg.tcp_loops * cfg.objects) as u64;
+    let frame = payload + 4;
+    let sink = std::thread::spawn(move || -> std::io::Result<(u64, Instant)> {
+        let (mut s, _) = listener.accept()?;
+        let mut buf = vec![0u8; 256 * 1024];
+        let mut total = 0u64;
+        let want = count * frame as u64;
+        while total < want {
+            let n = s.read(&mut buf)?;
+            if n == 0 {
+                break;
+            }
+            total += n as u64;
+        }
+        Ok((total / frame as u64, Instant::now()))
+    });
+    let mut s = TcpStream::connect(addr).map_err(io)?;
+    s.set_nodelay(true).map_err(io)?;
+    let mut msg = (payload as u32).to_be_bytes().to_vec();
+    msg.extend(std::iter::repeat_n(0xA5u8, payload));
+    let mut out = Vec::with_capacity(128 * 1024);
+    let start = Instant::now();
+    for _ in 0..count {
+        out.extend_from_slice(&msg);
+        if out.len() >= 64 * 1024 {
+            s.write_all(&out).map_err(io)?;
+            out.clear();
+        }
+    }
+    s.write_all(&out).map_err(io)?;
+    let (got, end) =
+        sink.join().map_err(|_| RtiError::RTIinternalError("raw sink panicked".into()))?.map_err(io)?;
+    Ok(Throughput {
+        transport: "raw tcp",
+        payload,
+        reflections: got,
+        seconds: end.duration_since(start).as_secs_f64(),
+    })
+}
+
 /// Runs the configured measurements (what `cb3a bench rti` prints).
 pub fn run_hperf(cfg: &BenchConfig) -> Result<BenchReport, RtiError> {
     let mut report = BenchReport::default();
     if cfg.in_process {
         for &p in &cfg.payloads {
             report.throughput.push(inproc_throughput(cfg, p)?);
+            report.floors.push(raw_queue_throughput(cfg, p));
         }
         report.latency.push(inproc_latency(cfg)?);
     }
     if cfg.tcp {
         for &p in &cfg.payloads {
             report.throughput.push(tcp_throughput(cfg, p)?);
+            report.floors.push(raw_tcp_throughput(cfg, p)?);
         }
         report.raw_tcp = Some(raw_tcp_latency(cfg)?);
         report.latency.push(tcp_latency(cfg)?);
@@ -416,5 +491,8 @@ mod tests {
         assert_eq!(r.raw_tcp.as_ref().map(|l| l.samples), Some(5));
         let text = r.to_string();
         assert!(text.contains("x raw TCP"), "{text}");
+        assert!(text.contains("of raw tcp") && text.contains("of raw queue"), "{text}");
+        assert_eq!(r.floors.len(), 2);
+        assert!(r.floors.iter().all(|f| f.reflections > 0));
     }
 }
