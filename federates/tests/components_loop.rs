@@ -487,3 +487,66 @@ speed = 30.0
     assert_eq!(bus.reached(), vec![1, 2]);
     assert!(bus.aircraft().min_clearance()[&5] > 10.0);
 }
+
+fn four_leg_plan() -> &'static str {
+    "[[plan]]
+id = 1
+leg = \"route\"
+east = 0.0
+north = 900.0
+altitude = 60.0
+speed = 30.0
+[[plan]]
+id = 2
+leg = \"survey\"
+east = 0.0
+north = 3000.0
+altitude = 60.0
+speed = 30.0
+start = [0.0, 900.0]
+[[plan]]
+id = 3
+leg = \"home\"
+east = 400.0
+north = 900.0
+altitude = 60.0
+speed = 30.0
+[[plan]]
+id = 4
+leg = \"recovery\"
+east = 400.0
+north = 200.0
+altitude = 60.0
+speed = 30.0
+"
+}
+
+#[test]
+fn return_home_from_the_ground_station_skips_the_rest_of_the_survey() {
+    let s = scenario(&format!("{LAUNCH}[[gcs]]\nat = 40.0\ncommand = \"return_home\"\n{}", four_leg_plan()));
+    let mut bus = Bus::new(&s);
+    bus.run_until(600.0, |_| false);
+    assert!(matches!(bus.outcome(), Some(Outcome::Completed { .. })), "{:?}", bus.outcome());
+    let reached = bus.reached();
+    assert_eq!(&reached[..3], &[1, 3, 4], "{reached:?}");
+    in_order(&bus.states_entered(), &["FlySurvey", "Dispatch", "FlyRoute", "WindEstimationPass", "Release"]);
+}
+
+#[test]
+fn an_operator_abort_ends_in_emergency_recovery_and_an_aborted_mission() {
+    let s = scenario(&format!("{LAUNCH}[[gcs]]\nat = 40.0\ncommand = \"abort\"\n{}", four_leg_plan()));
+    let mut bus = Bus::new(&s);
+    bus.run_until(200.0, |_| false);
+    match bus.outcome() {
+        Some(Outcome::Aborted { at, detail }) => {
+            assert!(detail.contains("abort"), "{detail}");
+            assert!(at.as_secs_f64() > 40.0 && at.as_secs_f64() < 70.0, "{at}");
+        }
+        other => panic!("expected an abort, got {other:?}"),
+    }
+    in_order(&bus.states_entered(), &["FlySurvey", "EmergencyRecovery", "SystemShutdown"]);
+    // Down under the canopy near where the abort came, not at the landing zone.
+    let end = bus.aircraft().trajectory().last().unwrap().clone();
+    assert_eq!(end.phase, cb3a_federates::messages::types::FlightPhaseEnum::Landed);
+    assert!(!bus.reached().contains(&2));
+}

@@ -201,6 +201,19 @@ impl SbedComponent {
             ));
         }
         let recovery = RecoveryParams::default();
+        let frame = geo_frame(scenario, NAME)?;
+        // Until the first position update the aircraft is known to be on the catapult.
+        let site = scenario.launch;
+        let (latitude, longitude) = super::to_lat_lon(&frame, site.east, site.north, 0.0);
+        let position = objects::PositionUpdate {
+            latitude,
+            longitude,
+            heading: site.heading,
+            track: site.heading,
+            east: site.east,
+            north: site.north,
+            ..Default::default()
+        };
         let host = Rc::new(RefCell::new(Host {
             plan,
             route: Vec::new(),
@@ -219,14 +232,14 @@ impl SbedComponent {
         Ok(SbedComponent {
             interp,
             host,
-            frame: geo_frame(scenario, NAME)?,
+            frame,
             status_period: SimTime::from_secs_f64(c.status_period).micros().max(1),
             started: false,
             ready_sent: false,
             shutdown_sent: false,
             next_status: 0,
             leaf: String::new(),
-            position: objects::PositionUpdate::default(),
+            position,
             fuel: scenario.aircraft.fuel_capacity,
             health: types::HealthEnum::Nominal,
             release_leg: None,
