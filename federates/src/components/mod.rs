@@ -15,6 +15,7 @@ mod gps;
 mod planner;
 mod recovery;
 mod sbed;
+mod sbed_host;
 
 pub use aircraft::{AircraftComponent, TrajectoryPoint};
 pub use autopilot::AutopilotComponent;
@@ -24,6 +25,7 @@ pub use gps::GpsComponent;
 pub use planner::PlannerComponent;
 pub use recovery::RecoveryComponent;
 pub use sbed::SbedComponent;
+pub use sbed_host::{RUN_IN_ID, RUN_IN_TURN_RADII};
 
 use nalgebra::{Point3, Vector3};
 

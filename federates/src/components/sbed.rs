@@ -2,10 +2,10 @@
 //!
 //! Messages become chart events (`positionUpdate`, `obstacleDetected`, …), the chart's
 //! `<send>`s become flight, recovery and sensor commands, and the `plan.*` functions the chart
-//! calls work on the [`FlightPlan`] this component owns (shared with the registered closures
-//! through `Rc<RefCell<..>>`, since the interpreter calls them while it runs). The release
-//! point of the recovery is computed here from a wind estimate made on the wind-estimation
-//! pass. Every transition goes to the state log; those with a target also to the mission log.
+//! calls work on the [`FlightPlan`] this component owns (see `sbed_host`). This component
+//! also measures the wind on the wind-estimation pass, for the release point, and flies the
+//! release pass as a run-in track. Every transition goes to the state log; those with a
+//! target also to the mission log.
 
 use std::any::Any;
 use std::cell::RefCell;
@@ -13,142 +13,18 @@ use std::rc::Rc;
 
 use cb3a_sbed::{Event, Interpreter, Output, Time, TransitionRecord, Value};
 
+use super::sbed_host::{Host, RUN_IN_ID, id_arg, register};
 use super::{BuildError, fom_waypoint, geo_frame, to_east_north};
 use crate::component::{Component, Layer, LogLine, SimTime};
 use crate::flight_plan::FlightPlan;
 use crate::messages::{Message, MessageKind, interactions, objects, types};
-use crate::models::{G, GeoFrame, RecoveryParams, min_turn_radius};
+use crate::models::{G, GeoFrame, RecoveryParams};
 use crate::scenario::Scenario;
 
 const NAME: &str = "sbed";
 
 /// Time the self tests take before `systemReady` (s of logical time after start).
 pub const SELF_TEST_S: f64 = 0.5;
-
-/// Waypoint id of the run-in start: the host's own, never in the plan nor seen by the chart.
-pub const RUN_IN_ID: i32 = i32::MAX;
-
-/// Length of the release run-in, in minimum turn radii: room to turn back and settle on it.
-pub const RUN_IN_TURN_RADII: f64 = 8.0;
-
-/// The host side of the chart: the plan and what the plan functions need.
-#[derive(Debug)]
-struct Host {
-    plan: FlightPlan,
-    /// Waypoints (east, north, up) of the last `updateRoute`, for `plan.insertTemporary()`.
-    route: Vec<(f64, f64, f64)>,
-    /// Sum of wind samples (east, north) and their count, from the wind-estimation pass.
-    wind: (f64, f64, u32),
-    /// Last known position (east, north), track (rad) and airspeed, for the release pass.
-    position: (f64, f64),
-    track: f64,
-    airspeed: f64,
-    /// Bank limit (rad), for the turn radius of the run-in.
-    bank_max: f64,
-    /// Steady descent rate under the canopy (m/s), its time constant and the delay from engine
-    /// cut to canopy release (s).
-    descent_rate: f64,
-    chute_tau: f64,
-    chute_delay: f64,
-    /// The release point's id and the start of its run-in track, once computed.
-    run_in: Option<(i32, (f64, f64))>,
-    /// The autopilot's waypoint acceptance radius (m).
-    acceptance: f64,
-}
-
-impl Host {
-    fn current(&self) -> f64 {
-        self.plan.current_id().map_or(-1.0, f64::from)
-    }
-
-    /// The release point, for a second pass over the zone in the opposite direction of the
-    /// wind-estimation pass: upwind of the zone by the drift during the descent, and short of
-    /// it by the distance carried between engine cut and a full canopy. The pass is flown as a
-    /// straight run-in track of [`RUN_IN_TURN_RADII`] turn radii ending at the release point,
-    /// so the canopy opens on a known heading. The aircraft is past the release point when
-    /// this is called (it is short of the zone it just flew over), so the host first sends it
-    /// out to the run-in start (waypoint [`RUN_IN_ID`], which the chart never sees) and then
-    /// along the track; the chart's one `flyDirect` stands for both.
-    fn release_point(&mut self) -> Result<f64, String> {
-        let zone = self.plan.current().cloned().ok_or("plan.releasePoint(): no landing zone is current")?;
-        let (we, wn, n) = self.wind;
-        let (we, wn) = if n > 0 { (we / f64::from(n), wn / f64::from(n)) } else { (0.0, 0.0) };
-        let fall = zone.altitude.max(0.0) / self.descent_rate + self.chute_tau;
-        // The autopilot reports arrival `acceptance` metres early; that counts as carry too.
-        let carry = self.airspeed * (self.chute_delay + self.chute_tau) - self.acceptance;
-        // u: the estimation pass's direction; the release pass flies -u.
-        let (ue, un) = (self.track.sin(), self.track.cos());
-        let (re, rn) = (zone.east - we * fall + ue * carry, zone.north - wn * fall + un * carry);
-        let run_in = RUN_IN_TURN_RADII * min_turn_radius(self.airspeed.max(1.0), self.bank_max);
-        self.plan.insert_temporary(zone.id, &[(re, rn, zone.altitude)]).map_err(|e| e.to_string())?;
-        let id = self.plan.current_id().ok_or("plan.releasePoint(): release point not inserted")?;
-        self.run_in = Some((id, (re + ue * run_in, rn + un * run_in)));
-        Ok(self.current())
-    }
-}
-
-fn id_arg(args: &[Value]) -> Option<i32> {
-    let v = args.first()?.as_f64()?;
-    (v.is_finite() && v.fract() == 0.0 && v.abs() < 2e9).then_some(v as i32)
-}
-
-fn register(interp: &mut Interpreter, host: &Rc<RefCell<Host>>) {
-    let h = Rc::clone(host);
-    interp.register_function("plan.currentId", Box::new(move |_| Ok(Value::from(h.borrow().current()))));
-    let h = Rc::clone(host);
-    interp.register_function(
-        "plan.kindOf",
-        Box::new(move |args| {
-            let kind = id_arg(args).and_then(|id| h.borrow().plan.get(id).map(|w| w.leg.as_str()));
-            Ok(Value::from(kind.unwrap_or("end")))
-        }),
-    );
-    let h = Rc::clone(host);
-    interp.register_function(
-        "plan.isTemporary",
-        Box::new(move |args| {
-            Ok(Value::from(
-                id_arg(args).and_then(|id| h.borrow().plan.get(id).map(|w| w.temporary)).unwrap_or(false),
-            ))
-        }),
-    );
-    let h = Rc::clone(host);
-    interp.register_function(
-        "plan.advance",
-        Box::new(move |_| {
-            let mut host = h.borrow_mut();
-            if let Some(id) = host.plan.current_id() {
-                host.plan.reached(id);
-            }
-            Ok(Value::from(host.current()))
-        }),
-    );
-    let h = Rc::clone(host);
-    interp.register_function(
-        "plan.insertTemporary",
-        Box::new(move |_| {
-            let mut host = h.borrow_mut();
-            let id = host.plan.current_id().ok_or("plan.insertTemporary(): the plan is finished")?;
-            let route = std::mem::take(&mut host.route);
-            host.plan.insert_temporary(id, &route).map_err(|e| e.to_string())?;
-            Ok(Value::from(host.current()))
-        }),
-    );
-    let h = Rc::clone(host);
-    interp.register_function(
-        "plan.releasePoint",
-        Box::new(move |_| h.borrow_mut().release_point().map(Value::from)),
-    );
-    let h = Rc::clone(host);
-    interp.register_function(
-        "plan.returnHome",
-        Box::new(move |_| {
-            let mut host = h.borrow_mut();
-            host.plan.return_home();
-            Ok(Value::from(host.current()))
-        }),
-    );
-}
 
 /// Sequencer component hosting the statechart.
 pub struct SbedComponent {
