@@ -2,10 +2,11 @@
 //!
 //! Each file holds one component; this module builds them in a fixed order and holds the
 //! few conversions they share (FOM records ⇄ model types, per-component seeds). Components
-//! only ever see [`Message`]s: positions travel as latitude/longitude where the FOM says so
-//! and are turned back into the local east-north-up frame with the scenario's [`GeoFrame`].
-//! Every altitude in a message is metres above home (ENU up), the frame the chart and the
-//! flight plan use; only the GPSENSOR altitude is geodetic, as in the thesis.
+//! only ever see [`Message`](crate::messages::Message)s: positions travel as
+//! latitude/longitude where the FOM says so and are turned back into the local
+//! east-north-up frame with the scenario's [`GeoFrame`]. Every altitude in a message is
+//! metres above home (ENU up), the frame the chart and the flight plan use; only the
+//! GPSENSOR altitude is geodetic, as in the thesis.
 
 mod aircraft;
 mod autopilot;
