@@ -550,3 +550,19 @@ fn an_operator_abort_ends_in_emergency_recovery_and_an_aborted_mission() {
     assert_eq!(end.phase, cb3a_federates::messages::types::FlightPhaseEnum::Landed);
     assert!(!bus.reached().contains(&2));
 }
+
+#[test]
+fn a_critical_failure_before_launch_shuts_down_without_flying() {
+    let s = scenario(&format!(
+        "[[gcs]]\nat = 0.2\ncommand = \"critical_failure\"\nreason = \"IMU self test\"\n{LAUNCH}{}",
+        four_leg_plan()
+    ));
+    let mut bus = Bus::new(&s);
+    bus.run_until(30.0, |_| false);
+    match bus.outcome() {
+        Some(Outcome::Aborted { detail, .. }) => assert!(detail.contains("IMU self test"), "{detail}"),
+        other => panic!("expected an abort, got {other:?}"),
+    }
+    in_order(&bus.states_entered(), &["SelfTest", "SystemShutdown"]);
+    assert!(!bus.states_entered().iter().any(|s| s == "Launch"));
+}
