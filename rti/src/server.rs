@@ -1,5 +1,6 @@
-//! The TCP server: one actor task owns the core, so requests are applied one at a time in
-//! arrival order; per-connection reader and writer tasks only move bytes.
+//! The TCP server: per-connection tasks on one thread read frames and apply them to the
+//! core at once (one at a time, in arrival order); bytes go straight into the sockets, with
+//! a writer task per connection only for what a full socket could not take.
 
 use std::collections::BTreeMap;
 use std::net::SocketAddr;
@@ -11,7 +12,7 @@ use std::time::Duration;
 use tokio::io::{AsyncReadExt, AsyncWriteExt};
 use tokio::net::tcp::{OwnedReadHalf, OwnedWriteHalf};
 use tokio::net::{TcpListener, TcpStream};
-use tokio::sync::{Notify, mpsc, oneshot};
+use tokio::sync::{mpsc, oneshot};
 
 use crate::core::{ConnId, Core, FomSource, Request, load_fom};
 use crate::endpoint::Endpoint;
@@ -96,8 +97,15 @@ pub async fn serve_rti(
     let wake = rti
         .attach_server()
         .ok_or_else(|| RtiError::RTIinternalError("this in-process RTI is already served over TCP".into()))?;
-    let (tx, rx) = mpsc::unbounded_channel();
-    tokio::spawn(actor(rti, wake, rx));
+    let tx = Hub { inner: Arc::new(HubInner { rti, peers: std::sync::Mutex::new(BTreeMap::new()) }) };
+    let hub = tx.clone();
+    tokio::spawn(async move {
+        loop {
+            // In-process federates queued callbacks for remote ones.
+            wake.notified().await;
+            hub.process(None);
+        }
+    });
     loop {
         let (stream, peer) = listener
             .accept()
@@ -115,7 +123,7 @@ pub async fn serve_rti(
 
 async fn connection(
     stream: TcpStream,
-    tx: mpsc::UnboundedSender<Event>,
+    tx: Hub,
     config: &ServerConfig,
 ) -> Result<(), String> {
     stream.set_nodelay(true).map_err(|e| format!("TCP_NODELAY: {e}"))?;
@@ -181,7 +189,7 @@ async fn read_frames(
     mut reader: FrameReader,
     mut chunk: Vec<u8>,
     conn: ConnId,
-    tx: &mpsc::UnboundedSender<Event>,
+    tx: &Hub,
     mut kill: oneshot::Receiver<()>,
 ) -> Result<(), String> {
     loop {
@@ -274,41 +282,48 @@ struct Peer {
     out: Vec<u8>,
 }
 
-async fn actor(rti: InProcessRti, wake: Arc<Notify>, mut rx: mpsc::UnboundedReceiver<Event>) {
-    let mut peers: BTreeMap<ConnId, Peer> = BTreeMap::new();
-    loop {
-        let mut next = tokio::select! {
-            ev = rx.recv() => match ev {
-                Some(ev) => Some(ev),
-                None => return,
-            },
-            // In-process federates queued callbacks for remote ones.
-            () = wake.notified() => None,
+/// The server's state: the RTI and the open connections. Every event is applied at once
+/// by the task that produced it (all tasks share one thread), under the core lock, so
+/// requests still take effect one at a time in arrival order, without a hop to another task.
+#[derive(Clone)]
+struct Hub {
+    inner: Arc<HubInner>,
+}
+
+struct HubInner {
+    rti: InProcessRti,
+    peers: std::sync::Mutex<BTreeMap<ConnId, Peer>>,
+}
+
+impl Hub {
+    fn send(&self, ev: Event) -> Result<(), ()> {
+        self.process(Some(ev));
+        Ok(())
+    }
+
+    /// Applies `ev`, then sends every callback the core queued for a remote federate.
+    fn process(&self, ev: Option<Event>) {
+        let Ok(mut guard) = self.inner.rti.lock_core() else {
+            tracing::error!("in-process RTI lock poisoned; the server cannot serve");
+            return;
         };
-        let Ok(mut guard) = rti.lock_core() else {
-            tracing::error!("in-process RTI lock poisoned; server stops");
+        let Ok(mut peers) = self.inner.peers.lock() else {
+            tracing::error!("server connection table lock poisoned");
             return;
         };
         let core = &mut *guard;
-        let mut budget = 256;
-        while let Some(ev) = next.take() {
+        if let Some(ev) = ev {
             handle_event(core, &mut peers, ev);
-            budget -= 1;
-            if budget > 0 {
-                next = rx.try_recv().ok();
-            }
         }
         for conn in core.take_dirty() {
             let Some(peer) = peers.get_mut(&conn) else { continue };
             while let Some(cb) = core.pop_callback(conn) {
-                let frame = pb::ServerFrame {
-                    body: Some(pb::server_frame::Body::Callback(wire::callback_to_pb(cb))),
-                };
+                let frame = pb::ServerFrame { body: Some(pb::server_frame::Body::Callback(wire::callback_to_pb(cb))) };
                 encode_frame(&frame, &mut peer.out);
             }
         }
         drop(guard);
-        rti.notify_local();
+        self.inner.rti.notify_local();
         for peer in peers.values_mut() {
             if !peer.out.is_empty() {
                 // Keep a buffer of the same size for the next round: no regrowth by doubling.
