@@ -121,11 +121,7 @@ pub async fn serve_rti(
     }
 }
 
-async fn connection(
-    stream: TcpStream,
-    tx: Hub,
-    config: &ServerConfig,
-) -> Result<(), String> {
+async fn connection(stream: TcpStream, tx: Hub, config: &ServerConfig) -> Result<(), String> {
     stream.set_nodelay(true).map_err(|e| format!("TCP_NODELAY: {e}"))?;
     let (mut rd, mut wr) = stream.into_split();
     let mut reader = FrameReader::new(config.max_frame);
@@ -318,7 +314,9 @@ impl Hub {
         for conn in core.take_dirty() {
             let Some(peer) = peers.get_mut(&conn) else { continue };
             while let Some(cb) = core.pop_callback(conn) {
-                let frame = pb::ServerFrame { body: Some(pb::server_frame::Body::Callback(wire::callback_to_pb(cb))) };
+                let frame = pb::ServerFrame {
+                    body: Some(pb::server_frame::Body::Callback(wire::callback_to_pb(cb))),
+                };
                 encode_frame(&frame, &mut peer.out);
             }
         }
