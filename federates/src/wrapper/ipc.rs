@@ -126,14 +126,21 @@ impl Wrapper for IpcWrapper {
 
     fn publish(&mut self, msg: &Message) -> Result<(), WrapperError> {
         let c = self.conn()?;
-        c.send(msg.kind(), UNSTEPPED, &[msg])
+        c.sequence += 1;
+        let seq = c.sequence;
+        c.send(msg.kind(), UNSTEPPED, &[(seq, msg)])
     }
 
     fn publish_all(&mut self, now: SimTime, msgs: &[Message]) -> Result<(), WrapperError> {
         let c = self.conn()?;
         let step = now.micros() / c.step;
+        // Sequence numbers follow the order of `msgs`, not the kind of each envelope, so the
+        // subscriber's (sender, sequence) sort restores the publication order the RTI keeps.
+        let base = c.sequence;
+        c.sequence += msgs.len() as i64;
         for kind in c.me.publishes.clone() {
-            let of_kind: Vec<&Message> = msgs.iter().filter(|m| m.kind() == kind).collect();
+            let of_kind: Vec<(i64, &Message)> =
+                (base + 1..).zip(msgs).filter(|(_, m)| m.kind() == kind).collect();
             c.send(kind, step, &of_kind)?;
         }
         if let Some(m) = msgs.iter().find(|m| !c.me.publishes.contains(&m.kind())) {
@@ -170,12 +177,13 @@ impl Connected {
         WrapperError::Ipc { component: self.me.component.clone(), source }
     }
 
-    fn send(&mut self, kind: MessageKind, step: i64, msgs: &[&Message]) -> Result<(), WrapperError> {
+    /// Publishes one envelope of `kind` holding `msgs`, each with its sender sequence number.
+    fn send(&mut self, kind: MessageKind, step: i64, msgs: &[(i64, &Message)]) -> Result<(), WrapperError> {
         let Some(name) = self.names.get(&kind).cloned() else {
             return Err(WrapperError::NotDeclared { component: self.me.component.clone(), kind });
         };
         let mut encoded = Vec::with_capacity(msgs.len());
-        for msg in msgs {
+        for &(seq, msg) in msgs {
             self.scratch.clear();
             msg.encode(&mut self.scratch);
             let fields: Vec<Value> = self
@@ -189,9 +197,8 @@ impl Connected {
                     ])
                 })
                 .collect();
-            self.sequence += 1;
             encoded.push(Value::Struct(vec![
-                Value::Int(self.sequence),
+                Value::Int(seq),
                 Value::Int(fields.len() as i64),
                 Value::Array(fields),
             ]));
