@@ -86,7 +86,7 @@ fn wrappers() -> Result<String, CliError> {
     if let Some(raw) = &rti.raw_tcp {
         row("raw TCP ping-pong (floor)", "-".into(), Some(raw.median_us), Some(raw.p99_us), None);
     }
-    for r in &ipc.rows {
+    for r in ipc.rows.iter().filter(|r| !r.name.starts_with("raw TCP")) {
         row(
             &r.name,
             r.wire_bytes.to_string(),
@@ -97,8 +97,27 @@ fn wrappers() -> Result<String, CliError> {
     }
     for l in &rti.latency {
         let rate = rti.throughput.iter().find(|t| t.transport == l.transport).map(|t| t.per_second());
-        row(&format!("RTI {} (100 B)", l.transport), "-".into(), Some(l.median_us), Some(l.p99_us), rate);
+        let wire = if l.transport == "tcp" { rti_update_frame_bytes(100).to_string() } else { "-".into() };
+        row(&format!("RTI {} (100 B)", l.transport), wire, Some(l.median_us), Some(l.p99_us), rate);
     }
-    let _ = writeln!(out, "IPC raw TCP floor in its own run: {} µs", us(Some(ipc.floor)));
+    let _ = writeln!(out, "(IPC's own raw TCP floor, measured in its run: {} µs)", us(Some(ipc.floor)));
     Ok(out)
+}
+
+/// Bytes on the wire of one pipelined attribute update carrying `payload` bytes: what a
+/// publisher sends the RTI per update (length prefix included).
+fn rti_update_frame_bytes(payload: usize) -> usize {
+    use cb3a_rti::wire::pb;
+    let frame = pb::ClientFrame {
+        id: 0,
+        body: Some(pb::client_frame::Body::UpdateAttributeValues(pb::UpdateAttributeValues {
+            object: 1,
+            values: vec![pb::HandleValue { handle: 1, value: vec![0u8; payload].into() }],
+            tag: Default::default(),
+            time: None,
+        })),
+    };
+    let mut buf = Vec::new();
+    cb3a_rti::wire::encode_frame(&frame, &mut buf);
+    buf.len()
 }
