@@ -9,7 +9,8 @@ use std::collections::BTreeMap;
 use std::fmt;
 use std::sync::Arc;
 
-/// Where something was declared: file, 1-based line and column.
+/// Where something was declared: file, 1-based line and column. Line 0 means "the file
+/// as a whole" (it could not be read), shown as the file name alone.
 #[derive(Debug, Clone, PartialEq, Eq, Hash, Default)]
 pub struct Location {
     pub file: Arc<str>,
@@ -19,6 +20,10 @@ pub struct Location {
 
 impl fmt::Display for Location {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.line == 0 {
+            // `file:0:0` would send an editor to a position that does not exist.
+            return write!(f, "{}", self.file);
+        }
         write!(f, "{}:{}:{}", self.file, self.line, self.column)
     }
 }
