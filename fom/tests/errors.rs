@@ -34,7 +34,8 @@ fn unsupported_formats_say_what_the_file_is() {
     assert!(text.to_string().contains("neither XML nor an HLA 1.3 FED file"), "{text}");
     let io = parse_file("/nonexistent/dir/fom.xml").unwrap_err();
     assert!(
-        matches!(io.kind, FomErrorKind::Io { .. }) && io.to_string().starts_with("/nonexistent/dir/fom.xml: cannot read file"),
+        matches!(io.kind, FomErrorKind::Io { .. })
+            && io.to_string().starts_with("/nonexistent/dir/fom.xml: cannot read file"),
         "{io}"
     );
 }
