@@ -63,6 +63,10 @@ pub struct RunOptions<'a> {
     pub on_log: Option<&'a mut dyn FnMut(&LogLine)>,
     /// Record every delivery in the report (tests comparing middlewares use it).
     pub record_deliveries: bool,
+    /// Called once per step before the components run; the messages it returns are
+    /// published in that step by the named component, as if it had sent them. This is
+    /// how an operator typing at the console acts through the ground station.
+    pub inject: Option<&'a mut dyn FnMut(SimTime) -> Vec<(String, Message)>>,
 }
 
 struct Member {
@@ -166,6 +170,13 @@ fn run_with(
         {
             tracing::info!(at = %now, "a member left the federation; the run ends");
             break;
+        }
+        let injected = options.inject.as_mut().map(|f| f(now)).unwrap_or_default();
+        for (target, msg) in injected {
+            match members.iter_mut().find(|m| m.component.name() == target) {
+                Some(m) => m.outbox.push(msg),
+                None => tracing::warn!(%target, "injected message for a component not run here"),
+            }
         }
         for m in &mut members {
             for msg in std::mem::take(&mut m.inbox) {

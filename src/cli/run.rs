@@ -7,7 +7,8 @@ use std::process::ExitCode;
 
 use clap::{Args, ValueEnum};
 
-use cb3a_federates::component::{LogLine, Outcome};
+use cb3a_federates::component::{LogLine, Outcome, SimTime};
+use cb3a_federates::messages::{Message, interactions, types};
 use cb3a_federates::runner::{self, RunOptions};
 use cb3a_federates::scenario::{Middleware, Scenario};
 
@@ -57,6 +58,10 @@ pub struct RunArgs {
     /// Print only the outcome, not every state transition.
     #[arg(long, short)]
     pub quiet: bool,
+    /// Fly in real time and take operator commands typed on standard input through the
+    /// ground station: `launch`, `home` (return home), `abort`, `fail <reason>`.
+    #[arg(long)]
+    pub live: bool,
 }
 
 fn load(path: &PathBuf, o: &Overrides) -> Result<Scenario, CliError> {
@@ -78,7 +83,15 @@ fn load(path: &PathBuf, o: &Overrides) -> Result<Scenario, CliError> {
 }
 
 pub fn run(args: RunArgs) -> Result<ExitCode, CliError> {
-    let scenario = load(&args.scenario, &args.overrides)?;
+    let mut scenario = load(&args.scenario, &args.overrides)?;
+    if args.live && scenario.run.pacing == 0.0 {
+        scenario.run.pacing = 1.0;
+    }
+    let commands = if args.live { Some(console_commands()) } else { None };
+    let mut inject = |_now: SimTime| -> Vec<(String, Message)> {
+        let Some(rx) = &commands else { return Vec::new() };
+        rx.try_iter().map(|m| ("gcs".to_string(), m)).collect()
+    };
     let components = cb3a_federates::components::build(&scenario)?;
     let mut json = match &args.log_json {
         Some(p) => Some(std::io::BufWriter::new(
@@ -96,8 +109,8 @@ pub fn run(args: RunArgs) -> Result<ExitCode, CliError> {
         }
     };
     println!("scenario {} ({}), seed {}", scenario.name, scenario.path.display(), scenario.seed);
-    let report =
-        runner::run(&scenario, components, RunOptions { on_log: Some(&mut print), ..Default::default() })?;
+    let options = RunOptions { on_log: Some(&mut print), inject: Some(&mut inject), ..Default::default() };
+    let report = runner::run(&scenario, components, options)?;
     let speed = report.end_time.as_secs_f64() / report.wall_time.as_secs_f64().max(1e-9);
     println!(
         "ran {} steps ({} simulated) in {:.2?}: {:.0}x real time",
@@ -117,6 +130,38 @@ pub fn run(args: RunArgs) -> Result<ExitCode, CliError> {
             Ok(ExitCode::from(3))
         }
     }
+}
+
+/// Reads operator commands from standard input on a thread of their own (the simulation
+/// never waits for the console) and turns each line into the ground station's message.
+fn console_commands() -> std::sync::mpsc::Receiver<Message> {
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        eprintln!("operator: type launch, home, abort or fail <reason>");
+        for line in std::io::stdin().lines() {
+            let Ok(line) = line else { break };
+            let (word, rest) = line.trim().split_once(' ').unwrap_or((line.trim(), ""));
+            let msg = match word {
+                "launch" => Message::Launch(interactions::Launch::default()),
+                "home" => Message::OperatorOverride(interactions::OperatorOverride {
+                    command: types::OverrideCommandEnum::ReturnHome,
+                }),
+                "abort" => Message::OperatorOverride(interactions::OperatorOverride {
+                    command: types::OverrideCommandEnum::Abort,
+                }),
+                "fail" => Message::CriticalFailure(interactions::CriticalFailure { reason: rest.to_string() }),
+                "" => continue,
+                other => {
+                    eprintln!("operator: unknown command {other:?} (launch, home, abort, fail <reason>)");
+                    continue;
+                }
+            };
+            if tx.send(msg).is_err() {
+                break;
+            }
+        }
+    });
+    rx
 }
 
 #[derive(Debug, Args)]
