@@ -207,7 +207,7 @@ pub(crate) fn request_to_pb(req: Request) -> Result<B, RtiError> {
 }
 
 /// Decodes a client frame body into a request; `Err` names what is wrong.
-pub(crate) fn request_from_pb(body: B) -> Result<Request, String> {
+pub fn request_from_pb(body: B) -> Result<Request, String> {
     Ok(match body {
         B::Hello(_) => return Err("Hello after the handshake".into()),
         B::CreateFederationExecution(m) => Request::CreateFederationExecution {

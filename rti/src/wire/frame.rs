@@ -34,7 +34,7 @@ pub fn encode_frame<M: Message>(msg: &M, buf: &mut Vec<u8>) {
 /// `Bytes`, so attribute values in a decoded message point into the read buffer instead
 /// of being copied.
 #[derive(Debug)]
-pub(crate) struct FrameReader {
+pub struct FrameReader {
     buf: BytesMut,
     max: usize,
 }
@@ -53,6 +53,8 @@ impl FrameReader {
     }
 
     /// The next complete message, if buffered.
+    // Not an `Iterator`: the message type is chosen per call and decoding can fail.
+    #[allow(clippy::should_implement_trait)]
     pub fn next<M: Message + Default>(&mut self) -> Result<Option<M>, FrameError> {
         let mut len: u64 = 0;
         let mut header = 0;
