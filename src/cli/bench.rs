@@ -26,6 +26,7 @@ pub enum BenchCommand {
     },
     /// IPC routed round trip and throughput through our central.
     Ipc {
+        /// Timed round trips, for the IPC path and for its raw TCP floor alike.
         #[arg(long, default_value_t = 5000)]
         round_trips: usize,
     },
