@@ -215,7 +215,8 @@ pub fn msg_info_reply(found: Option<MsgInfo<'_>>, order: ByteOrder) -> Vec<u8> {
     let mut out = vec![b'Z'];
     let head =
         Value::Struct(vec![Value::Int(id.into()), Value::String(name.into()), Value::Int(class.into())]);
-    // The head is fixed text-free data of a fixed format; marshalling it cannot fail.
+    // The values match the format's types and a registered name is far below the 2 GiB a
+    // string length field holds, so marshalling the head cannot fail.
     let _ = marshal(&builtin_format("{int, string, int}"), &head, order, &mut out);
     serialize_formatter(msg, order, &mut out);
     serialize_formatter(res, order, &mut out);
