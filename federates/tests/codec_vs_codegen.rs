@@ -130,12 +130,7 @@ fn update_route_parameters_agree_including_the_waypoint_array() {
         let id = TypeCodec::new(&model, "WaypointId").unwrap();
         let dynamic = [
             (0, id.encode(&Value::Int(42)).unwrap()),
-            (
-                1,
-                array
-                    .encode(&Value::Array(route.waypoints.iter().map(waypoint_value).collect()))
-                    .unwrap(),
-            ),
+            (1, array.encode(&Value::Array(route.waypoints.iter().map(waypoint_value).collect())).unwrap()),
         ];
         let borrowed: Vec<(usize, &[u8])> = dynamic.iter().map(|(i, b)| (*i, b.as_slice())).collect();
         assert_eq!(interactions::UpdateRoute::decode_parameters(&borrowed).unwrap(), route);

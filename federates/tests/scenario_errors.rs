@@ -120,8 +120,28 @@ fn a_missing_plan_is_an_error() {
 
 /// ASCII fragments that, spliced in anywhere, make TOML or the schema unhappy.
 const SPLICES: &[&str] = &[
-    "=", "[", "]", "[[plan]]", "\"", "'", "\n", "-", "nan", "inf", "1e999", "{", "}", ",", "#", "\\u",
-    "id = 1", "leg = \"orbit\"", "[run]", "step = -1", "0x", "true",
+    "=",
+    "[",
+    "]",
+    "[[plan]]",
+    "\"",
+    "'",
+    "\n",
+    "-",
+    "nan",
+    "inf",
+    "1e999",
+    "{",
+    "}",
+    ",",
+    "#",
+    "\\u",
+    "id = 1",
+    "leg = \"orbit\"",
+    "[run]",
+    "step = -1",
+    "0x",
+    "true",
 ];
 
 fn mutate(rng: &mut ChaCha8Rng, original: &[u8]) -> String {
