@@ -251,6 +251,19 @@ impl Scenario {
         if !(-90.0..=90.0).contains(&self.home.latitude) || !(-180.0..=180.0).contains(&self.home.longitude) {
             return Err(self.invalid("home", "latitude must be within ±90 and longitude within ±180 degrees"));
         }
+        // TOML spells `nan` and `inf`; a position made of them would fly the aircraft to
+        // NaN without a word, so every coordinate must be a finite number.
+        let finite = |field: &str, v: f64| {
+            if v.is_finite() {
+                Ok(())
+            } else {
+                Err(self.invalid(field, format!("must be a finite number, got {v}")))
+            }
+        };
+        finite("home.altitude", self.home.altitude)?;
+        finite("launch.east", self.launch.east)?;
+        finite("launch.north", self.launch.north)?;
+        finite("launch.heading", self.launch.heading)?;
         if self.plan.is_empty() {
             return Err(self.invalid("plan", "a mission needs at least one waypoint"));
         }
@@ -261,8 +274,18 @@ impl Scenario {
                     format!("survey waypoint {} needs a start", w.id),
                 ));
             }
-            if w.speed.is_nan() || w.speed <= 0.0 {
-                return Err(self.invalid(&format!("plan[{i}].speed"), "must be positive"));
+            finite(&format!("plan[{i}].east"), w.east)?;
+            finite(&format!("plan[{i}].north"), w.north)?;
+            finite(&format!("plan[{i}].altitude"), w.altitude)?;
+            if let Some([e, n]) = w.start
+                && !(e.is_finite() && n.is_finite())
+            {
+                return Err(
+                    self.invalid(&format!("plan[{i}].start"), "must be two finite numbers [east, north]")
+                );
+            }
+            if !(w.speed.is_finite() && w.speed > 0.0) {
+                return Err(self.invalid(&format!("plan[{i}].speed"), "must be a positive finite number"));
             }
         }
         self.flight_plan().map_err(|e| self.invalid("plan", e.to_string()))?;
