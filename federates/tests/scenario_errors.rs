@@ -193,3 +193,29 @@ fn mutated_missions_give_errors_naming_where_never_panics() {
     // The mutations must actually exercise both error kinds, or the test proves nothing.
     assert!(syntax > 100 && invalid > 0, "syntax {syntax}, invalid {invalid}, accepted {accepted}");
 }
+
+#[test]
+fn a_non_finite_waypoint_position_names_the_field() {
+    // TOML spells NaN and infinity; a waypoint there would fly the aircraft to NaN silently.
+    for (from, to, field) in [
+        ("east = 0.0\nnorth = 1500.0", "east = nan\nnorth = 1500.0", "plan[0].east"),
+        ("north = 4000.0\naltitude = 70.0", "north = inf\naltitude = 70.0", "plan[1].north"),
+        ("altitude = 100.0", "altitude = -inf", "plan[0].altitude"),
+        ("start = [400.0, 4000.0]", "start = [nan, 4000.0]", "plan[2].start"),
+    ] {
+        let (got, message) = invalid_field(parse(&edit(from, to)));
+        assert_eq!(got, field, "{to}: {message}");
+        assert!(message.contains("finite"), "{message}");
+    }
+}
+
+#[test]
+fn a_non_finite_launch_site_or_home_altitude_names_the_field() {
+    let (field, _) = invalid_field(parse(&edit("heading = 0.0", "heading = nan")));
+    assert_eq!(field, "launch.heading");
+    let (field, _) = invalid_field(parse(&edit(
+        "[launch]",
+        "[home]\nlatitude = 45.0\nlongitude = -75.0\naltitude = inf\n\n[launch]",
+    )));
+    assert_eq!(field, "home.altitude");
+}
