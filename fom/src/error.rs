@@ -30,6 +30,11 @@ pub enum FomErrorKind {
     #[error("unsupported format: {found}")]
     UnsupportedFormat { found: String },
 
+    /// Elements (XML) or lists (`.fed`) nest deeper than the reader accepts. Real FOMs nest a
+    /// dozen levels; the limit keeps a hostile file from exhausting the stack or memory.
+    #[error("nested more than {limit} levels deep")]
+    TooDeep { limit: usize },
+
     /// An HLA 1.3 `.fed` file breaks the FED grammar (unbalanced parentheses, stray text).
     #[error("HLA 1.3 FED syntax error: {detail}")]
     FedSyntax { detail: String },

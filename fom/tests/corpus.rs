@@ -14,6 +14,7 @@ fn kind(k: &FomErrorKind) -> &'static str {
         FomErrorKind::NotWellFormed { .. } => "NotWellFormed",
         FomErrorKind::UnsupportedFormat { .. } => "UnsupportedFormat",
         FomErrorKind::FedSyntax { .. } => "FedSyntax",
+        FomErrorKind::TooDeep { .. } => "TooDeep",
         FomErrorKind::Missing { .. } => "Missing",
         FomErrorKind::Empty { .. } => "Empty",
         FomErrorKind::BadNumber { .. } => "BadNumber",

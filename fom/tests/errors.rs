@@ -155,3 +155,35 @@ fn undeclared_transportation_and_dimension_are_named() {
     let err = load(with("HLAreliable", "Altitude")).unwrap_err();
     assert_eq!(err.kind, FomErrorKind::Undefined { what: "dimension", name: "Altitude".into() });
 }
+
+/// A hostile file of a few hundred kilobytes of open tags or parentheses used to overflow
+/// the stack (an abort, not even a panic). It must be refused at the tag that goes too deep,
+/// while the nesting real FOMs use still loads.
+#[test]
+fn nesting_beyond_the_limit_is_refused_where_it_happens() {
+    let classes = |depth: usize| {
+        let mut x = String::from("<objectModel><objects>\n<objectClass name=\"HLAobjectRoot\">\n");
+        for i in 0..depth {
+            x.push_str(&format!("<objectClass name=\"C{i}\">\n"));
+        }
+        x.push_str(&"</objectClass>".repeat(depth));
+        x + "</objectClass></objects></objectModel>"
+    };
+    let ok = parse_str(&classes(40), "ok.xml").unwrap();
+    assert_eq!(ok.object_classes.len(), 41);
+    let err = parse_str(&classes(100_000), "deep.xml").unwrap_err();
+    assert!(matches!(err.kind, FomErrorKind::TooDeep { .. }), "{err}");
+    // Line 1 opens the root and <objects>, line 2 HLAobjectRoot, line i + 3 class Ci: C253
+    // on line 256 would be the 257th open element.
+    assert_eq!(err.location.line, 256, "{err}");
+
+    let mut leaf = String::from("<objectModel><dataTypes><basicDataRepresentations><basicData>");
+    leaf.push_str(&"<x>".repeat(100_000));
+    assert!(matches!(parse_str(&leaf, "leaf.xml").unwrap_err().kind, FomErrorKind::TooDeep { .. }));
+
+    let mut fed = String::from("(FED (Federation x) (FEDversion v1.3) (objects (class ObjectRoot\n");
+    fed.push_str(&"(class C ".repeat(100_000));
+    let err = parse_str(&fed, "deep.fed").unwrap_err();
+    assert!(matches!(err.kind, FomErrorKind::TooDeep { .. }), "{err}");
+    assert_eq!(err.location.line, 2, "{err}");
+}

@@ -2,7 +2,7 @@
 //! datatypes (every datatype is ""); routing spaces become dimensions; `reliable` /
 //! `best_effort` become HLAreliable / HLAbestEffort.
 
-use super::Source;
+use super::{MAX_NESTING, Source};
 use crate::*;
 
 enum Item {
@@ -47,6 +47,9 @@ fn read(src: &Source) -> Result<Vec<List>, FomError> {
                 let (head, next) = atom(text, i);
                 if head.is_empty() {
                     return Err(syntax(src, open, "expected a keyword after `(`".into()));
+                }
+                if stack.len() >= MAX_NESTING {
+                    return Err(src.error(open, FomErrorKind::TooDeep { limit: MAX_NESTING }));
                 }
                 stack.push(List { head, offset: open, items: Vec::new() });
                 i = next;

@@ -16,6 +16,12 @@ use std::cell::Cell;
 use std::path::Path;
 use std::sync::Arc;
 
+/// Deepest element (XML) or list (`.fed`) nesting accepted. The deepest real FOMs nest
+/// about a dozen levels; without a bound, a file of a few hundred kilobytes of open tags
+/// overflows the stack when its collected tree is dropped, and a deep class chain costs
+/// memory quadratic in its depth through the qualified names.
+const MAX_NESTING: usize = 256;
+
 /// Parses one FOM module from text; `file` names it in locations and errors.
 pub fn parse_str(text: &str, file: &str) -> Result<ObjectModel, FomError> {
     let src = Source::new(text, file);

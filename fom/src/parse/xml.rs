@@ -4,7 +4,7 @@
 //! [`Element`]s and converted when they close, so no DOM of the document is ever built.
 
 use super::element::Element;
-use super::{Source, collapse_ws, items};
+use super::{MAX_NESTING, Source, collapse_ws, items};
 use crate::merge::{same_attribute, same_datatype};
 use crate::*;
 use quick_xml::Reader;
@@ -233,6 +233,9 @@ impl Parser<'_, '_> {
     }
 
     fn start(&mut self, e: &BytesStart, pos: usize, end: usize) -> Result<(), FomError> {
+        if self.stack.len() >= MAX_NESTING {
+            return Err(self.src.error(pos, FomErrorKind::TooDeep { limit: MAX_NESTING }));
+        }
         let name = String::from_utf8_lossy(e.local_name().as_ref()).into_owned();
         let parent = self.stack.last().map(|f| f.ctx);
         let ctx = match parent {
