@@ -165,6 +165,28 @@ fn unknown_and_recursive_datatypes_are_named() {
     }
 }
 
+/// A chain of thousands of array types (a small hostile FOM) used to overflow the stack
+/// while the codec was built; it must be refused, and a realistic depth still works.
+#[test]
+fn absurdly_deep_datatype_chains_are_refused() {
+    let chain = |depth: usize| {
+        let mut types = vec![array("A0", "HLAoctet", Cardinality::Dynamic, ArrayEncoding::Variable)];
+        for i in 1..depth {
+            let elem = format!("A{}", i - 1);
+            types.push(array(&format!("A{i}"), &elem, Cardinality::Dynamic, ArrayEncoding::Variable));
+        }
+        model(types)
+    };
+    let shallow = TypeCodec::new(&chain(20), "A19").unwrap();
+    assert_eq!(shallow.decode(&[0, 0, 0, 0]).unwrap(), Value::Array(vec![]));
+    match TypeCodec::new(&chain(20_000), "A19999").unwrap_err() {
+        PlanError::Invalid { name, reason } => {
+            assert!(name.starts_with('A') && reason.contains("deep") && reason.contains("A19999"), "{reason}")
+        }
+        e => panic!("{e}"),
+    }
+}
+
 /// Enumerators declared out of numeric order, one with two values: ranges follow declaration
 /// order, lists are several selectors, `HLAother` takes the rest, `NA` carries nothing.
 fn selection_model() -> ObjectModel {

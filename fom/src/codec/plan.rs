@@ -98,6 +98,10 @@ pub(crate) struct Node {
     pub kind: Kind,
 }
 
+/// Deepest chain of datatypes one datatype may be built from (record of array of record...).
+/// Real FOMs stay within a dozen levels.
+pub(crate) const MAX_DATATYPE_DEPTH: usize = 128;
+
 /// Compiles datatypes of one model, sharing nodes between the datatypes it builds.
 pub(crate) struct Planner<'m> {
     model: &'m ObjectModel,
@@ -129,6 +133,17 @@ impl<'m> Planner<'m> {
             let mut cycle: Vec<&str> = self.stack.iter().skip(start).map(String::as_str).collect();
             cycle.push(name);
             return Err(PlanError::Recursive { name: name.to_string(), cycle: cycle.join(" -> ") });
+        }
+        if self.stack.len() >= MAX_DATATYPE_DEPTH {
+            // Building, encoding and decoding recurse once per level: a hostile chain of
+            // thousands of datatypes would overflow the stack instead of failing.
+            return Err(PlanError::Invalid {
+                name: name.to_string(),
+                reason: format!(
+                    "nested more than {MAX_DATATYPE_DEPTH} datatypes deep ({} -> ...)",
+                    self.stack.first().map_or(name, String::as_str)
+                ),
+            });
         }
         let dt = match self.model.datatype(name) {
             Some(dt) => dt.clone(),
