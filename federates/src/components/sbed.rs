@@ -400,6 +400,8 @@ impl Component for SbedComponent {
                 }
                 if s.airspeed.is_finite() && s.airspeed > 0.0 {
                     self.host.borrow_mut().airspeed = s.airspeed;
+                    // The chart's R_min needs it: the positionUpdate message carries no airspeed.
+                    self.interp.set_var("airspeed", Value::from(s.airspeed));
                 }
             }
             Message::WaypointReached(w) if w.waypoint_id == RUN_IN_ID => {
