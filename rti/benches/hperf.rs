@@ -1,5 +1,5 @@
 //! `cargo bench -p cb3a-rti --bench hperf` (add `-- --long` for bigger runs,
-//! `-- --inproc` or `-- --tcp` for one transport only).
+//! `-- --inproc` or `-- --tcp` for one transport only, `-- --latency` for round trips only).
 //! Prints throughput and round-trip figures with the raw TCP floor of the same run.
 
 fn main() {
@@ -12,6 +12,9 @@ fn main() {
     }
     if has("--tcp") {
         cfg.in_process = false;
+    }
+    if has("--latency") {
+        cfg.payloads.clear();
     }
     if long {
         cfg.loops *= 10;

@@ -3,9 +3,9 @@
 //! loopback TCP, next to a raw TCP ping-pong measured in the same run as the floor.
 //! Wall-clock time is read here, in a driver, never in the core.
 
+mod floors;
+
 use std::fmt;
-use std::io::{Read, Write};
-use std::net::{TcpListener, TcpStream};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -88,6 +88,10 @@ pub struct BenchReport {
     pub latency: Vec<Latency>,
     /// The raw TCP ping-pong of the same run: the floor for the RTI's TCP round trip.
     pub raw_tcp: Option<Latency>,
+    /// The same ping-pong through a relay thread pair that only copies bytes: what any
+    /// federate -> server -> federate design pays in hops alone (four one-way TCP hops
+    /// instead of two), before doing any RTI work. Context for the raw TCP ratio.
+    pub raw_relay: Option<Latency>,
 }
 
 impl fmt::Display for BenchReport {
@@ -112,14 +116,18 @@ impl fmt::Display for BenchReport {
         }
         writeln!(f, "round trip (ping/ack)")?;
         let floor = self.raw_tcp.as_ref().map(|r| r.median_us);
-        for l in self.latency.iter().chain(&self.raw_tcp) {
+        let relay = self.raw_relay.as_ref().map(|r| r.median_us);
+        for l in self.latency.iter().chain(&self.raw_tcp).chain(&self.raw_relay) {
             write!(
                 f,
                 "  {:<10} median {:>8.1} us  p99 {:>8.1} us  ({} samples)",
                 l.transport, l.median_us, l.p99_us, l.samples
             )?;
-            if let Some(fl) = floor.filter(|_| l.transport == "tcp") {
+            if let Some(fl) = floor.filter(|_| l.transport == "tcp" || l.transport == "raw relay") {
                 write!(f, "  = {:.2} x raw TCP", l.median_us / fl.max(1e-9))?;
+            }
+            if let Some(r) = relay.filter(|_| l.transport == "tcp") {
+                write!(f, " = {:.2} x raw relay", l.median_us / r.max(1e-9))?;
             }
             writeln!(f)?;
         }
@@ -235,6 +243,13 @@ fn setup(local: &Endpoint, remote: &Endpoint, federation: &str, objects: usize) 
     Ok(Roles { sender, receiver, objects, attr, ping, ack, param, ack_param })
 }
 
+/// Untimed loops run before an in-memory measurement, so that the first payload's row
+/// does not also pay for cold caches, first-touch page faults and queue growth (without
+/// them, whichever row ran first read about 15% low against the same floor).
+fn warm_up_loops(cfg: &BenchConfig) -> usize {
+    (cfg.loops / 10).max(1)
+}
+
 fn count_reflections(cb: &Callback) -> u64 {
     u64::from(matches!(cb, Callback::ReflectAttributeValues { .. }))
 }
@@ -243,14 +258,19 @@ fn inproc_throughput(cfg: &BenchConfig, payload: usize) -> Result<Throughput, Rt
     let ep = Endpoint::in_process(&InProcessRti::new());
     let mut r = setup(&ep, &ep, "hperf", cfg.objects)?;
     let bytes = Bytes::from(vec![0xA5u8; payload]);
-    let mut got = 0u64;
-    let start = Instant::now();
-    for _ in 0..cfg.loops {
-        for &o in &r.objects {
-            r.sender.update_attribute_values(o, vec![(r.attr, bytes.clone())], b"", None)?;
+    let mut run = |loops: usize| -> Result<u64, RtiError> {
+        let mut got = 0u64;
+        for _ in 0..loops {
+            for &o in &r.objects {
+                r.sender.update_attribute_values(o, vec![(r.attr, bytes.clone())], b"", None)?;
+            }
+            r.receiver.evoke_callbacks(Duration::ZERO, |cb| got += count_reflections(&cb))?;
         }
-        r.receiver.evoke_callbacks(Duration::ZERO, |cb| got += count_reflections(&cb))?;
-    }
+        Ok(got)
+    };
+    run(warm_up_loops(cfg))?;
+    let start = Instant::now();
+    let got = run(cfg.loops)?;
     let seconds = start.elapsed().as_secs_f64();
     Ok(Throughput { transport: "in-process", payload, reflections: got, seconds })
 }
@@ -355,116 +375,23 @@ fn tcp_latency(cfg: &BenchConfig) -> Result<Latency, RtiError> {
     Ok(stats("tcp", samples))
 }
 
-/// A raw TCP ping-pong of 100-byte messages on loopback: the floor for the RTI's round trip.
-fn raw_tcp_latency(cfg: &BenchConfig) -> Result<Latency, RtiError> {
-    let io = |e: std::io::Error| RtiError::RTIinternalError(format!("raw TCP bench: {e}"));
-    let listener = TcpListener::bind("127.0.0.1:0").map_err(io)?;
-    let addr = listener.local_addr().map_err(io)?;
-    let pings = cfg.pings;
-    let echo = std::thread::spawn(move || -> std::io::Result<()> {
-        let (mut s, _) = listener.accept()?;
-        s.set_nodelay(true)?;
-        let mut buf = [0u8; 100];
-        for _ in 0..pings {
-            s.read_exact(&mut buf)?;
-            s.write_all(&buf)?;
-        }
-        Ok(())
-    });
-    let mut s = TcpStream::connect(addr).map_err(io)?;
-    s.set_nodelay(true).map_err(io)?;
-    s.set_read_timeout(Some(Duration::from_secs(5))).map_err(io)?;
-    let mut buf = [7u8; 100];
-    let mut samples = Vec::with_capacity(pings);
-    for _ in 0..pings {
-        let t0 = Instant::now();
-        s.write_all(&buf).map_err(io)?;
-        s.read_exact(&mut buf).map_err(io)?;
-        samples.push(t0.elapsed().as_secs_f64() * 1e6);
-    }
-    echo.join().map_err(|_| RtiError::RTIinternalError("raw echo thread panicked".into()))?.map_err(io)?;
-    Ok(stats("raw tcp", samples))
-}
-
-/// The in-memory floor: the same payloads through a bare queue, no RTI.
-fn raw_queue_throughput(cfg: &BenchConfig, payload: usize) -> Throughput {
-    let bytes = Bytes::from(vec![0xA5u8; payload]);
-    let mut q: std::collections::VecDeque<Vec<(AttributeHandle, Bytes)>> = std::collections::VecDeque::new();
-    let mut got = 0u64;
-    let start = Instant::now();
-    for _ in 0..cfg.loops {
-        for _ in 0..cfg.objects {
-            q.push_back(vec![(AttributeHandle(0), bytes.clone())]);
-        }
-        while let Some(v) = q.pop_front() {
-            got += std::hint::black_box(v).len() as u64;
-        }
-    }
-    Throughput { transport: "raw queue", payload, reflections: got, seconds: start.elapsed().as_secs_f64() }
-}
-
-/// The TCP floor: length-prefixed messages of the payload size streamed over loopback,
-/// written in the same 64 KiB batches the client uses.
-fn raw_tcp_throughput(cfg: &BenchConfig, payload: usize) -> Result<Throughput, RtiError> {
-    let io = |e: std::io::Error| RtiError::RTIinternalError(format!("raw TCP bench: {e}"));
-    let listener = TcpListener::bind("127.0.0.1:0").map_err(io)?;
-    let addr = listener.local_addr().map_err(io)?;
-    let count = (cfg.tcp_loops * cfg.objects) as u64;
-    let frame = payload + 4;
-    let sink = std::thread::spawn(move || -> std::io::Result<(u64, Instant)> {
-        let (mut s, _) = listener.accept()?;
-        let mut buf = vec![0u8; 256 * 1024];
-        let mut total = 0u64;
-        let want = count * frame as u64;
-        while total < want {
-            let n = s.read(&mut buf)?;
-            if n == 0 {
-                break;
-            }
-            total += n as u64;
-        }
-        Ok((total / frame as u64, Instant::now()))
-    });
-    let mut s = TcpStream::connect(addr).map_err(io)?;
-    s.set_nodelay(true).map_err(io)?;
-    let mut msg = (payload as u32).to_be_bytes().to_vec();
-    msg.extend(std::iter::repeat_n(0xA5u8, payload));
-    let mut out = Vec::with_capacity(128 * 1024);
-    let start = Instant::now();
-    for _ in 0..count {
-        out.extend_from_slice(&msg);
-        if out.len() >= 64 * 1024 {
-            s.write_all(&out).map_err(io)?;
-            out.clear();
-        }
-    }
-    s.write_all(&out).map_err(io)?;
-    let (got, end) =
-        sink.join().map_err(|_| RtiError::RTIinternalError("raw sink panicked".into()))?.map_err(io)?;
-    Ok(Throughput {
-        transport: "raw tcp",
-        payload,
-        reflections: got,
-        seconds: end.duration_since(start).as_secs_f64(),
-    })
-}
-
 /// Runs the configured measurements (what `cb3a bench rti` prints).
 pub fn run_hperf(cfg: &BenchConfig) -> Result<BenchReport, RtiError> {
     let mut report = BenchReport::default();
     if cfg.in_process {
         for &p in &cfg.payloads {
             report.throughput.push(inproc_throughput(cfg, p)?);
-            report.floors.push(raw_queue_throughput(cfg, p));
+            report.floors.push(floors::raw_queue_throughput(cfg, p));
         }
         report.latency.push(inproc_latency(cfg)?);
     }
     if cfg.tcp {
         for &p in &cfg.payloads {
             report.throughput.push(tcp_throughput(cfg, p)?);
-            report.floors.push(raw_tcp_throughput(cfg, p)?);
+            report.floors.push(floors::raw_tcp_throughput(cfg, p)?);
         }
-        report.raw_tcp = Some(raw_tcp_latency(cfg)?);
+        report.raw_tcp = Some(floors::raw_tcp_latency(cfg)?);
+        report.raw_relay = Some(floors::raw_relay_latency(cfg)?);
         report.latency.push(tcp_latency(cfg)?);
     }
     Ok(report)
@@ -489,8 +416,9 @@ mod tests {
         assert_eq!(r.throughput[1].reflections, 12);
         assert!(r.latency.iter().all(|l| l.samples == 5));
         assert_eq!(r.raw_tcp.as_ref().map(|l| l.samples), Some(5));
+        assert_eq!(r.raw_relay.as_ref().map(|l| l.samples), Some(5));
         let text = r.to_string();
-        assert!(text.contains("x raw TCP"), "{text}");
+        assert!(text.contains("x raw TCP") && text.contains("x raw relay"), "{text}");
         assert!(text.contains("of raw tcp") && text.contains("of raw queue"), "{text}");
         assert_eq!(r.floors.len(), 2);
         assert!(r.floors.iter().all(|f| f.reflections > 0));
