@@ -243,9 +243,9 @@ fn setup(local: &Endpoint, remote: &Endpoint, federation: &str, objects: usize) 
     Ok(Roles { sender, receiver, objects, attr, ping, ack, param, ack_param })
 }
 
-/// Untimed loops run before an in-memory measurement, so that the first payload's row
-/// does not also pay for cold caches, first-touch page faults and queue growth (without
-/// them, whichever row ran first read about 15% low against the same floor).
+/// Untimed loops run before an in-memory measurement (RTI and floor alike), so that a
+/// row's figure does not include one-off costs: first-touch page faults, queue growth,
+/// cold caches. The timed loops then measure the steady state that a long mission sees.
 fn warm_up_loops(cfg: &BenchConfig) -> usize {
     (cfg.loops / 10).max(1)
 }
@@ -391,8 +391,8 @@ pub fn run_hperf(cfg: &BenchConfig) -> Result<BenchReport, RtiError> {
             report.floors.push(floors::raw_tcp_throughput(cfg, p)?);
         }
         report.raw_tcp = Some(floors::raw_tcp_latency(cfg)?);
-        report.raw_relay = Some(floors::raw_relay_latency(cfg)?);
         report.latency.push(tcp_latency(cfg)?);
+        report.raw_relay = Some(floors::raw_relay_latency(cfg)?);
     }
     Ok(report)
 }
