@@ -7,7 +7,7 @@
 
 use std::path::PathBuf;
 
-use cb3a_federates::messages::{interactions, objects, types};
+use cb3a_federates::messages::{ClassKind, MessageKind, interactions, objects, types};
 use cb3a_fom::ObjectModel;
 use cb3a_fom::codec::{HlaCodec, TypeCodec, Value};
 use cb3a_fom::typed::{HlaAttributeUpdate, HlaInteractionClass, HlaObjectClass};
@@ -202,4 +202,69 @@ fn both_sides_reject_every_truncation_of_a_waypoint() {
     long.push(0);
     assert!(codec.decode(&long).is_err(), "TypeCodec accepted a trailing byte");
     assert!(types::Waypoint::from_hla_bytes(&long).is_err(), "generated accepted a trailing byte");
+}
+
+/// The datatype of field `index` of a message kind, from the model.
+fn field_datatype(model: &ObjectModel, kind: MessageKind, index: usize) -> String {
+    let name = kind.field_names()[index];
+    match kind.class_kind() {
+        ClassKind::Object => attribute_datatype(model, kind.fom_class(), name),
+        ClassKind::Interaction => parameter_datatype(model, kind.fom_class(), name),
+    }
+}
+
+/// Byte strings worth trying for a field: random ones around the datatype's size, and the
+/// field's real encoding with a byte or two changed.
+fn candidates(rng: &mut ChaCha8Rng, valid: &[u8], min_size: usize) -> Vec<Vec<u8>> {
+    let mut out = Vec::new();
+    for len in [0, min_size.saturating_sub(1), min_size, min_size + 1, rng.random_range(0..64)] {
+        out.push((0..len).map(|_| rng.random::<u8>()).collect());
+    }
+    for _ in 0..4 {
+        let mut b = valid.to_vec();
+        if !b.is_empty() {
+            for _ in 0..rng.random_range(1..3) {
+                let at = rng.random_range(0..b.len());
+                b[at] = rng.random();
+            }
+        }
+        out.push(b);
+    }
+    out
+}
+
+#[test]
+fn generated_and_dynamic_decoders_agree_on_garbage_for_every_field_of_every_message() {
+    let model = uavsim();
+    let mut rng = ChaCha8Rng::seed_from_u64(0xbad);
+    let mut checked = 0;
+    for &kind in MessageKind::ALL {
+        let mut defaults = Vec::new();
+        kind.decode(&[], None).unwrap().encode(&mut defaults);
+        for (index, valid) in &defaults {
+            let datatype = field_datatype(&model, kind, *index);
+            let codec = TypeCodec::new(&model, &datatype).unwrap();
+            for _ in 0..40 {
+                for bytes in candidates(&mut rng, valid, codec.min_encoded_size()) {
+                    let generated = kind.decode(&[(*index, &bytes)], None);
+                    let dynamic = codec.decode(&bytes);
+                    let what =
+                        format!("{kind:?}.{} ({datatype}) from {bytes:02x?}", kind.field_names()[*index]);
+                    match (generated, dynamic) {
+                        (Ok(message), Ok(value)) => {
+                            // Compare re-encodings, not values: NaN payloads survive, NaN != NaN.
+                            let mut wire = Vec::new();
+                            message.encode(&mut wire);
+                            let field = wire.iter().find(|(i, _)| i == index).map(|(_, b)| b.clone());
+                            assert_eq!(field, Some(codec.encode(&value).unwrap()), "{what}");
+                        }
+                        (Err(_), Err(_)) => {}
+                        (g, d) => panic!("{what}: generated {g:?}, dynamic {d:?}"),
+                    }
+                    checked += 1;
+                }
+            }
+        }
+    }
+    assert!(checked > 10_000, "only {checked} byte strings tried");
 }
