@@ -288,6 +288,15 @@ impl Scenario {
                 return Err(self.invalid(&format!("plan[{i}].speed"), "must be a positive finite number"));
             }
         }
+        // Checked here rather than left to `FlightPlan::new` so the error names the entry.
+        for (i, w) in self.plan.iter().enumerate() {
+            if let Some(first) = self.plan[..i].iter().position(|o| o.id == w.id) {
+                return Err(self.invalid(
+                    &format!("plan[{i}].id"),
+                    format!("waypoint id {} is already used by plan[{first}]", w.id),
+                ));
+            }
+        }
         self.flight_plan().map_err(|e| self.invalid("plan", e.to_string()))?;
         for (i, a) in self.gcs.iter().enumerate() {
             if !(a.at >= 0.0 && a.at.is_finite()) {
