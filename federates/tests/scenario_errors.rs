@@ -89,8 +89,9 @@ fn a_survey_waypoint_without_start_names_that_waypoint() {
 fn a_duplicate_waypoint_id_names_the_plan_and_the_id() {
     let text = edit("id = 3", "id = 2");
     let (field, message) = invalid_field(parse(&text));
-    assert!(field.starts_with("plan"), "{field}");
-    assert!(message.contains("waypoint id 2"), "{message}");
+    // The third entry repeats the second's id.
+    assert_eq!(field, "plan[2].id");
+    assert!(message.contains("waypoint id 2") && message.contains("plan[1]"), "{message}");
 }
 
 #[test]
