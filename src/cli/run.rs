@@ -48,7 +48,7 @@ pub struct Overrides {
 
 #[derive(Debug, Args)]
 pub struct RunArgs {
-    /// Scenario file (see federations/README.md).
+    /// Scenario file (every field is documented in federations/reference.toml).
     pub scenario: PathBuf,
     #[command(flatten)]
     pub overrides: Overrides,
@@ -100,17 +100,25 @@ pub fn run(args: RunArgs) -> Result<ExitCode, CliError> {
         None => None,
     };
     let quiet = args.quiet;
+    // The log callback cannot fail the run; the first write error is kept and reported after
+    // it, so a full disk never passes for a complete log.
+    let mut json_error: Option<std::io::Error> = None;
     let mut print = |line: &LogLine| {
         if !quiet {
             println!("{:>10}  {:<10} {}", line.time.to_string(), line.source, line.text);
         }
-        if let (Some(w), Some(j)) = (json.as_mut(), &line.json) {
-            let _ = writeln!(w, "{j}");
+        if let (Some(w), Some(j), None) = (json.as_mut(), &line.json, &json_error) {
+            json_error = writeln!(w, "{j}").err();
         }
     };
     println!("scenario {} ({}), seed {}", scenario.name, scenario.path.display(), scenario.seed);
     let options = RunOptions { on_log: Some(&mut print), inject: Some(&mut inject), ..Default::default() };
     let report = runner::run(&scenario, components, options)?;
+    if let (Some(path), Some(w)) = (&args.log_json, json.as_mut()) {
+        if let Some(e) = json_error.take().or_else(|| w.flush().err()) {
+            return Err(CliError::Other(format!("{}: cannot write the JSON log: {e}", path.display())));
+        }
+    }
     let speed = report.end_time.as_secs_f64() / report.wall_time.as_secs_f64().max(1e-9);
     println!(
         "ran {} steps ({} simulated) in {:.2?}: {:.0}x real time",
@@ -149,7 +157,9 @@ fn console_commands() -> std::sync::mpsc::Receiver<Message> {
                 "abort" => Message::OperatorOverride(interactions::OperatorOverride {
                     command: types::OverrideCommandEnum::Abort,
                 }),
-                "fail" => Message::CriticalFailure(interactions::CriticalFailure { reason: rest.to_string() }),
+                "fail" => {
+                    Message::CriticalFailure(interactions::CriticalFailure { reason: rest.to_string() })
+                }
                 "" => continue,
                 other => {
                     eprintln!("operator: unknown command {other:?} (launch, home, abort, fail <reason>)");
@@ -179,6 +189,11 @@ pub struct FederateArgs {
 /// central`) first, then one `cb3a federate NAME --scenario FILE --rti tcp://ADDR` per
 /// component, on any machines that reach the server.
 pub fn federate(args: FederateArgs) -> Result<ExitCode, CliError> {
+    // Checked before anything runs: an unknown name would otherwise join no component and
+    // idle to run.max_time, then exit as if it had done its job.
+    if !cb3a_federates::components::NAMES.contains(&args.name.as_str()) {
+        return Err(cb3a_federates::components::BuildError::Unknown { name: args.name }.into());
+    }
     let scenario = load(&args.scenario, &args.overrides)?;
     let all = cb3a_federates::components::build(&scenario)?;
     let name = args.name.clone();
@@ -195,4 +210,20 @@ pub fn federate(args: FederateArgs) -> Result<ExitCode, CliError> {
         println!("outcome: {o}");
     }
     Ok(ExitCode::SUCCESS)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_unknown_component_name_is_refused_before_anything_runs() {
+        let args = FederateArgs {
+            name: "autopliot".into(),
+            scenario: PathBuf::from("no/such/scenario.toml"),
+            overrides: Overrides { middleware: None, rti: None, ipc: None, seed: None },
+        };
+        let err = federate(args).err().map(|e| e.to_string()).unwrap_or_default();
+        assert!(err.contains("\"autopliot\"") && err.contains("autopilot"), "{err}");
+    }
 }
