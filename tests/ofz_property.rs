@@ -67,7 +67,8 @@ fn field(seed: u64) -> String {
         writeln!(s, "[[world.obstacles]]\nid = {id}\nname = \"obstacle {id}\"").unwrap();
         if rng.random_bool(0.6) {
             let radius = rng.random_range(3.0..20.0);
-            writeln!(s, "kind = \"cylinder\"\ncentre = {centre:?}\nradius = {radius}\nheight = {height}").unwrap();
+            writeln!(s, "kind = \"cylinder\"\ncentre = {centre:?}\nradius = {radius}\nheight = {height}")
+                .unwrap();
         } else {
             let half = [rng.random_range(5.0..40.0), rng.random_range(5.0..40.0)];
             let yaw = rng.random_range(0.0..180.0);
@@ -96,6 +97,8 @@ struct Tally {
     orbits: u32,
     leg_done: u32,
     min_clearance: f64,
+    /// Seed and obstacle id of the closest approach.
+    closest: (u64, u32),
 }
 
 /// Flies the fields of `seeds`; panics with the seed and the scenario on any collision.
@@ -103,7 +106,8 @@ fn fly(seeds: std::ops::Range<u64>) -> Tally {
     let mut t = Tally { min_clearance: f64::INFINITY, ..Default::default() };
     for seed in seeds {
         let text = field(seed);
-        let scenario = Scenario::parse(&text, Path::new("ofz.toml")).unwrap_or_else(|e| panic!("{e}\n{text}"));
+        let scenario =
+            Scenario::parse(&text, Path::new("ofz.toml")).unwrap_or_else(|e| panic!("{e}\n{text}"));
         let parts = components::build(&scenario).unwrap();
         let report = runner::run(&scenario, parts, RunOptions::default()).unwrap();
         let find = |name: &str| report.components.iter().find(|c| c.name() == name).unwrap().as_any();
@@ -116,9 +120,13 @@ fn fly(seeds: std::ops::Range<u64>) -> Tally {
         let radius = ac.aircraft().params().collision_radius;
         for (id, d) in ac.min_clearance() {
             assert!(*d > radius, "seed {seed}: obstacle {id} at {d:.2} m\n{text}");
-            t.min_clearance = t.min_clearance.min(*d);
+            if *d < t.min_clearance {
+                t.min_clearance = *d;
+                t.closest = (seed, *id);
+            }
         }
-        let orbits = sbed.state_log().iter().filter(|r| r.entered.iter().any(|s| s == "Orbit")).count() as u32;
+        let orbits =
+            sbed.state_log().iter().filter(|r| r.entered.iter().any(|s| s == "Orbit")).count() as u32;
         t.runs += 1;
         t.orbits += orbits;
         t.with_orbit += u32::from(orbits > 0);

@@ -103,6 +103,24 @@ fn max_cross_track(
     pts.iter().map(|p| (p.east - track_east).abs()).fold(0.0, f64::max)
 }
 
+/// Seconds after `after` from which the aircraft stays within `tol` metres of the track
+/// `east = track_east` until `until`; `None` if it never settles.
+fn settle_time(
+    trajectory: &[TrajectoryPoint],
+    after: f64,
+    until: f64,
+    track_east: f64,
+    tol: f64,
+) -> Option<f64> {
+    let window: Vec<_> =
+        trajectory.iter().filter(|p| (after..=until).contains(&p.time.as_secs_f64())).collect();
+    let last_out = window.iter().rposition(|p| (p.east - track_east).abs() >= tol);
+    match last_out {
+        None => Some(0.0),
+        Some(i) => window.get(i + 1).map(|p| p.time.as_secs_f64() - after),
+    }
+}
+
 /// The time the aircraft first comes within `r` metres (horizontally) of (east, north).
 fn first_near(trajectory: &[TrajectoryPoint], east: f64, north: f64, r: f64) -> Option<f64> {
     trajectory.iter().find(|p| (p.east - east).hypot(p.north - north) < r).map(|p| p.time.as_secs_f64())
@@ -178,7 +196,8 @@ fn scenario_2_planner_climbs_over_groups_1_and_2_and_sbed_orbits_over_group_3() 
     let ac = aircraft(&report);
     let trajectory = ac.trajectory();
     for (north, top, group) in [(2410.0, 90.0, 1), (4000.0, 90.0, 2)] {
-        let over: Vec<_> = trajectory.iter().filter(|p| (p.north - north).abs() < 20.0 && p.east.abs() < 40.0).collect();
+        let over: Vec<_> =
+            trajectory.iter().filter(|p| (p.north - north).abs() < 20.0 && p.east.abs() < 40.0).collect();
         assert!(!over.is_empty(), "never passed group {group}");
         assert!(over.iter().all(|p| p.up > top + 5.0), "passed group {group} below its top + 5 m");
     }
@@ -198,13 +217,15 @@ fn scenario_2_planner_climbs_over_groups_1_and_2_and_sbed_orbits_over_group_3() 
     assert!(!over_3.is_empty() && over_3.iter().all(|p| p.up > 140.0), "did not fly over group 3");
     clear_of_all(&report, 10.0);
     let leg_end = first_near(trajectory, 0.0, 5600.0, 35.0).unwrap();
+    let settle = settle_time(trajectory, orbit_out, leg_end, 0.0, 15.0).unwrap();
+    assert!(settle < 45.0, "back within 15 m of the track only {settle:.1} s after the orbit");
     let xte = max_cross_track(trajectory, (orbit_out + 45.0, leg_end), 0.0, (1250.0, 5560.0));
-    assert!(xte < 15.0, "cross-track error {xte:.1} m from 45 s after the orbit to the leg end");
+    assert!(xte < 5.0, "cross-track error {xte:.1} m from 45 s after the orbit to the leg end");
     let before = max_cross_track(trajectory, (0.0, orbit_in), 0.0, (1250.0, 5560.0));
     assert!(before < 15.0, "cross-track error {before:.1} m before the orbit (planner legs)");
     eprintln!(
         "scenario 2: updateRoute at {accepted:?}; orbit {orbit_in:.2}..{orbit_out:.2} s; clearance {:?}; \
-         xte before orbit {before:.1} m, from 45 s after it {xte:.1} m",
+         xte before orbit {before:.1} m; within 15 m {settle:.1} s after it, then at most {xte:.1} m",
         ac.min_clearance()
     );
 }
@@ -262,10 +283,12 @@ fn check_scenario_4(report: &RunReport) -> (f64, f64, f64) {
     // ... clear of every tower, and went on along the original track.
     clear_of_all(report, 10.0);
     let leg_end = first_near(trajectory, 0.0, 3400.0, 35.0).unwrap();
+    let settle = settle_time(trajectory, orbit_out, leg_end, 0.0, 15.0).unwrap();
+    assert!(settle < 40.0, "back within 15 m of the track only {settle:.1} s after the orbit");
     let xte = max_cross_track(trajectory, (orbit_out + 40.0, leg_end), 0.0, (1250.0, 3360.0));
-    assert!(xte < 15.0, "cross-track error {xte:.1} m from 40 s after the orbit to the leg end");
+    assert!(xte < 5.0, "cross-track error {xte:.1} m from 40 s after the orbit to the leg end");
     let min = ac.min_clearance().values().copied().fold(f64::INFINITY, f64::min);
-    (orbit_out - orbit_in, xte, min)
+    (orbit_out - orbit_in, settle, min)
 }
 
 /// The deliveries grouped by step and receiver, each receiver's messages in arrival order.
@@ -284,7 +307,7 @@ fn scenario_4_inverted_v_with_the_orbit_climbs_over_and_completes_on_rti_and_ipc
     ipc.run.middleware = Middleware::Ipc;
     let a = run(&rti, true);
     let b = run(&ipc, true);
-    let (orbit_s, xte, min) = check_scenario_4(&a);
+    let (orbit_s, settle, min) = check_scenario_4(&a);
     check_scenario_4(&b);
     assert_eq!(a.outcome, b.outcome);
     // Issue 4: the same inputs give the same message sequence on both middlewares. Each
@@ -300,7 +323,8 @@ fn scenario_4_inverted_v_with_the_orbit_climbs_over_and_completes_on_rti_and_ipc
     }
     assert_eq!(aircraft(&a).trajectory(), aircraft(&b).trajectory());
     eprintln!(
-        "scenario 4: orbit {orbit_s:.1} s; min clearance {min:.1} m; xte {xte:.1} m; {} deliveries; \
+        "scenario 4: orbit {orbit_s:.1} s; min clearance {min:.1} m; within 15 m of the track {settle:.1} s \
+         after the orbit; {} deliveries; \
          RTI {:?}, IPC {:?}",
         a_seq.len(),
         a.wall_time,
@@ -340,11 +364,13 @@ fn scenario_5_the_leg_end_waypoint_reached_during_the_orbit_does_not_break_it() 
     // The second leg (east 400, southward) is flown on its track.
     let trajectory = aircraft(&report).trajectory();
     let leg_3_end = first_near(trajectory, 400.0, 1200.0, 35.0).unwrap();
+    let settle = settle_time(trajectory, orbit_out, leg_3_end, 400.0, 15.0).unwrap();
+    assert!(settle < 60.0, "on the next leg's track only {settle:.1} s after the orbit");
     let xte = max_cross_track(trajectory, (orbit_out + 60.0, leg_3_end), 400.0, (1240.0, 2900.0));
-    assert!(xte < 15.0, "cross-track error {xte:.1} m on the next leg");
+    assert!(xte < 5.0, "cross-track error {xte:.1} m on the next leg");
     eprintln!(
         "scenario 5: orbit {orbit_in:.2}..{orbit_out:.2} s, leg end reached at {reached_at:.2} s; \
-         clearance {:?}; next-leg xte {xte:.1} m",
+         clearance {:?}; on the next leg's track {settle:.1} s after the orbit, then at most {xte:.1} m",
         aircraft(&report).min_clearance()
     );
 }
