@@ -11,7 +11,9 @@ use std::time::{Duration, Instant};
 use crate::component::{Component, LogLine, Outcome, SimTime};
 use crate::messages::Message;
 use crate::scenario::{Middleware, Scenario};
-use crate::wrapper::{Declaration, FederationInfo, IpcWrapper, RtiWrapper, Tick, Wrapper, WrapperError};
+use crate::wrapper::{
+    Declaration, EndReason, FederationInfo, IpcWrapper, RtiWrapper, Tick, Wrapper, WrapperError,
+};
 
 /// The UAVSim FOM, built into the binary so a run needs no file but the scenario.
 pub const UAVSIM_FOM: &str = include_str!("../../federations/uavsim/UAVSim.xml");
@@ -29,10 +31,24 @@ pub enum RunError {
     Stalled { at: SimTime, waiting: String, timeout: Duration },
 }
 
+/// Why a run stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RunEnd {
+    /// A component (the ground station) reported the mission outcome.
+    Outcome,
+    /// `run.max_time` was reached first.
+    MaxTime,
+    /// Separate processes: the mission ended (seen through MissionEvent).
+    MissionOver,
+    /// Separate processes: a member left before the mission was over.
+    MemberLeft,
+}
+
 /// What a finished run produced.
 pub struct RunReport {
-    /// `None` when the run hit `run.max_time` first.
+    /// `None` when the run hit `run.max_time` first, or in a process without the ground station.
     pub outcome: Option<Outcome>,
+    pub end: RunEnd,
     pub end_time: SimTime,
     pub steps: u64,
     /// Every log line, in order.
@@ -48,6 +64,7 @@ impl std::fmt::Debug for RunReport {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("RunReport")
             .field("outcome", &self.outcome)
+            .field("end", &self.end)
             .field("end_time", &self.end_time)
             .field("steps", &self.steps)
             .field("log_lines", &self.log.len())
@@ -147,6 +164,7 @@ fn run_with(
         members: declarations.clone(),
         fom_name: "UAVSim.xml".into(),
         fom_xml: UAVSIM_FOM.to_string(),
+        separate_processes: local.is_some(),
     };
     let mut members = Vec::with_capacity(components.len());
     for (component, decl) in components.into_iter().zip(&declarations) {
@@ -161,15 +179,20 @@ fn run_with(
     let mut log = Vec::new();
     let mut deliveries = Vec::new();
     let mut outcome = None;
+    let mut end = RunEnd::MaxTime;
     let max_steps = (scenario.run.max_time / scenario.run.step).ceil() as u64;
     let mut k: u64 = 0;
     while k <= max_steps {
         let now = SimTime(step.micros() * k as i64);
-        if deliver_all(&mut members, now, options.record_deliveries.then_some(&mut deliveries))?
-            == Tick::Ended
-        {
-            tracing::info!(at = %now, "a member left the federation; the run ends");
-            break;
+        let mut last_step = false;
+        match deliver_all(&mut members, now, options.record_deliveries.then_some(&mut deliveries))? {
+            Tick::Ended(EndReason::MemberLeft) => {
+                tracing::warn!(at = %now, "a member left the federation before the mission was over; stopping");
+                end = RunEnd::MemberLeft;
+                break;
+            }
+            Tick::Ended(EndReason::MissionOver) => last_step = true,
+            Tick::Ready | Tick::Pending => {}
         }
         let injected = options.inject.as_mut().map(|f| f(now)).unwrap_or_default();
         for (target, msg) in injected {
@@ -194,6 +217,11 @@ fn run_with(
         }
         if let Some(o) = members.iter().find_map(|m| m.component.outcome()) {
             outcome = Some(o);
+            end = RunEnd::Outcome;
+            break;
+        }
+        if last_step {
+            end = RunEnd::MissionOver;
             break;
         }
         if scenario.run.pacing > 0.0 {
@@ -212,6 +240,7 @@ fn run_with(
     }
     Ok(RunReport {
         outcome,
+        end,
         end_time,
         steps: k,
         log,
@@ -252,7 +281,7 @@ fn deliver_all(
                     last_progress = Instant::now();
                 }
                 Tick::Pending => all_ready = false,
-                Tick::Ended => return Ok(Tick::Ended),
+                Tick::Ended(reason) => return Ok(Tick::Ended(reason)),
             }
         }
         if all_ready {

@@ -2,7 +2,8 @@
 //!
 //! `federations/README.md` documents the format and `federations/reference.toml` is the
 //! fully commented reference file. Unknown keys are errors, so a typo never passes as a
-//! default; every error names the file, line and field.
+//! default. Every error names the file; syntax and type errors give the line and column,
+//! consistency errors the field (`plan[2].start`).
 
 use std::path::{Path, PathBuf};
 
@@ -264,6 +265,17 @@ impl Scenario {
         finite("launch.east", self.launch.east)?;
         finite("launch.north", self.launch.north)?;
         finite("launch.heading", self.launch.heading)?;
+        for name in self.run.wrappers.keys() {
+            if !crate::components::NAMES.contains(&name.as_str()) {
+                return Err(self.invalid(
+                    &format!("run.wrappers.{name}"),
+                    format!(
+                        "no component is called {name:?}; the components are {}",
+                        crate::components::NAMES.join(", ")
+                    ),
+                ));
+            }
+        }
         if self.plan.is_empty() {
             return Err(self.invalid("plan", "a mission needs at least one waypoint"));
         }

@@ -40,7 +40,10 @@ pub fn run(cmd: FomCommand) -> Result<ExitCode, CliError> {
             let model = cb3a_fom::load_modules(&files)?;
             let opts = cb3a_codegen::Options { docs: !no_docs };
             let generated = cb3a_codegen::generate(&model, &opts)?;
-            for warning in generated.warnings.iter().chain(&generated.notes) {
+            // The standard MIM's own clashes (HLAadjust under two parents...) are the same
+            // for every FOM; show only what the user's modules caused.
+            let own = generated.warnings.iter().filter(|w| !w.contains(".HLAmanager."));
+            for warning in own.chain(&generated.notes) {
                 eprintln!("note: {warning}");
             }
             match output {

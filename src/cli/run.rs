@@ -209,7 +209,20 @@ pub fn federate(args: FederateArgs) -> Result<ExitCode, CliError> {
     if let Some(o) = &report.outcome {
         println!("outcome: {o}");
     }
-    Ok(ExitCode::SUCCESS)
+    match report.end {
+        runner::RunEnd::MemberLeft => {
+            eprintln!("{name}: a member left the federation before the mission was over");
+            Ok(ExitCode::from(4))
+        }
+        runner::RunEnd::MaxTime => {
+            eprintln!(
+                "{name}: stopped at run.max_time = {} s before the mission was over",
+                scenario.run.max_time
+            );
+            Ok(ExitCode::from(3))
+        }
+        runner::RunEnd::Outcome | runner::RunEnd::MissionOver => Ok(ExitCode::SUCCESS),
+    }
 }
 
 #[cfg(test)]

@@ -220,8 +220,13 @@ impl Connected {
             while let Some(raw) = self.module.take_message() {
                 got = true;
                 let Some(&kind) = self.by_name.get(&raw.name) else { continue };
-                let value = raw.value().map_err(|e| self.component_err(e))?;
-                self.file_envelope(kind, &value)?;
+                let filed = match raw.value() {
+                    Ok(value) => self.file_envelope(kind, &value),
+                    Err(e) => Err(format!("{kind:?} envelope does not unmarshal: {e}")),
+                };
+                if let Err(what) = filed {
+                    tracing::warn!(component = %self.me.component, "dropped {what}");
+                }
             }
             if !got {
                 return Ok(());
@@ -229,11 +234,10 @@ impl Connected {
         }
     }
 
-    fn file_envelope(&mut self, kind: MessageKind, value: &Value) -> Result<(), WrapperError> {
-        let bad = |what: &str| WrapperError::Protocol {
-            component: self.me.component.clone(),
-            what: format!("{kind:?} envelope: {what}"),
-        };
+    /// Files one envelope; an envelope or message that does not parse is dropped with a
+    /// warning (a peer's bad message costs that message, not the mission).
+    fn file_envelope(&mut self, kind: MessageKind, value: &Value) -> Result<(), String> {
+        let bad = |what: &str| format!("{kind:?} envelope: {what}");
         let Value::Struct(parts) = value else { return Err(bad("not a struct")) };
         let (Some(sender), Some(step), Some(Value::Array(msgs))) =
             (parts.first().and_then(int), parts.get(1).and_then(int), parts.get(3))
@@ -244,8 +248,7 @@ impl Connected {
         if sender == self.me.index {
             return Ok(()); // our own publication (IPC delivers to every subscriber)
         }
-        let inbox = self.inbox.entry(if step == UNSTEPPED { i64::MIN } else { step }).or_default();
-        inbox.envelopes += 1;
+        let mut decoded = Vec::with_capacity(msgs.len());
         for m in msgs {
             let Value::Struct(mp) = m else { return Err(bad("message not a struct")) };
             let (Some(seq), Some(Value::Array(fields))) = (mp.first().and_then(int), mp.get(2)) else {
@@ -262,13 +265,19 @@ impl Connected {
                 owned.push((index, bytes.ok_or_else(|| bad("field byte out of range"))?));
             }
             let pairs: Vec<(usize, &[u8])> = owned.iter().map(|(i, b)| (*i, b.as_slice())).collect();
-            let msg = kind.decode(&pairs, None).map_err(|source| WrapperError::Decode {
-                component: self.me.component.clone(),
-                kind,
-                source,
-            })?;
-            inbox.messages.push((sender, seq, msg));
+            match kind.decode(&pairs, None) {
+                Ok(msg) => decoded.push((sender, seq, msg)),
+                Err(error) => tracing::warn!(
+                    component = %self.me.component, ?kind, sender, %error,
+                    "dropped a message that does not decode"
+                ),
+            }
         }
+        // The envelope counts once it parsed, so the step completes even if a message in
+        // it was dropped.
+        let inbox = self.inbox.entry(if step == UNSTEPPED { i64::MIN } else { step }).or_default();
+        inbox.envelopes += 1;
+        inbox.messages.extend(decoded);
         Ok(())
     }
 }

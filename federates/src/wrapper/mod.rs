@@ -45,6 +45,9 @@ pub struct FederationInfo {
     /// The FOM text and its file name, for creating the federation execution.
     pub fom_name: String,
     pub fom_xml: String,
+    /// Members run in separate processes: each wrapper watches for the end of the mission
+    /// (MissionEvent Shutdown/Crashed) and for members that leave, and ends the run.
+    pub separate_processes: bool,
 }
 
 impl FederationInfo {
@@ -62,9 +65,17 @@ pub enum Tick {
     /// Still waiting for the middleware (grant, other members' messages, or members that
     /// have not joined yet).
     Pending,
-    /// A member left the federation: the run is over for everyone (separate-process runs
-    /// end this way when the ground station resigns with the outcome).
-    Ended,
+    /// The run is over for this component: see [`EndReason`].
+    Ended(EndReason),
+}
+
+/// Why a wrapper ended a run (separate-process runs only; one process ends on the outcome).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EndReason {
+    /// The mission is over (SBED shut down or the aircraft crashed): finish this step, stop.
+    MissionOver,
+    /// A member left the federation before the mission was over (it died or was stopped).
+    MemberLeft,
 }
 
 /// A wrapper could not do what it was asked.
@@ -74,12 +85,6 @@ pub enum WrapperError {
     Rti { component: String, source: cb3a_rti::RtiError },
     #[error("{component}: IPC: {source}")]
     Ipc { component: String, source: cb3a_ipc::IpcError },
-    /// A received message did not decode as its FOM class says.
-    #[error("{component}: received {kind:?} that does not decode: {source}")]
-    Decode { component: String, kind: MessageKind, source: cb3a_fom::codec::DecodeError },
-    /// A received message was not what this federation's protocol expects.
-    #[error("{component}: bad message {what}")]
-    Protocol { component: String, what: String },
     /// A call made before `connect` or after `disconnect`.
     #[error("{component}: not connected")]
     NotConnected { component: String },

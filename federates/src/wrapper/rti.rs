@@ -16,7 +16,7 @@ use cb3a_rti::{
 };
 use prost::bytes::Bytes;
 
-use super::{Declaration, FederationInfo, Tick, Wrapper, WrapperError};
+use super::{Declaration, EndReason, FederationInfo, Tick, Wrapper, WrapperError};
 use crate::component::SimTime;
 use crate::messages::{ClassKind, Message, MessageKind};
 
@@ -66,10 +66,14 @@ struct Joined {
     /// Members the federation has when complete; nobody advances before all have joined.
     expected_members: u32,
     started: bool,
-    ticks: u64,
+    granted_ticks: u64,
+    separate_processes: bool,
+    /// Kinds received only to see the mission end, not delivered to the component.
+    watch_only: Option<MessageKind>,
+    mission_over: bool,
 }
 
-/// How often (in ticks) a running federate checks that nobody has left.
+/// How often (in granted steps) a federate of a separate-process run checks that nobody left.
 const MEMBERSHIP_CHECK_PERIOD: u64 = 64;
 
 /// A wrapper over the RTI, in process (`inproc`) or over TCP (`tcp://HOST:PORT`).
@@ -160,7 +164,12 @@ impl Wrapper for RtiWrapper {
             }
         }
 
-        let mut kinds: Vec<MessageKind> = me.publishes.iter().chain(&me.subscribes).copied().collect();
+        // In separate processes every member watches MissionEvent to stop with the mission.
+        let watch_only = (federation.separate_processes
+            && !me.subscribes.contains(&MessageKind::MissionEvent))
+        .then_some(MessageKind::MissionEvent);
+        let subscribes: Vec<MessageKind> = me.subscribes.iter().copied().chain(watch_only).collect();
+        let mut kinds: Vec<MessageKind> = me.publishes.iter().chain(&subscribes).copied().collect();
         kinds.sort();
         kinds.dedup();
         let mut bindings = BTreeMap::new();
@@ -194,7 +203,7 @@ impl Wrapper for RtiWrapper {
         }
         let mut class_kinds = BTreeMap::new();
         let mut interaction_kinds = BTreeMap::new();
-        for &kind in &me.subscribes {
+        for &kind in &subscribes {
             match bindings.get(&kind) {
                 Some(Binding::Object(b)) => {
                     amb.subscribe_object_class_attributes(b.class, &b.handles).map_err(|e| self.err(e))?;
@@ -234,7 +243,10 @@ impl Wrapper for RtiWrapper {
             federation: federation.name.clone(),
             expected_members: u32::try_from(federation.members.len()).unwrap_or(u32::MAX),
             started: false,
-            ticks: 0,
+            granted_ticks: 0,
+            separate_processes: federation.separate_processes,
+            watch_only,
+            mission_over: false,
         };
         // Discoveries may already have arrived while we were declaring.
         let mut sink = |_m: Message| {};
@@ -269,17 +281,13 @@ impl Wrapper for RtiWrapper {
 
     fn tick(&mut self, until: SimTime, deliver: &mut dyn FnMut(Message)) -> Result<Tick, WrapperError> {
         let j = self.joined()?;
-        j.ticks += 1;
         // Separate processes join at different moments: hold time still until every member
-        // is in (no one may run ahead alone), and end when one has left.
-        if !j.started || j.ticks % MEMBERSHIP_CHECK_PERIOD == 0 {
-            let members = j.members()?;
-            match (j.started, members >= j.expected_members) {
-                (false, false) => return Ok(Tick::Pending),
-                (false, true) => j.started = true,
-                (true, false) => return Ok(Tick::Ended),
-                (true, true) => {}
+        // is in, so no one runs ahead alone.
+        if !j.started {
+            if j.members()? < j.expected_members {
+                return Ok(Tick::Pending);
             }
+            j.started = true;
         }
         let target = LogicalTime(until.micros());
         if j.granted < target && j.requested != Some(target) {
@@ -295,11 +303,36 @@ impl Wrapper for RtiWrapper {
         for cb in callbacks {
             j.on_callback(cb, deliver)?;
         }
-        Ok(if j.granted >= target { Tick::Ready } else { Tick::Pending })
+        if j.granted < target {
+            return Ok(Tick::Pending);
+        }
+        // Only once granted: everyone else has then finished the step before, so the one
+        // that announced the end does not leave while others could mistake it for a death.
+        if j.mission_over {
+            return Ok(Tick::Ended(EndReason::MissionOver));
+        }
+        // Checked only once granted: a member that left after announcing the end of the
+        // mission has its announcement delivered with this grant, so it is not mistaken for
+        // one that died.
+        j.granted_ticks += 1;
+        if j.separate_processes
+            && j.granted_ticks % MEMBERSHIP_CHECK_PERIOD == 0
+            && j.members()? < j.expected_members
+        {
+            return Ok(Tick::Ended(EndReason::MemberLeft));
+        }
+        Ok(Tick::Ready)
     }
 }
 
 impl Joined {
+    fn note_mission_end(&mut self, msg: &Message) {
+        use crate::messages::types::MissionEventEnum as K;
+        if let Message::MissionEvent(e) = msg {
+            self.mission_over |= self.separate_processes && matches!(e.kind, K::Shutdown | K::Crashed);
+        }
+    }
+
     fn members(&mut self) -> Result<u32, WrapperError> {
         let list = self
             .amb
@@ -310,6 +343,9 @@ impl Joined {
 
     fn send(&mut self, msg: &Message, time: Option<LogicalTime>) -> Result<(), WrapperError> {
         let kind = msg.kind();
+        // The RTI does not reflect a federate's own messages: the one announcing the end
+        // of the mission (SBED's shutdown, the aircraft's crash) learns it by sending.
+        self.note_mission_end(msg);
         let component = self.component.clone();
         self.scratch.clear();
         msg.encode(&mut self.scratch);
@@ -351,7 +387,7 @@ impl Joined {
             Callback::RemoveObjectInstance { object, .. } => {
                 self.discovered.remove(&object);
             }
-            Callback::ReflectAttributeValues { object, values, .. } => {
+            Callback::ReflectAttributeValues { object, values, producer, .. } => {
                 let Some((kind, previous)) = self.discovered.get_mut(&object) else {
                     return Ok(()); // an instance of a class we did not subscribe as a message
                 };
@@ -359,27 +395,37 @@ impl Joined {
                 let Some(Binding::Object(b)) = self.bindings.get(&kind) else { return Ok(()) };
                 let pairs: Vec<(usize, &[u8])> =
                     values.iter().filter_map(|(h, v)| b.index_of.get(h).map(|i| (*i, v.as_ref()))).collect();
-                let msg = kind.decode(&pairs, previous.as_ref()).map_err(|source| WrapperError::Decode {
-                    component: self.component.clone(),
-                    kind,
-                    source,
-                })?;
-                *previous = Some(msg.clone());
-                deliver(msg);
+                // A peer's bad update costs that update, not the mission: warn and drop it.
+                match kind.decode(&pairs, previous.as_ref()) {
+                    Ok(msg) => {
+                        *previous = Some(msg.clone());
+                        deliver(msg);
+                    }
+                    Err(error) => tracing::warn!(
+                        component = %self.component, ?kind, %object, %producer, %error,
+                        "dropped an attribute update that does not decode"
+                    ),
+                }
             }
-            Callback::ReceiveInteraction { class, parameters, .. } => {
+            Callback::ReceiveInteraction { class, parameters, producer, .. } => {
                 let Some(&kind) = self.interaction_kinds.get(&class) else { return Ok(()) };
                 let Some(Binding::Interaction(b)) = self.bindings.get(&kind) else { return Ok(()) };
                 let pairs: Vec<(usize, &[u8])> = parameters
                     .iter()
                     .filter_map(|(h, v)| b.index_of.get(h).map(|i| (*i, v.as_ref())))
                     .collect();
-                let msg = kind.decode(&pairs, None).map_err(|source| WrapperError::Decode {
-                    component: self.component.clone(),
-                    kind,
-                    source,
-                })?;
-                deliver(msg);
+                match kind.decode(&pairs, None) {
+                    Ok(msg) => {
+                        self.note_mission_end(&msg);
+                        if self.watch_only != Some(kind) {
+                            deliver(msg);
+                        }
+                    }
+                    Err(error) => tracing::warn!(
+                        component = %self.component, ?kind, %producer, %error,
+                        "dropped an interaction that does not decode"
+                    ),
+                }
             }
             Callback::TimeAdvanceGrant { time } => {
                 self.granted = time;
