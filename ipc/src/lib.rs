@@ -1,12 +1,12 @@
 //! A CMU IPC 3.9.1 wire-compatible publish/subscribe middleware.
 //!
 //! - [`wire`]: frame header and incremental decoder;
-//! - [`format`] and [`value`]: format strings and the packed marshaller;
+//! - [`mod@format`] and [`value`]: format strings and the packed marshaller;
 //! - [`central::CentralCore`]: central as a sans-IO state machine, driven over TCP by
 //!   [`central::start`];
 //! - [`client::Module`]: the blocking client (connect, define, subscribe, publish, listen);
 //! - [`embedded`]: the `"inproc"` address that runs central inside the process;
-//! - [`bench`]: the routed round-trip and throughput benchmark.
+//! - [`mod@bench`]: the routed round-trip and throughput benchmark.
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
 pub mod bench;

@@ -1,7 +1,7 @@
 //! The blocking client module: `IPC_connectModule`, `IPC_defineMsg`, `IPC_subscribe`,
 //! `IPC_publishData`, `IPC_listen`, `IPC_disconnect`, speaking the same frames, in the same
 //! order, as the real 3.9.1 C library (see the replay tests). Socket reads and writes are
-//! in [`io`].
+//! in the private `io` module.
 
 mod io;
 
