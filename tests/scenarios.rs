@@ -169,6 +169,60 @@ fn orbit_triggers(report: &RunReport, at: f64, reach: f64, clearance: f64) -> Ve
 }
 
 #[test]
+fn scenario_1_the_prototypal_mission_flies_every_leg_and_recovers_without_operator_input() {
+    let scenario = load("mission.toml");
+    assert!(scenario.gcs.iter().all(|a| a.command == cb3a_federates::scenario::GcsCommand::Launch));
+    let report = run(&scenario, false);
+    completed(&report);
+    let states = states_entered(&report);
+    assert_in_order(
+        &states,
+        &[
+            "SelfTest",
+            "Ready",
+            "Launch",
+            "FlyRoute",
+            "FlySurvey",
+            "FlySurvey",
+            "FlySurvey",
+            "FlyRoute",
+            "WindEstimationPass",
+            "ReleasePass",
+            "Release",
+            "SystemShutdown",
+        ],
+    );
+    assert!(!states.iter().any(|s| s == "Orbit" || s == "EmergencyRecovery"), "{states:?}");
+    // The accepted waypointReached events, in order: route, the three legs, home, the landing
+    // zone (wind pass), the release point.
+    let reached: Vec<f64> = on_event(&report, "waypointReached")
+        .into_iter()
+        .filter(|r| !r.targets.is_empty())
+        .map(|r| secs(r.time))
+        .collect();
+    assert_eq!(reached.len(), 7, "{reached:?}");
+    // Each survey leg is flown on its track once the turn onto it is done: from 700 m into
+    // the leg (legs 3 and 4 start with a 400 m wide U-turn) to 200 m before its end.
+    let trajectory = aircraft(&report).trajectory();
+    let mut worst = 0.0f64;
+    let legs = [(0.0, (2300.0, 3800.0)), (400.0, (2200.0, 3300.0)), (800.0, (2700.0, 3800.0))];
+    for (k, (east, norths)) in legs.into_iter().enumerate() {
+        let xte = max_cross_track(trajectory, (reached[k], reached[k + 1]), east, norths);
+        assert!(xte < 10.0, "survey leg {} (east {east}): cross-track error {xte:.1} m", k + 2);
+        worst = worst.max(xte);
+    }
+    // Landed under the canopy near the landing zone (0, 0).
+    let end = trajectory.last().unwrap();
+    assert_eq!(end.phase, FlightPhaseEnum::Landed);
+    let miss = end.east.hypot(end.north);
+    assert!(miss < 100.0, "landed {miss:.0} m from the landing zone");
+    eprintln!(
+        "scenario 1: completed at {:?}; survey xte at most {worst:.1} m; landed {miss:.1} m from the zone",
+        report.end_time
+    );
+}
+
+#[test]
 fn scenario_2_planner_climbs_over_groups_1_and_2_and_sbed_orbits_over_group_3() {
     let scenario = load("obstacles.toml");
     let report = run(&scenario, false);
