@@ -1,6 +1,8 @@
 //! Shared by the integration tests: where the FOM corpus is, if anywhere.
 #![allow(dead_code)]
 
+pub mod datatypes;
+
 use std::path::{Path, PathBuf};
 
 /// `$FOM_CORPUS` (relative paths are taken from the workspace root, where CI runs), or
