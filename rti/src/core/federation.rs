@@ -208,12 +208,7 @@ impl Federation {
         on: bool,
     ) -> Result<(), RtiError> {
         self.tables.interaction(class)?;
-        let f = self.fed_mut(h)?;
-        if on {
-            f.published_interactions.insert(class.0);
-        } else {
-            f.published_interactions.remove(&class.0);
-        }
+        set_member(&mut self.fed_mut(h)?.published_interactions, class.0, on);
         Ok(())
     }
 
@@ -224,12 +219,7 @@ impl Federation {
         on: bool,
     ) -> Result<(), RtiError> {
         self.tables.interaction(class)?;
-        let f = self.fed_mut(h)?;
-        if on {
-            f.subscribed_interactions.insert(class.0);
-        } else {
-            f.subscribed_interactions.remove(&class.0);
-        }
+        set_member(&mut self.fed_mut(h)?.subscribed_interactions, class.0, on);
         Ok(())
     }
 
@@ -362,6 +352,15 @@ impl Federation {
             }
         }
         None
+    }
+}
+
+/// Adds `class` to `set` (on) or removes it (off).
+fn set_member(set: &mut BTreeSet<u32>, class: u32, on: bool) {
+    if on {
+        set.insert(class);
+    } else {
+        set.remove(&class);
     }
 }
 
