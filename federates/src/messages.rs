@@ -151,14 +151,6 @@ messages! {
     }
 }
 
-impl MessageKind {
-    /// True when the FOM declares the class (or its attributes) TimeStamp order.
-    /// All UAVSim messages are timestamp ordered, so runs replay exactly.
-    pub fn timestamp_ordered(self) -> bool {
-        true
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
