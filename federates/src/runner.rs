@@ -99,9 +99,15 @@ struct Member {
 fn unique_federation_name(scenario: &Scenario) -> String {
     static RUNS: AtomicU32 = AtomicU32::new(0);
     let n = RUNS.fetch_add(1, Ordering::Relaxed);
+    format!("{}_{}_{n}", federation_name(scenario), std::process::id())
+}
+
+/// The federation every process of a scenario meets in: `UAVSim_<scenario name>`, with
+/// characters that RTI and IPC names should not carry replaced by `_`.
+fn federation_name(scenario: &Scenario) -> String {
     let safe: String =
         scenario.name.chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '_' }).collect();
-    format!("UAVSim_{safe}_{}_{n}", std::process::id())
+    format!("UAVSim_{safe}")
 }
 
 /// The wrapper the scenario names for a component.
@@ -134,9 +140,7 @@ pub fn run_one(
     local: &str,
     options: RunOptions<'_>,
 ) -> Result<RunReport, RunError> {
-    let safe: String =
-        scenario.name.chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '_' }).collect();
-    run_with(scenario, all, Some(local), format!("UAVSim_{safe}"), options)
+    run_with(scenario, all, Some(local), federation_name(scenario), options)
 }
 
 fn run_with(
