@@ -8,21 +8,8 @@ use cb3a_ipc::{ByteOrder, parse_format};
 use proptest::prelude::*;
 
 fn prim() -> impl Strategy<Value = Prim> {
-    prop::sample::select(vec![
-        Prim::Int,
-        Prim::UInt,
-        Prim::Short,
-        Prim::UShort,
-        Prim::Long,
-        Prim::ULong,
-        Prim::Char,
-        Prim::Byte,
-        Prim::UByte,
-        Prim::Boolean,
-        Prim::Float,
-        Prim::Double,
-        Prim::String,
-    ])
+    // Every user primitive; `format` only appears in central's own messages.
+    prop::sample::select(Prim::ALL.iter().copied().filter(|p| *p != Prim::Format).collect::<Vec<_>>())
 }
 
 /// Formats of the supported subset. A struct may end in a variable array whose length is
