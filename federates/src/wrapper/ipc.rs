@@ -133,18 +133,20 @@ impl Wrapper for IpcWrapper {
 
     fn publish_all(&mut self, now: SimTime, msgs: &[Message]) -> Result<(), WrapperError> {
         let c = self.conn()?;
+        // Refused before anything is sent, so a step is never half published.
+        if let Some(m) = msgs.iter().find(|m| !c.me.publishes.contains(&m.kind())) {
+            return Err(WrapperError::NotDeclared { component: c.me.component.clone(), kind: m.kind() });
+        }
         let step = now.micros() / c.step;
         // Sequence numbers follow the order of `msgs`, not the kind of each envelope, so the
         // subscriber's (sender, sequence) sort restores the publication order the RTI keeps.
         let base = c.sequence;
         c.sequence += msgs.len() as i64;
-        for kind in c.me.publishes.clone() {
+        for i in 0..c.me.publishes.len() {
+            let kind = c.me.publishes[i];
             let of_kind: Vec<(i64, &Message)> =
                 (base + 1..).zip(msgs).filter(|(_, m)| m.kind() == kind).collect();
             c.send(kind, step, &of_kind)?;
-        }
-        if let Some(m) = msgs.iter().find(|m| !c.me.publishes.contains(&m.kind())) {
-            return Err(WrapperError::NotDeclared { component: c.me.component.clone(), kind: m.kind() });
         }
         Ok(())
     }
