@@ -53,7 +53,10 @@ const DATATYPE_ELEMENTS: &[&str] =
     &["basicData", "simpleData", "enumeratedData", "arrayData", "fixedRecordData", "variantRecordData"];
 
 pub(crate) fn parse(src: &Source) -> Result<ObjectModel, FomError> {
-    let mut reader = Reader::from_str(src.text);
+    // A byte-order mark (Windows editors write one) is not markup: start the reader after
+    // it and add its length back to every offset, so locations count from the file's start.
+    let base = if src.text.starts_with('\u{feff}') { '\u{feff}'.len_utf8() } else { 0 };
+    let mut reader = Reader::from_str(src.text.get(base..).unwrap_or_default());
     reader.config_mut().check_end_names = true;
     let mut p = Parser {
         src,
@@ -69,12 +72,12 @@ pub(crate) fn parse(src: &Source) -> Result<ObjectModel, FomError> {
     // that is not XML at all should be reported as such, at the place it breaks.
     let mut held: Option<FomError> = None;
     loop {
-        let pos = reader.buffer_position() as usize;
+        let pos = base + reader.buffer_position() as usize;
         let ev = match reader.read_event() {
             Ok(ev) => ev,
-            Err(e) => return Err(xml_error(src, &reader, e)),
+            Err(e) => return Err(xml_error(src, &reader, base, e)),
         };
-        let end = reader.buffer_position() as usize;
+        let end = base + reader.buffer_position() as usize;
         if matches!(ev, Event::Eof) {
             break;
         }
@@ -168,8 +171,8 @@ fn not_well_formed(src: &Source, offset: usize, detail: String) -> FomError {
     src.error(offset, FomErrorKind::NotWellFormed { detail })
 }
 
-fn xml_error(src: &Source, reader: &Reader<&[u8]>, e: XmlError) -> FomError {
-    let at = reader.error_position() as usize;
+fn xml_error(src: &Source, reader: &Reader<&[u8]>, base: usize, e: XmlError) -> FomError {
+    let at = base + reader.error_position() as usize;
     let detail = match e {
         XmlError::IllFormed(IllFormedError::MismatchedEndTag { expected, found }) => {
             format!("expected </{expected}>, found </{found}>")
