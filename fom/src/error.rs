@@ -84,6 +84,40 @@ pub enum FomErrorKind {
     #[error("undefined {what} `{name}`")]
     Undefined { what: &'static str, name: String },
 
+    /// An enumerator's value does not fit the enumeration's representation. `enumerator` is
+    /// qualified by its enumeration: `Small.B`.
+    #[error("enumerator `{enumerator}` is {value}, which does not fit its representation {representation}")]
+    EnumeratorOutOfRange { enumerator: String, value: String, representation: String },
+
+    /// Two alternatives of a variant record select the same enumerator (or both `HLAother`):
+    /// a value with that discriminant could not say which one it carries.
+    #[error("alternatives `{}` and `{}` of variant record {variant} both select `{selector}`", alternatives[0], alternatives[1])]
+    OverlappingAlternatives { variant: String, selector: String, alternatives: Box<[String; 2]> },
+
+    /// A `[First .. Last]` selector whose First is declared after its Last; `range` as
+    /// written: `[C .. A]`.
+    #[error(
+        "alternative `{alternative}` of variant record {variant} selects `{range}`, which runs backwards (its first enumerator is declared after its last)"
+    )]
+    BackwardRange { variant: String, alternative: String, range: String },
+
+    /// A datatype that holds itself by value (record field, non-empty array element,
+    /// variant alternative): no finite value has it. Holding it through a variable array
+    /// that may be empty is how a recursive type is written.
+    #[error(
+        "datatype `{name}` contains itself by value ({cycle}): no finite value has this type; hold it through an HLAvariableArray that may be empty"
+    )]
+    ContainsItself { name: String, cycle: String },
+
+    /// An element of the OMT namespace that no OMT edition defines. With a suggestion it
+    /// is a misspelling (an error: `<datatype>` would otherwise leave the type empty);
+    /// without one it is only a warning, in [`ObjectModel::warnings`](crate::ObjectModel).
+    #[error("unknown OMT element <{name}>{}", match suggestion {
+        Some(s) => format!(": did you mean <{s}>?"),
+        None => " (not in any OMT edition this reader knows; ignored)".to_string(),
+    })]
+    UnknownElement { name: String, suggestion: Option<&'static str> },
+
     /// Two modules define the same thing differently. `first` and the error's location name both files.
     #[error("conflicting definitions of {what} `{name}`: first defined at {first}")]
     ConflictingDefinition { what: &'static str, name: String, first: Location },

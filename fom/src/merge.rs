@@ -5,6 +5,7 @@
 //! `BaseEntity` this way). Anything defined twice must mean the same on the wire; semantics
 //! text and locations do not count. After merging, every datatype reference is resolved.
 
+mod definitions;
 mod validate;
 
 use crate::*;
@@ -30,6 +31,7 @@ pub fn merge(modules: &[ObjectModel]) -> Result<ObjectModel, FomError> {
     }
     for m in modules {
         out.sources.extend(m.sources.iter().cloned());
+        out.warnings.extend(m.warnings.iter().cloned());
         // A 1516-2000 FOM embeds the 2000 edition of the MIM, which differs from the built-in
         // 2010 MIM in details (dimensions, some types): there the built-in one stands.
         let mim_wins = m.dialect == Dialect::Ieee1516_2000;
@@ -75,6 +77,7 @@ pub fn merge(modules: &[ObjectModel]) -> Result<ObjectModel, FomError> {
     }
     out.reindex();
     validate::references(&out)?;
+    definitions::definitions(&out)?;
     Ok(out)
 }
 

@@ -410,6 +410,10 @@ pub struct ObjectModel {
     pub time: Option<TimeRepresentation>,
     pub synchronization_points: Vec<SynchronizationPoint>,
     pub notes: Vec<Note>,
+    /// What the reader accepted but a user should hear about (elements of the OMT namespace
+    /// this reader does not know, which a newer schema may define), each with its place.
+    /// `cb3a fom check` prints them; `cb3a_codegen::Config` passes them on as cargo warnings.
+    pub warnings: Vec<crate::FomError>,
     /// Name -> index into `datatypes`; rebuilt by [`ObjectModel::reindex`].
     datatype_index: BTreeMap<String, usize>,
 }
@@ -429,6 +433,7 @@ impl ObjectModel {
             time: None,
             synchronization_points: Vec::new(),
             notes: Vec::new(),
+            warnings: Vec::new(),
             datatype_index: BTreeMap::new(),
         }
     }

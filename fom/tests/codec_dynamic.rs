@@ -72,8 +72,9 @@ fn octet_boundaries_follow_the_standard_rules() {
 fn unknown_and_recursive_datatypes_are_named() {
     let m = model(vec![
         record("Outer", &[("x", "Missing")]),
+        // By value, through an array that always holds one: no finite value.
         record("Node", &[("v", "HLAoctet"), ("next", "NodeList")]),
-        array("NodeList", "Node", Cardinality::Dynamic, ArrayEncoding::Variable),
+        array("NodeList", "Node", Cardinality::Range(1, 4), ArrayEncoding::Variable),
     ]);
     match TypeCodec::new(&m, "Outer").unwrap_err() {
         PlanError::Unknown { name, used_by } => {

@@ -27,6 +27,11 @@ fn kind(k: &FomErrorKind) -> &'static str {
         FomErrorKind::UnresolvedEnumerator { .. } => "UnresolvedEnumerator",
         FomErrorKind::Undefined { .. } => "Undefined",
         FomErrorKind::ConflictingDefinition { .. } => "ConflictingDefinition",
+        FomErrorKind::EnumeratorOutOfRange { .. } => "EnumeratorOutOfRange",
+        FomErrorKind::OverlappingAlternatives { .. } => "OverlappingAlternatives",
+        FomErrorKind::BackwardRange { .. } => "BackwardRange",
+        FomErrorKind::ContainsItself { .. } => "ContainsItself",
+        FomErrorKind::UnknownElement { .. } => "UnknownElement",
     }
 }
 

@@ -11,6 +11,8 @@ use super::DecodeError;
 #[derive(Debug, Default, Clone)]
 pub struct Encoder {
     buf: Vec<u8>,
+    /// Levels of a recursive datatype the dynamic codec is inside (bounded like decoding).
+    depth: usize,
 }
 
 macro_rules! put_num {
@@ -26,11 +28,22 @@ macro_rules! put_num {
 
 impl Encoder {
     pub fn new() -> Self {
-        Encoder { buf: Vec::new() }
+        Encoder { buf: Vec::new(), depth: 0 }
     }
 
     pub fn with_capacity(n: usize) -> Self {
-        Encoder { buf: Vec::with_capacity(n) }
+        Encoder { buf: Vec::with_capacity(n), depth: 0 }
+    }
+
+    /// Enters one more level of a recursive datatype: false past [`MAX_RECURSION_DEPTH`].
+    pub(crate) fn enter(&mut self) -> bool {
+        let ok = self.depth < MAX_RECURSION_DEPTH;
+        self.depth += usize::from(ok);
+        ok
+    }
+
+    pub(crate) fn leave(&mut self) {
+        self.depth = self.depth.saturating_sub(1);
     }
 
     /// Current offset from the start of the value.
@@ -95,7 +108,19 @@ impl Encoder {
 pub struct Decoder<'a> {
     buf: &'a [u8],
     pos: usize,
+    /// Levels of a recursive datatype entered and not yet left (see [`Decoder::enter`]).
+    depth: usize,
+    /// Where the last empty variable array ended, and its element boundary: OpenRTI pads
+    /// after a zero count to that boundary, so [`Decoder::finish`] forgives that padding
+    /// when nothing was read after the array.
+    empty_array_end: Option<(usize, usize)>,
 }
+
+/// Deepest nesting of a recursive datatype (a record holding a variable array of itself)
+/// that either codec decodes or encodes. Decoding recurses once per level: without a bound,
+/// a value of a few hundred kilobytes nested a hundred thousand deep overflows the stack of
+/// any federate that subscribes to it. Real trees (routes of waypoints of ...) stay shallow.
+pub const MAX_RECURSION_DEPTH: usize = 128;
 
 macro_rules! get_num {
     ($($be:ident, $le:ident, $t:ty, $n:literal;)*) => {$(
@@ -110,7 +135,31 @@ macro_rules! get_num {
 
 impl<'a> Decoder<'a> {
     pub fn new(buf: &'a [u8]) -> Self {
-        Decoder { buf, pos: 0 }
+        Decoder { buf, pos: 0, depth: 0, empty_array_end: None }
+    }
+
+    /// Notes that a variable array with zero elements of boundary `element_boundary` ended
+    /// here (see [`Decoder::finish`]).
+    #[inline]
+    pub fn ended_empty_array(&mut self, element_boundary: usize) {
+        self.empty_array_end = Some((self.pos, element_boundary));
+    }
+
+    /// Enters one more level of a recursive datatype; refused past [`MAX_RECURSION_DEPTH`].
+    /// Each successful call is paired with [`Decoder::leave`] once the level is read.
+    #[inline]
+    pub fn enter(&mut self) -> Result<(), DecodeError> {
+        if self.depth >= MAX_RECURSION_DEPTH {
+            return Err(DecodeError::TooDeep { at: self.pos, limit: MAX_RECURSION_DEPTH });
+        }
+        self.depth += 1;
+        Ok(())
+    }
+
+    /// Leaves a level entered with [`Decoder::enter`].
+    #[inline]
+    pub fn leave(&mut self) {
+        self.depth = self.depth.saturating_sub(1);
     }
 
     /// Current offset from the start of the value.
@@ -182,9 +231,17 @@ impl<'a> Decoder<'a> {
         Ok(count)
     }
 
-    /// Succeeds only when every byte was consumed.
+    /// Succeeds only when every byte was consumed, or when what is left is the padding
+    /// OpenRTI writes after the zero count of an empty array of 8-octet elements that ends
+    /// the value (the count is aligned to 4, the elements would start on 8; 1516.2 puts no
+    /// padding after the last element, so encoders here write none).
     pub fn finish(&self) -> Result<(), DecodeError> {
-        if self.pos == self.buf.len() {
+        let left = self.buf.len() - self.pos;
+        let forgiven = match self.empty_array_end {
+            Some((end, boundary)) if end == self.pos => padding(end, boundary),
+            _ => 0,
+        };
+        if left <= forgiven {
             Ok(())
         } else {
             Err(DecodeError::TrailingBytes { at: self.pos, count: self.buf.len() - self.pos })

@@ -1,6 +1,8 @@
 //! Decoding a [`Value`] along a compiled plan: the mirror of `encode.rs`, reading every
 //! octet the encoder writes (padding included) and checking every count against what is left.
 
+use std::sync::{OnceLock, Weak};
+
 use super::dynamic::{MAX_ZERO_SIZE_ELEMENTS, Profile};
 use super::plan::{Count, IntRep, Kind, Node, VariantPlan};
 use super::value::Value;
@@ -71,10 +73,63 @@ fn get_count(
     }
 }
 
+/// Recursion runs through the containers only: this dispatcher and their functions keep
+/// small frames (the leaves' temporaries live in `decode_leaf`'s), so the stack a nested
+/// value needs per level stays small even in debug builds.
 pub(crate) fn decode(node: &Node, dec: &mut Decoder<'_>, p: Profile) -> Result<Value, DecodeError> {
     if !matches!(node.kind, Kind::Rest) {
         skip_pad(dec, p, node.boundary)?;
     }
+    match &node.kind {
+        Kind::Array { count, elem } => decode_array(node, *count, elem, dec, p),
+        Kind::Record(fields) => {
+            let mut vals = Vec::with_capacity(fields.len());
+            for (_, field) in fields {
+                vals.push(decode(field, dec, p)?);
+            }
+            Ok(Value::Record(vals))
+        }
+        Kind::Variant(plan) => decode_variant(node, plan, dec, p),
+        Kind::Recursive(target) => decode_recursive(node, target, dec, p),
+        _ => decode_leaf(node, dec, p),
+    }
+}
+
+fn decode_array(
+    node: &Node,
+    count: Count,
+    elem: &Node,
+    dec: &mut Decoder<'_>,
+    p: Profile,
+) -> Result<Value, DecodeError> {
+    let n = get_count(node, count, elem.min_size, dec, p)?;
+    if n == 0 && matches!(count, Count::Variable { .. }) {
+        dec.ended_empty_array(elem.boundary);
+    }
+    let mut items = Vec::with_capacity(n.min(dec.remaining() + 1));
+    for _ in 0..n {
+        items.push(decode(elem, dec, p)?);
+    }
+    Ok(Value::Array(items))
+}
+
+fn decode_recursive(
+    node: &Node,
+    target: &OnceLock<Weak<Node>>,
+    dec: &mut Decoder<'_>,
+    p: Profile,
+) -> Result<Value, DecodeError> {
+    let inner = target.get().and_then(Weak::upgrade).ok_or_else(|| {
+        DecodeError::Invalid(format!("`{}`: recursive reference left unresolved", node.name))
+    })?;
+    dec.enter()?;
+    let v = decode(&inner, dec, p);
+    dec.leave();
+    v
+}
+
+#[inline(never)]
+fn decode_leaf(node: &Node, dec: &mut Decoder<'_>, p: Profile) -> Result<Value, DecodeError> {
     Ok(match &node.kind {
         Kind::Int(rep) => {
             let v = get_int(*rep, dec)?;
@@ -108,23 +163,10 @@ pub(crate) fn decode(node: &Node, dec: &mut Decoder<'_>, p: Profile) -> Result<V
             let n = get_count(node, *count, 1, dec, p)?;
             Value::Bytes(dec.take(n)?.to_vec())
         }
-        Kind::Array { count, elem } => {
-            let n = get_count(node, *count, elem.min_size, dec, p)?;
-            let mut items = Vec::with_capacity(n.min(dec.remaining() + 1));
-            for _ in 0..n {
-                items.push(decode(elem, dec, p)?);
-            }
-            Value::Array(items)
-        }
-        Kind::Record(fields) => {
-            let mut vals = Vec::with_capacity(fields.len());
-            for (_, field) in fields {
-                vals.push(decode(field, dec, p)?);
-            }
-            Value::Record(vals)
-        }
-        Kind::Variant(plan) => decode_variant(node, plan, dec, p)?,
         Kind::Rest => Value::Bytes(dec.take(dec.remaining())?.to_vec()),
+        Kind::Array { .. } | Kind::Record(_) | Kind::Variant(_) | Kind::Recursive(_) => {
+            return decode(node, dec, p);
+        }
     })
 }
 

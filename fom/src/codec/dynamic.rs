@@ -7,8 +7,8 @@ use std::sync::Arc;
 use super::decode::decode;
 use super::encode::encode;
 use super::plan::{Count, IntRep, Kind, Node, Planner};
-use super::value::{EncodeError, PlanError, Value};
-use super::{DecodeError, Decoder, Encoder};
+use super::value::{EncodeError, EncodeErrorKind, PlanError, Value};
+use super::{DecodeError, Decoder, Encoder, MAX_RECURSION_DEPTH};
 use crate::ObjectModel;
 
 /// A variable array may hold at most this many elements that encode to zero octets: their
@@ -31,6 +31,8 @@ pub const MAX_ZERO_SIZE_ELEMENTS: usize = 1 << 16;
 pub struct TypeCodec {
     root: Arc<Node>,
     profile: Profile,
+    /// Keeps alive the datatypes the plan's recursive back references point to.
+    recursive: Arc<[Arc<Node>]>,
 }
 
 /// Which wire rules a [`TypeCodec`] follows.
@@ -58,7 +60,8 @@ impl<'m> CodecBuilder<'m> {
 
     /// The codec of `datatype` (see [`TypeCodec::new`]).
     pub fn codec(&mut self, datatype: &str) -> Result<TypeCodec, PlanError> {
-        Ok(TypeCodec { root: self.planner.node(datatype)?, profile: Profile::Standard })
+        let root = self.planner.node(datatype)?;
+        Ok(TypeCodec { root, profile: Profile::Standard, recursive: self.planner.recursive_targets() })
     }
 }
 
@@ -128,7 +131,23 @@ impl TypeCodec {
     /// Appends the value at the encoder's position (aligning it first). On error the
     /// encoder holds a partial value and should be cleared.
     pub fn encode_into(&self, value: &Value, enc: &mut Encoder) -> Result<(), EncodeError> {
-        encode(&self.root, value, enc, self.profile).map_err(|e| e.within(&self.root.name))
+        let root = self.enters_root();
+        if root && !enc.enter() {
+            let kind =
+                EncodeErrorKind::TooDeep { datatype: self.root.name.to_string(), limit: MAX_RECURSION_DEPTH };
+            return Err(EncodeError { path: self.root.name.to_string(), kind });
+        }
+        let r = encode(&self.root, value, enc, self.profile).map_err(|e| e.within(&self.root.name));
+        if root {
+            enc.leave();
+        }
+        r
+    }
+
+    /// A recursive datatype's own level counts, as every level below it does (and as in
+    /// generated code, where each value of the record counts one).
+    fn enters_root(&self) -> bool {
+        self.recursive.iter().any(|n| Arc::ptr_eq(n, &self.root))
     }
 
     /// Decodes a standalone attribute or parameter value; trailing bytes are an error.
@@ -141,7 +160,13 @@ impl TypeCodec {
 
     /// Reads one value at the decoder's position (aligning first).
     pub fn decode_from(&self, dec: &mut Decoder<'_>) -> Result<Value, DecodeError> {
-        decode(&self.root, dec, self.profile)
+        if !self.enters_root() {
+            return decode(&self.root, dec, self.profile);
+        }
+        dec.enter()?;
+        let v = decode(&self.root, dec, self.profile);
+        dec.leave();
+        v
     }
 }
 
@@ -152,6 +177,8 @@ pub fn octet_boundary(model: &ObjectModel, datatype: &str) -> Result<usize, Plan
 
 fn has_rest(node: &Node) -> bool {
     match &node.kind {
+        // The datatype it refers to encloses it, and is looked at there.
+        Kind::Recursive(_) => false,
         Kind::Rest => true,
         Kind::Array { elem, .. } => has_rest(elem),
         Kind::Record(fields) => fields.iter().any(|(_, f)| has_rest(f)),
@@ -176,6 +203,8 @@ fn default_value(node: &Node) -> Value {
         Kind::Octets(c) => Value::Bytes(vec![0; count(*c)]),
         // Element counts are capped like decoding caps them, so a huge fixed cardinality
         // cannot exhaust memory here either.
+        // Zero elements are built without an element: a recursive datatype ends there.
+        Kind::Array { count: c, .. } if count(*c) == 0 => Value::Array(Vec::new()),
         Kind::Array { count: c, elem } => {
             Value::Array(vec![default_value(elem); count(*c).min(MAX_ZERO_SIZE_ELEMENTS)])
         }
@@ -198,5 +227,10 @@ fn default_value(node: &Node) -> Value {
             }
         }
         Kind::Rest => Value::Bytes(Vec::new()),
+        // Only reached through an array that is not empty, which planning refuses in a cycle.
+        Kind::Recursive(target) => target
+            .get()
+            .and_then(std::sync::Weak::upgrade)
+            .map_or(Value::Record(Vec::new()), |n| default_value(&n)),
     }
 }

@@ -5,10 +5,12 @@
 //! variable-array count and after a variant discriminant falls out of the members'
 //! boundaries; nothing is written after the last member.
 
-use super::Encoder;
+use std::sync::{Arc, OnceLock, Weak};
+
 use super::dynamic::Profile;
 use super::plan::{Count, IntRep, Kind, Node, VariantPlan};
 use super::value::{EncodeError, EncodeErrorKind, Value};
+use super::{Encoder, MAX_RECURSION_DEPTH};
 
 /// A receiver drops one leading U+FEFF as a byte-order mark (Portico sends one).
 const BOM: char = '\u{feff}';
@@ -98,10 +100,75 @@ fn put_enum(node: &Node, rep: IntRep, v: i64, enc: &mut Encoder) -> Result<(), E
     Ok(())
 }
 
+/// Recursion runs through the containers only, which keep small frames (the leaves'
+/// temporaries live in `encode_leaf`'s), so deep values need little stack per level.
 pub(crate) fn encode(node: &Node, value: &Value, enc: &mut Encoder, p: Profile) -> Result<(), EncodeError> {
     if !matches!(node.kind, Kind::Rest) {
         pad(enc, p, node.boundary);
     }
+    match (&node.kind, value) {
+        (Kind::Array { count, elem }, Value::Array(items)) => encode_array(node, *count, elem, items, enc, p),
+        (Kind::Record(fields), Value::Record(vals)) => encode_record(node, fields, vals, enc, p),
+        (Kind::Variant(plan), Value::Variant { discriminant, alternative }) => {
+            encode_variant(node, plan, *discriminant, alternative.as_deref(), enc, p)
+        }
+        (Kind::Recursive(target), v) => encode_recursive(node, target, v, enc, p),
+        _ => encode_leaf(node, value, enc, p),
+    }
+}
+
+fn encode_array(
+    node: &Node,
+    count: Count,
+    elem: &Node,
+    items: &[Value],
+    enc: &mut Encoder,
+    p: Profile,
+) -> Result<(), EncodeError> {
+    put_count(node, count, items.len(), enc, p)?;
+    for (i, item) in items.iter().enumerate() {
+        encode(elem, item, enc, p).map_err(|e| e.within(&format!("[{i}]")))?;
+    }
+    Ok(())
+}
+
+fn encode_record(
+    node: &Node,
+    fields: &[(Arc<str>, Arc<Node>)],
+    vals: &[Value],
+    enc: &mut Encoder,
+    p: Profile,
+) -> Result<(), EncodeError> {
+    if vals.len() != fields.len() {
+        return Err(length(node, Count::Fixed(fields.len()), vals.len()));
+    }
+    for ((name, field), v) in fields.iter().zip(vals) {
+        encode(field, v, enc, p).map_err(|e| e.within(name))?;
+    }
+    Ok(())
+}
+
+fn encode_recursive(
+    node: &Node,
+    target: &OnceLock<Weak<Node>>,
+    value: &Value,
+    enc: &mut Encoder,
+    p: Profile,
+) -> Result<(), EncodeError> {
+    let inner = target.get().and_then(Weak::upgrade).ok_or_else(|| unlinked(node))?;
+    if !enc.enter() {
+        return Err(EncodeError::new(EncodeErrorKind::TooDeep {
+            datatype: node.name.to_string(),
+            limit: MAX_RECURSION_DEPTH,
+        }));
+    }
+    let r = encode(&inner, value, enc, p);
+    enc.leave();
+    r
+}
+
+#[inline(never)]
+fn encode_leaf(node: &Node, value: &Value, enc: &mut Encoder, p: Profile) -> Result<(), EncodeError> {
     match (&node.kind, value) {
         (Kind::Int(rep), Value::Int(_) | Value::UInt(_)) => {
             let v = match value {
@@ -180,30 +247,24 @@ pub(crate) fn encode(node: &Node, value: &Value, enc: &mut Encoder, p: Profile) 
             enc.put_bytes(b);
         }
         (Kind::Octets(_), v) => return Err(shape(node, "Bytes", v)),
-        (Kind::Array { count, elem }, Value::Array(items)) => {
-            put_count(node, *count, items.len(), enc, p)?;
-            for (i, item) in items.iter().enumerate() {
-                encode(elem, item, enc, p).map_err(|e| e.within(&format!("[{i}]")))?;
-            }
-        }
         (Kind::Array { .. }, v) => return Err(shape(node, "Array", v)),
-        (Kind::Record(fields), Value::Record(vals)) => {
-            if vals.len() != fields.len() {
-                return Err(length(node, Count::Fixed(fields.len()), vals.len()));
-            }
-            for ((name, field), v) in fields.iter().zip(vals) {
-                encode(field, v, enc, p).map_err(|e| e.within(name))?;
-            }
-        }
         (Kind::Record(_), v) => return Err(shape(node, "Record", v)),
-        (Kind::Variant(plan), Value::Variant { discriminant, alternative }) => {
-            encode_variant(node, plan, *discriminant, alternative.as_deref(), enc, p)?;
-        }
         (Kind::Variant(_), v) => return Err(shape(node, "Variant", v)),
         (Kind::Rest, Value::Bytes(b)) => enc.put_bytes(b),
         (Kind::Rest, v) => return Err(shape(node, "Bytes", v)),
+        // Dispatched by `encode` before reaching here.
+        (Kind::Recursive(_), v) => return encode(node, v, enc, p),
     }
     Ok(())
+}
+
+/// A back reference whose datatype failed to compile (its codec was never handed out).
+fn unlinked(node: &Node) -> EncodeError {
+    EncodeError::new(EncodeErrorKind::Shape {
+        datatype: node.name.to_string(),
+        expected: "a datatype that compiled",
+        found: "a recursive reference left unresolved",
+    })
 }
 
 fn encode_variant(

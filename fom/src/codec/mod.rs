@@ -39,7 +39,7 @@ mod plan;
 pub mod support;
 mod value;
 
-pub use buffer::{Decoder, Encoder, padding};
+pub use buffer::{Decoder, Encoder, MAX_RECURSION_DEPTH, padding};
 pub use dynamic::{CodecBuilder, MAX_ZERO_SIZE_ELEMENTS, Profile, TypeCodec, octet_boundary};
 pub use value::{EncodeError, EncodeErrorKind, PlanError, Value};
 
@@ -61,6 +61,9 @@ pub enum DecodeError {
     /// A variant discriminant selects no alternative and there is no `HLAother`.
     #[error("discriminant {value} at byte {at} selects no alternative of {datatype}")]
     BadDiscriminant { at: usize, value: i64, datatype: String },
+    /// A recursive datatype nests deeper than [`MAX_RECURSION_DEPTH`].
+    #[error("value nests a recursive datatype more than {limit} levels deep (at byte {at})")]
+    TooDeep { at: usize, limit: usize },
     /// Anything else, named.
     #[error("{0}")]
     Invalid(String),

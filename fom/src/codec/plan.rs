@@ -2,11 +2,12 @@
 //! boundaries and minimum sizes computed, variant selectors turned into value tables, once.
 //!
 //! The plan is a tree of [`Node`]s shared through `Arc` (a datatype used in many places is
-//! compiled once). Recursive or unresolvable definitions are rejected here, so encoding and
-//! decoding never meet them.
+//! compiled once). A recursive datatype (a record holding a variable array of itself) closes
+//! its cycle with a [`Kind::Recursive`] node that refers back to the enclosing node weakly;
+//! definitions containing themselves by value, or unresolvable ones, are rejected here.
 
 use std::collections::BTreeMap;
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock, Weak};
 
 use super::value::PlanError;
 use crate::{
@@ -56,6 +57,9 @@ pub(crate) enum Kind {
     Variant(Box<VariantPlan>),
     /// Custom encodings and datatype-less attributes: the raw rest of the value.
     Rest,
+    /// Back to an enclosing datatype of a recursive type. Weak, so the plan is no `Arc`
+    /// cycle; [`Planner::recursive_targets`] keeps the targets alive for the codecs.
+    Recursive(Arc<OnceLock<Weak<Node>>>),
 }
 
 #[derive(Debug, Clone)]
@@ -108,11 +112,31 @@ pub(crate) struct Planner<'m> {
     done: BTreeMap<String, Arc<Node>>,
     /// Names being compiled, outermost first: seeing one again means recursion.
     stack: Vec<String>,
+    /// Stack lengths at which an array that may be empty was entered: a cycle through one
+    /// is a recursive type with finite values; any other cycle contains itself by value.
+    may_end: Vec<usize>,
+    /// Back references waiting for the node of a datatype still being compiled.
+    pending: BTreeMap<String, Arc<OnceLock<Weak<Node>>>>,
+    /// Every datatype some [`Kind::Recursive`] refers to.
+    targets: Vec<Arc<Node>>,
 }
 
 impl<'m> Planner<'m> {
     pub fn new(model: &'m ObjectModel) -> Self {
-        Planner { model, done: BTreeMap::new(), stack: Vec::new() }
+        Planner {
+            model,
+            done: BTreeMap::new(),
+            stack: Vec::new(),
+            may_end: Vec::new(),
+            pending: BTreeMap::new(),
+            targets: Vec::new(),
+        }
+    }
+
+    /// The targets of every back reference compiled so far: a codec holds them so a plan
+    /// entered below its recursive datatype (the codec of `Children` in `Tree`) stays whole.
+    pub fn recursive_targets(&self) -> Arc<[Arc<Node>]> {
+        self.targets.iter().cloned().collect()
     }
 
     /// The plan of a datatype. `""` and `"NA"` (HLA 1.3 attributes, attributes without a
@@ -130,6 +154,16 @@ impl<'m> Planner<'m> {
             return Ok(Arc::new(Node { name: name.into(), boundary: 1, min_size: 0, kind: Kind::Rest }));
         }
         if let Some(start) = self.stack.iter().position(|n| n == name) {
+            if self.may_end.iter().any(|&depth| depth > start) {
+                let boundary = self.boundary_of_recursive(name, &mut Vec::new());
+                let target = self.pending.entry(name.to_string()).or_default().clone();
+                return Ok(Arc::new(Node {
+                    name: name.into(),
+                    boundary,
+                    min_size: 0,
+                    kind: Kind::Recursive(target),
+                }));
+            }
             let mut cycle: Vec<&str> = self.stack.iter().skip(start).map(String::as_str).collect();
             cycle.push(name);
             return Err(PlanError::Recursive { name: name.to_string(), cycle: cycle.join(" -> ") });
@@ -154,6 +188,10 @@ impl<'m> Planner<'m> {
         let built = self.build(&dt);
         self.stack.pop();
         let node = Arc::new(built?);
+        if let Some(back) = self.pending.remove(name) {
+            let _ = back.set(Arc::downgrade(&node));
+            self.targets.push(node.clone());
+        }
         self.done.insert(name.to_string(), node.clone());
         Ok(node)
     }
@@ -203,9 +241,16 @@ impl<'m> Planner<'m> {
                 return Ok(custom(&a.name, boundary));
             }
         };
-        let elem = self.resolve(&a.element_type, &a.name)?;
         let dims: &[Cardinality] =
             if a.cardinality.is_empty() { &[Cardinality::Dynamic] } else { &a.cardinality };
+        let elem = if dims.iter().any(|c| may_be_empty(*c, variable)) {
+            self.may_end.push(self.stack.len());
+            let elem = self.resolve(&a.element_type, &a.name);
+            self.may_end.pop();
+            elem?
+        } else {
+            self.resolve(&a.element_type, &a.name)?
+        };
         let mut counts = Vec::with_capacity(dims.len());
         for (i, c) in dims.iter().enumerate() {
             let to_usize =
@@ -293,6 +338,42 @@ impl<'m> Planner<'m> {
     /// alignment inside a standard container depends on its members.
     fn boundary_of(&mut self, members: &[&str], owner: &str) -> usize {
         members.iter().filter_map(|m| self.resolve(m, owner).ok()).map(|n| n.boundary).fold(1, usize::max)
+    }
+
+    /// The octet boundary of a recursive datatype, needed before its node exists: the
+    /// largest boundary of its members, a member back on the cycle counting 1 (the boundary
+    /// is a maximum over members, so the cycle adds nothing the other members do not).
+    /// Mirrors the boundaries `build` gives each kind.
+    fn boundary_of_recursive(&self, name: &str, visiting: &mut Vec<String>) -> usize {
+        if let Some(n) = self.done.get(name) {
+            return n.boundary;
+        }
+        if visiting.iter().any(|v| v == name) || visiting.len() >= MAX_DATATYPE_DEPTH {
+            return 1;
+        }
+        let Some(dt) = self.model.datatype(name).cloned().or_else(|| builtin(name)) else { return 1 };
+        visiting.push(name.to_string());
+        let mut of = |n: &str| self.boundary_of_recursive(n, visiting);
+        let b = match &dt {
+            DataType::Basic(b) => {
+                let size = (b.size_bits / 8) as usize;
+                if size.is_power_of_two() { size.min(8) } else { 1 }
+            }
+            DataType::Simple(s) => of(&s.representation),
+            DataType::Enumerated(e) => of(&e.representation),
+            DataType::Array(a) => match a.encoding {
+                ArrayEncoding::Variable => of(&a.element_type).max(4),
+                _ => of(&a.element_type),
+            },
+            DataType::FixedRecord(r) => r.fields.iter().map(|f| of(&f.datatype)).fold(1, usize::max),
+            DataType::VariantRecord(v) => {
+                let own = of(&v.discriminant_type);
+                let own = if v.encoding == VariantEncoding::Extendable { own.max(4) } else { own };
+                v.alternatives.iter().filter_map(|a| a.datatype.as_deref()).map(of).fold(own, usize::max)
+            }
+        };
+        visiting.pop();
+        b
     }
 
     fn record(&mut self, r: &FixedRecordData) -> Result<Node, PlanError> {
@@ -409,6 +490,16 @@ fn basic(b: &BasicData) -> Result<Node, PlanError> {
 
 fn custom(name: &str, boundary: usize) -> Node {
     Node { name: name.into(), boundary, min_size: 0, kind: Kind::Rest }
+}
+
+/// Whether an array dimension admits zero elements, which is what lets a value of a
+/// recursive datatype end.
+fn may_be_empty(c: Cardinality, variable: bool) -> bool {
+    match c {
+        Cardinality::Fixed(n) => n == 0,
+        Cardinality::Dynamic => variable,
+        Cardinality::Range(lo, _) => variable && lo == 0,
+    }
 }
 
 /// Octet arrays become [`Kind::Octets`]; everything else a generic array.

@@ -36,6 +36,9 @@ pub fn decode_variable_array<T>(
 ) -> Result<Vec<T>, DecodeError> {
     dec.align(variable_array_boundary(element_boundary))?;
     let count = dec.get_count(min_element_size)?;
+    if count == 0 {
+        dec.ended_empty_array(element_boundary);
+    }
     decode_fixed_array(dec, count, element_boundary, decode_one)
 }
 

@@ -77,7 +77,8 @@ pub enum PlanError {
     /// A datatype name resolves to nothing in the model (nor in the standard MIM basics).
     #[error("datatype `{name}` (used by `{used_by}`) is not defined")]
     Unknown { name: String, used_by: String },
-    /// A datatype contains itself, which no finite encoding can express.
+    /// A datatype contains itself by value (not through a variable array that may be
+    /// empty), which no finite encoding can express.
     #[error("datatype `{name}` is recursive: {cycle}")]
     Recursive { name: String, cycle: String },
     /// The definition cannot be encoded as written (bad size, bad selector, ...).
@@ -112,6 +113,10 @@ pub enum EncodeErrorKind {
     /// The alternative's presence does not match its datatype (value for `NA`, or none).
     #[error("alternative `{alternative}` of `{datatype}` {reason}")]
     Alternative { datatype: String, alternative: String, reason: &'static str },
+    /// The value nests a recursive datatype deeper than
+    /// [`MAX_RECURSION_DEPTH`](super::MAX_RECURSION_DEPTH): a receiver would refuse it.
+    #[error("value nests `{datatype}` more than {limit} levels deep")]
+    TooDeep { datatype: String, limit: usize },
     /// A character cannot be carried by the string type.
     #[error("character {ch:?} cannot be encoded as `{datatype}`")]
     Char { datatype: String, ch: char },

@@ -208,7 +208,8 @@ pub(crate) fn datatype(src: &Source, el: &Element) -> Result<Option<DataType>, F
         "enumeratedData" => {
             let name = required(src, el, "name")?.to_string();
             let representation = required(src, el, "representation")?.to_string();
-            let mut enumerators = Vec::new();
+            let mut enumerators: Vec<Enumerator> = Vec::new();
+            let mut seen: Vec<(&str, usize)> = Vec::new();
             for e in el.children("enumerator") {
                 let vals: Vec<&str> = e.values("value").chain(e.values("values")).collect();
                 if vals.is_empty() {
@@ -219,7 +220,24 @@ pub(crate) fn datatype(src: &Source, el: &Element) -> Result<Option<DataType>, F
                 }
                 let values = values::enum_values(&vals, "enumerator")
                     .map_err(|k| src.error(e.child("value").map_or(e.offset, |c| c.offset), k))?;
-                enumerators.push(Enumerator { name: required(src, e, "name")?.into(), values });
+                let enumerator = required(src, e, "name")?;
+                // The same enumerator written twice is a slip; the same name with other
+                // values is what RPR drafts do (RPR-FOM 2D18's `Entity_Type_Kind`), and
+                // generated code tells those apart, so only the first is refused.
+                let twin =
+                    seen.iter().zip(&enumerators).find(|((n, _), x)| *n == enumerator && x.values == values);
+                if let Some(((_, first), _)) = twin {
+                    return Err(src.error(
+                        e.offset,
+                        FomErrorKind::Duplicate {
+                            what: "enumerator",
+                            name: enumerator.into(),
+                            first: src.location(*first),
+                        },
+                    ));
+                }
+                seen.push((enumerator, e.offset));
+                enumerators.push(Enumerator { name: enumerator.into(), values });
             }
             if enumerators.is_empty() {
                 return Err(src.error(

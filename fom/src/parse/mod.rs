@@ -8,6 +8,7 @@
 mod element;
 mod fed;
 mod items;
+mod omt_names;
 mod values;
 mod xml;
 

@@ -103,12 +103,17 @@ pub(crate) fn enum_values(texts: &[&str], element: &str) -> Result<Vec<i64>, Fom
                 out.push(i64::from(u32::from(c)));
                 continue;
             }
-            out.push(v.parse::<i64>().map_err(|_| FomErrorKind::BadNumber {
+            // Unsigned 64-bit representations reach 2^64 - 1: such values keep their bits
+            // in the i64 (the representation, checked after merging, says how to read them).
+            let n =
+                v.parse::<i128>().ok().filter(|n| (i128::from(i64::MIN)..=i128::from(u64::MAX)).contains(n));
+            let n = n.ok_or_else(|| FomErrorKind::BadNumber {
                 element: element.into(),
                 field: "value".into(),
                 value: v.into(),
-                expected: "an integer",
-            })?);
+                expected: "an integer from -2^63 to 2^64 - 1",
+            })?;
+            out.push(i64::try_from(n).unwrap_or(n as u64 as i64));
         }
         if !any {
             return Err(FomErrorKind::Empty { element: element.into(), field: "value".into() });

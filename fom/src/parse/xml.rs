@@ -4,7 +4,7 @@
 //! [`Element`]s and converted when they close, so no DOM of the document is ever built.
 
 use super::element::Element;
-use super::{MAX_NESTING, Source, collapse_ws, items};
+use super::{MAX_NESTING, Source, collapse_ws, items, omt_names};
 use crate::merge::{same_attribute, same_datatype};
 use crate::*;
 use quick_xml::Reader;
@@ -47,6 +47,9 @@ struct Parser<'s, 'a> {
     dialect_open: bool,
     attr_style_seen: bool,
     datatype_names: HashMap<String, usize>,
+    /// Prefixes the root binds to an IEEE 1516 namespace; elements under other prefixes
+    /// belong to someone else's schema and are not checked against the OMT's names.
+    omt_prefixes: Vec<String>,
 }
 
 const DATATYPE_ELEMENTS: &[&str] =
@@ -66,6 +69,7 @@ pub(crate) fn parse(src: &Source) -> Result<ObjectModel, FomError> {
         dialect_open: false,
         attr_style_seen: false,
         datatype_names: HashMap::new(),
+        omt_prefixes: Vec::new(),
     };
     p.model.sources.push(src.file.clone());
     // A content error is held back while the rest is checked for well-formedness: a file
@@ -241,6 +245,9 @@ impl Parser<'_, '_> {
         }
         let name = String::from_utf8_lossy(e.local_name().as_ref()).into_owned();
         let parent = self.stack.last().map(|f| f.ctx);
+        if parent.is_some() {
+            self.check_name(e, &name, pos)?;
+        }
         let ctx = match parent {
             None => {
                 let attrs = self.attrs(e, pos, end)?;
@@ -308,6 +315,28 @@ impl Parser<'_, '_> {
         Ok(())
     }
 
+    /// A misspelt OMT element is an error naming the known one; an unknown one a warning.
+    fn check_name(&mut self, e: &BytesStart, name: &str, pos: usize) -> Result<(), FomError> {
+        if let Some(prefix) = e.name().prefix() {
+            let prefix = String::from_utf8_lossy(prefix.as_ref());
+            if !self.omt_prefixes.iter().any(|p| *p == prefix) {
+                return Ok(());
+            }
+        }
+        if omt_names::is_known(name) {
+            return Ok(());
+        }
+        let suggestion = omt_names::nearest(name);
+        let err = self.src.error(pos, FomErrorKind::UnknownElement { name: name.into(), suggestion });
+        match suggestion {
+            Some(_) => Err(err),
+            None => {
+                self.model.warnings.push(err);
+                Ok(())
+            }
+        }
+    }
+
     fn root(&mut self, name: &str, attrs: Vec<(String, String)>, pos: usize) -> Result<(), FomError> {
         if self.seen_root {
             return Err(not_well_formed(self.src, pos, format!("a second root element <{name}>")));
@@ -320,6 +349,11 @@ impl Parser<'_, '_> {
             };
             return Err(self.src.error(pos, FomErrorKind::UnsupportedFormat { found }));
         }
+        self.omt_prefixes = attrs
+            .iter()
+            .filter(|(_, v)| v.contains("IEEE1516") || v.contains("standards.ieee.org"))
+            .filter_map(|(k, _)| k.strip_prefix("xmlns:").map(str::to_string))
+            .collect();
         let get = |k: &str| attrs.iter().find(|(key, _)| key == k).map(|(_, v)| v.as_str());
         let ns = get("xmlns").unwrap_or_default();
         self.model.dialect = if ns.contains("2025") {
