@@ -91,12 +91,24 @@ impl Config {
         };
         let model = cb3a_fom::load_modules(&self.modules).map_err(Box::new)?;
         let generated = generate(&model, &self.options)?;
-        for w in self.warnings(&generated)? {
+        for w in self.reported(&model, &generated)? {
             self.say(&format!("cargo:warning=cb3a-codegen ({name}): {w}"));
         }
         let path = dir.join(format!("{name}.rs"));
         write_if_changed(&path, &generated.source)?;
         Ok(path)
+    }
+
+    /// Everything the build should show: what the FOM reader only warned about (elements it
+    /// does not know, with file:line:col), then the identifier clashes.
+    fn reported(
+        &self,
+        model: &cb3a_fom::ObjectModel,
+        generated: &Generated,
+    ) -> Result<Vec<String>, CodegenError> {
+        let mut out: Vec<String> = model.warnings.iter().map(ToString::to_string).collect();
+        out.extend(self.warnings(generated)?);
+        Ok(out)
     }
 
     /// The clash warnings to report, without the MIM's own when `quiet_mim` is set.
@@ -152,6 +164,40 @@ mod tests {
         assert_eq!(loud.len(), mim.warnings.len() + 1);
         let quiet = Config::new().quiet_mim(true).warnings(&with_own).unwrap();
         assert_eq!(quiet, ["enumerator of `X` `a-b` is `AB_2` (`AB` was taken)"]);
+    }
+
+    const VEHICLE: &str = "<objectModel xmlns=\"http://standards.ieee.org/IEEE1516-2010\">\n<dataTypes><fixedRecordDataTypes>\n<fixedRecordData><name>Vehicle</name>FIELDS</fixedRecordData>\n</fixedRecordDataTypes></dataTypes>\n</objectModel>\n";
+
+    fn fom_file(dir: &Path, fields: &str) -> PathBuf {
+        let path = dir.join("v.xml");
+        std::fs::write(&path, VEHICLE.replace("FIELDS", fields)).unwrap();
+        path
+    }
+
+    #[test]
+    fn unknown_fom_elements_reach_the_build_as_warnings() {
+        let dir = tempfile::tempdir().unwrap();
+        let fields = "<field><name>a</name><dataType>HLAoctet</dataType><vendorNote>x</vendorNote></field>";
+        let path = fom_file(dir.path(), fields);
+        let model = cb3a_fom::load_modules(&[&path]).unwrap();
+        let generated = generate(&model, &Options::default()).unwrap();
+        let reported = Config::new().quiet_mim(true).reported(&model, &generated).unwrap();
+        assert_eq!(reported.len(), 1, "{reported:?}");
+        assert!(reported[0].contains("v.xml:3:") && reported[0].contains("<vendorNote>"), "{reported:?}");
+    }
+
+    #[test]
+    fn a_record_containing_itself_by_value_stops_the_build_as_check_does() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = fom_file(dir.path(), "<field><name>next</name><dataType>Vehicle</dataType></field>");
+        let config = Config::new().cargo_messages(false).fom_module(&path).out_dir(dir.path());
+        match config.generate() {
+            Err(CodegenError::Fom(e)) => {
+                assert!(matches!(e.kind, cb3a_fom::FomErrorKind::ContainsItself { .. }), "{e}");
+                assert_eq!(e.location.line, 3, "{e}");
+            }
+            other => panic!("{other:?}"),
+        }
     }
 
     #[test]

@@ -78,6 +78,10 @@ pub struct Shapes {
     pub shapes: Vec<Shape>,
     pub boundary: Vec<usize>,
     pub min_size: Vec<usize>,
+    /// Records and variants that reach themselves through a `Vec` (a record holding a
+    /// variable array of itself): their decoders count nesting levels, so hostile input cannot nest them
+    /// deep enough to overflow the stack.
+    pub recursive: Vec<bool>,
     by_name: BTreeMap<String, usize>,
 }
 
@@ -87,10 +91,33 @@ impl Shapes {
         for (i, dt) in model.datatypes.iter().enumerate() {
             by_name.entry(dt.name().to_string()).or_insert(i);
         }
-        let mut s = Shapes { shapes: Vec::new(), boundary: Vec::new(), min_size: Vec::new(), by_name };
+        let mut s = Shapes {
+            shapes: Vec::new(),
+            boundary: Vec::new(),
+            min_size: Vec::new(),
+            recursive: Vec::new(),
+            by_name,
+        };
         s.shapes = (0..model.datatypes.len()).map(|i| s.classify(model, i)).collect();
         s.break_cycles(model);
         let n = s.shapes.len();
+        let edges: Vec<Vec<usize>> = (0..n)
+            .map(|i| {
+                let mut e = s.value_edges(model, i);
+                if let Some(Shape::VarArray { elem } | Shape::FixedArray { elem, .. }) = s.shapes.get(i) {
+                    e.push(*elem);
+                }
+                e
+            })
+            .collect();
+        // Records and variants are where a cycle's decoding recurses (an array cannot hold
+        // itself without one): counting there counts each level once.
+        s.recursive = (0..n)
+            .map(|i| {
+                matches!(s.shapes.get(i), Some(Shape::Record | Shape::Variant { .. }))
+                    && s.reaches(&edges, i, i)
+            })
+            .collect();
         s.boundary = s.boundaries(model);
         let mut memo = vec![None; n];
         s.min_size = (0..n).map(|i| s.min_of(model, i, &mut memo, 0)).collect();

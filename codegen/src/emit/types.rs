@@ -311,6 +311,15 @@ fn functions(ctx: &Ctx<'_>, i: usize, dt: &DataType, out: &mut String) {
         }
         _ => (format!("{ae}e.put_bytes(&v.0);"), format!("{ad}{RT}::decode_rest(d).map(super::{id})")),
     };
+    // A recursive datatype counts its levels, so a value nested a hundred thousand deep is
+    // an error instead of a stack overflow (the runtime's `Decoder::enter` bounds it).
+    let dec = if ctx.shapes.recursive.get(i).copied().unwrap_or(false) {
+        format!(
+            "d.enter()?; let r = (|d: &mut {RT}::Decoder<'_>| -> ::core::result::Result<super::{id}, {RT}::DecodeError> {{ {dec} }})(d); d.leave(); r"
+        )
+    } else {
+        dec
+    };
     let _ = writeln!(
         out,
         "        pub fn encode_{id}(v: &super::{id}, e: &mut {RT}::Encoder) {{ {enc} }}\n        \

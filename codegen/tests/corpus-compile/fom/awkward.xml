@@ -157,6 +157,13 @@
         <encoding>RPRlengthlessArray</encoding>
         <semantics>No count on the wire.</semantics>
       </arrayData>
+      <arrayData>
+        <name>Subtrees</name>
+        <dataType>Tree</dataType>
+        <cardinality>Dynamic</cardinality>
+        <encoding>HLAvariableArray</encoding>
+        <semantics>What makes Tree recursive: it may be empty.</semantics>
+      </arrayData>
     </arrayDataTypes>
     <fixedRecordDataTypes>
       <fixedRecordData>
@@ -177,6 +184,21 @@
           <name>Speed</name>
           <dataType>HLAfloat64BE</dataType>
           <semantics>Big-endian double.</semantics>
+        </field>
+      </fixedRecordData>
+      <fixedRecordData>
+        <name>Tree</name>
+        <encoding>HLAfixedRecord</encoding>
+        <semantics>A record holding a variable array of itself.</semantics>
+        <field>
+          <name>Label</name>
+          <dataType>HLAinteger32BE</dataType>
+          <semantics>Four octets.</semantics>
+        </field>
+        <field>
+          <name>Children</name>
+          <dataType>Subtrees</dataType>
+          <semantics>Zero or more subtrees.</semantics>
         </field>
       </fixedRecordData>
     </fixedRecordDataTypes>

@@ -171,3 +171,30 @@ mod corpus {
         update_round_trip(&update);
     }
 }
+
+/// `n` levels of a tree with one child each, as bytes: label, count 1, ..., then count 0.
+fn chain_bytes(levels: usize) -> Vec<u8> {
+    let mut bytes = Vec::with_capacity(levels * 8);
+    for level in 0..levels {
+        bytes.extend_from_slice(&(level as i32).to_be_bytes());
+        bytes.extend_from_slice(&[0, 0, 0, u8::from(level + 1 < levels)]);
+    }
+    bytes
+}
+
+#[test]
+fn a_recursive_record_round_trips_and_its_depth_is_bounded() {
+    use cb3a_codegen_corpus_compile::awkward::types::Tree;
+    use cb3a_fom::codec::{DecodeError, MAX_RECURSION_DEPTH};
+    let leaf = |label| Tree { label, children: vec![] };
+    let tree = Tree { label: 1, children: vec![leaf(2), Tree { label: 3, children: vec![leaf(4)] }] };
+    round_trip(&tree);
+    assert_eq!(Tree::from_hla_bytes(&chain_bytes(MAX_RECURSION_DEPTH)).unwrap().label, 0);
+    // 1.6 MB nested 200,000 deep: an error, not a stack overflow.
+    let err = Tree::from_hla_bytes(&chain_bytes(200_000)).unwrap_err();
+    assert!(matches!(err, DecodeError::TooDeep { limit: MAX_RECURSION_DEPTH, .. }), "{err}");
+    assert!(matches!(
+        Tree::from_hla_bytes(&chain_bytes(MAX_RECURSION_DEPTH + 1)),
+        Err(DecodeError::TooDeep { .. })
+    ));
+}
