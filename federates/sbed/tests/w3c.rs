@@ -2,6 +2,7 @@
 //! relative to the workspace root). Every test must end in the top-level final state `pass`.
 #![allow(clippy::unwrap_used)]
 
+use std::io::Write;
 use std::path::PathBuf;
 
 use cb3a_sbed::{Interpreter, Output, Time, load_file};
@@ -10,14 +11,26 @@ use cb3a_sbed::{Interpreter, Output, Time, load_file};
 /// table is corrected the day one starts passing.
 const KNOWN_FAILURES: &[(&str, &str)] = &[];
 
-fn corpus() -> Option<PathBuf> {
-    let raw = std::env::var_os("SCXML_W3C")?;
+/// Where the corpus is. Unset: a skip on a developer's machine, a failure under `CI=true`. Set
+/// but not a folder: always a failure (a typo must not turn the suite into a silent pass).
+fn corpus() -> Result<Option<PathBuf>, String> {
+    let Some(raw) = std::env::var_os("SCXML_W3C") else {
+        if std::env::var("CI").is_ok_and(|v| v == "true") {
+            return Err("SCXML_W3C is not set, and CI=true: the W3C tests must run in CI".into());
+        }
+        return Ok(None);
+    };
     let path = PathBuf::from(raw);
-    if path.is_absolute() {
-        return Some(path);
-    }
     // Relative paths are relative to the workspace root, two levels above this crate.
-    Some(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..").join(path))
+    let path = if path.is_absolute() {
+        path
+    } else {
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..").join(path)
+    };
+    if !path.is_dir() {
+        return Err(format!("SCXML_W3C points at {}, which is not a folder", path.display()));
+    }
+    Ok(Some(path))
 }
 
 /// Runs a test to completion on logical time; returns (reached `pass`, why not).
@@ -51,9 +64,13 @@ fn run(path: &std::path::Path) -> Result<(), String> {
 
 #[test]
 fn w3c_conformance_subset() {
-    let Some(dir) = corpus() else {
-        eprintln!("SCXML_W3C is not set: skipping the W3C conformance tests");
-        return;
+    let dir = match corpus() {
+        Ok(Some(dir)) => dir,
+        Ok(None) => {
+            eprintln!("SCXML_W3C is not set: skipping the W3C conformance tests (a failure under CI=true)");
+            return;
+        }
+        Err(e) => panic!("{e}"),
     };
     let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
         .unwrap()
@@ -76,6 +93,13 @@ fn w3c_conformance_subset() {
             (Err(e), Some((_, why))) => assert!(e.contains(why), "{name} fails differently: {e}"),
         }
     }
-    eprintln!("W3C: {passed} of {} pass", files.len());
+    // Written to the stderr handle itself, past the harness's capture of `eprintln!`, so the
+    // count shows in every test run's output (CI logs included).
+    let _ = writeln!(
+        std::io::stderr(),
+        "W3C SCXML: ran {} files from {}, {passed} pass",
+        files.len(),
+        dir.display()
+    );
     assert!(failures.is_empty(), "{} failing:\n{}", failures.len(), failures.join("\n"));
 }
