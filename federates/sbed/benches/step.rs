@@ -33,6 +33,9 @@ fn geosurv() -> Interpreter {
         Err(e) => panic!("{e}"),
     };
     let mut sbed = Interpreter::new(chart);
+    for target in ["#autopilot", "#parachute", "#surveySensors", "#obstacleDetector"] {
+        sbed.declare_target(target);
+    }
     sbed.register_function("plan.currentId", Box::new(|_| Ok(Value::from(2.0))));
     sbed.register_function("plan.kindOf", Box::new(|_| Ok(Value::from("survey"))));
     sbed.register_function("plan.isTemporary", Box::new(|_| Ok(Value::Bool(false))));

@@ -15,6 +15,7 @@
 //!     </state>
 //!   </scxml>"##, "example.scxml").unwrap();
 //! let mut sbed = Interpreter::new(chart);
+//! sbed.declare_target("#autopilot"); // the host delivers sends to it
 //! sbed.start(Time::ZERO);
 //! sbed.send_external(Event::named("go"), Time::ZERO);
 //! assert_eq!(sbed.configuration(), vec!["busy"]);

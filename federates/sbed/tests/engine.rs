@@ -176,6 +176,7 @@ fn delayed_send_fires_on_logical_time_and_cancel_removes_it() {
       </state>
       <state id="T"/>"##;
     let mut sbed = chart(body);
+    sbed.declare_target("#autopilot");
     sbed.start(Time::from_millis(1000));
     assert_eq!(sbed.next_timer(), Some(Time::from_millis(1500)));
     assert!(sbed.advance_to(Time::from_millis(1499)).is_empty());

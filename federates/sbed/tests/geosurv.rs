@@ -132,6 +132,9 @@ impl Sim {
             inserts: 0,
         }));
         register(&mut sbed, &plan);
+        for target in ["#autopilot", "#parachute", "#surveySensors", "#obstacleDetector"] {
+            sbed.declare_target(target);
+        }
         for (name, value) in presets {
             sbed.set_var(*name, value.clone());
         }

@@ -57,6 +57,10 @@ impl SbedComponent {
         let chart = cb3a_sbed::load_file(scenario.resolve(&scenario.sbed.chart))?;
         let plan = scenario.flight_plan().map_err(|e| BuildError::invalid(NAME, e))?;
         let mut interp = Interpreter::new(chart);
+        // The chart's `<send>` targets this component maps to messages (see `command`).
+        for target in ["#autopilot", "#parachute", "#surveySensors", "#obstacleDetector"] {
+            interp.declare_target(target);
+        }
         let c = &scenario.sbed;
         for (name, value) in [
             ("OperationalAltitude", Value::from(c.operational_altitude)),

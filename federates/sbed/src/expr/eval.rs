@@ -124,6 +124,7 @@ pub(crate) fn eval(expr: &Expr, cx: &EvalContext<'_>) -> Result<Value, String> {
             }
         }
         Expr::Array(items) => Value::Array(items.iter().map(|i| eval(i, cx)).collect::<Result<_, _>>()?),
+        Expr::Unary(UnOp::Plus, e) => Value::Number(to_number(&eval(e, cx)?)),
         Expr::Unary(UnOp::Neg, e) => Value::Number(-to_number(&eval(e, cx)?)),
         Expr::Unary(UnOp::Not, e) => Value::Bool(!eval(e, cx)?.truthy()),
         Expr::Binary(BinOp::And, a, b) => {

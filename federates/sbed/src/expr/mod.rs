@@ -25,6 +25,8 @@ pub(crate) enum Expr {
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum UnOp {
+    /// Unary `+`: ECMAScript ToNumber.
+    Plus,
     Neg,
     Not,
 }

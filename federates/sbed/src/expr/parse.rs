@@ -80,6 +80,14 @@ fn lex(text: &str) -> Result<Vec<(usize, Tok)>, SyntaxError> {
                 i += 1;
             }
             out.push((pos, Tok::Ident(chars[start..i].iter().map(|(_, c)| c).collect())));
+        } else if (c == '+' || c == '-') && chars.get(i + 1).is_some_and(|(_, d)| *d == c) {
+            // ECMAScript reads `++x` as an increment, never as `+(+x)`: refuse rather than guess.
+            return Err(err(
+                pos,
+                format!(
+                    "`{c}{c}` (increment/decrement) is not supported; write `{c} {c}x` for a double sign"
+                ),
+            ));
         } else {
             let rest = &text[pos..];
             let Some(p) = PUNCTS.iter().find(|p| rest.starts_with(**p)) else {
@@ -101,6 +109,11 @@ struct Parser {
 
 /// Nesting bound, so a hostile document cannot overflow the stack of the recursive parser.
 const MAX_DEPTH: usize = 128;
+
+/// Bound on the height of the parsed tree. Evaluation (and dropping the tree) recurses once per
+/// level, and a flat `1+1+…` or `a[0][0]…` is parsed by loops, not recursion, so the nesting
+/// bound alone would let it through to overflow the stack at run time.
+pub(crate) const MAX_HEIGHT: usize = 256;
 
 fn binop(p: &str) -> Option<(BinOp, u8)> {
     Some(match p {
@@ -145,21 +158,39 @@ impl Parser {
         if self.eat(p) { Ok(()) } else { self.err(format!("expected `{p}`")) }
     }
 
+    /// Checks a new node of height `h` against [`MAX_HEIGHT`] before it is built.
+    fn grow(&self, h: usize, at: usize) -> Result<usize, SyntaxError> {
+        if h > MAX_HEIGHT {
+            return Err(SyntaxError {
+                offset: at,
+                message: format!("expression more than {MAX_HEIGHT} operations deep; split it with <assign>"),
+            });
+        }
+        Ok(h)
+    }
+
     fn expr(&mut self, min_prec: u8) -> Result<Expr, SyntaxError> {
-        let mut lhs = self.unary()?;
+        self.expr_h(min_prec).map(|(e, _)| e)
+    }
+
+    /// An expression and its tree height.
+    fn expr_h(&mut self, min_prec: u8) -> Result<(Expr, usize), SyntaxError> {
+        let (mut lhs, mut h) = self.unary()?;
         while let Some(Tok::Punct(p)) = self.peek() {
             let Some((op, prec)) = binop(p) else { break };
             if prec < min_prec {
                 break;
             }
+            let at = self.offset();
             self.at += 1;
-            let rhs = self.expr(prec + 1)?;
+            let (rhs, rh) = self.expr_h(prec + 1)?;
+            h = self.grow(h.max(rh) + 1, at)?;
             lhs = Expr::Binary(op, Box::new(lhs), Box::new(rhs));
         }
-        Ok(lhs)
+        Ok((lhs, h))
     }
 
-    fn unary(&mut self) -> Result<Expr, SyntaxError> {
+    fn unary(&mut self) -> Result<(Expr, usize), SyntaxError> {
         if self.depth >= MAX_DEPTH {
             return self.err(format!("expression nested more than {MAX_DEPTH} deep"));
         }
@@ -169,22 +200,25 @@ impl Parser {
         e
     }
 
-    fn unary_inner(&mut self) -> Result<Expr, SyntaxError> {
-        if self.eat("-") {
-            return Ok(Expr::Unary(UnOp::Neg, Box::new(self.unary()?)));
-        }
-        if self.eat("!") {
-            return Ok(Expr::Unary(UnOp::Not, Box::new(self.unary()?)));
-        }
-        if self.eat("+") {
-            return self.unary();
-        }
-        self.postfix()
+    fn unary_inner(&mut self) -> Result<(Expr, usize), SyntaxError> {
+        let at = self.offset();
+        let op = if self.eat("-") {
+            UnOp::Neg
+        } else if self.eat("!") {
+            UnOp::Not
+        } else if self.eat("+") {
+            UnOp::Plus
+        } else {
+            return self.postfix();
+        };
+        let (e, h) = self.unary()?;
+        Ok((Expr::Unary(op, Box::new(e)), self.grow(h + 1, at)?))
     }
 
-    fn postfix(&mut self) -> Result<Expr, SyntaxError> {
-        let mut e = self.primary()?;
+    fn postfix(&mut self) -> Result<(Expr, usize), SyntaxError> {
+        let (mut e, mut h) = self.primary()?;
         loop {
+            let at = self.offset();
             if self.eat(".") {
                 let Some(Tok::Ident(name)) = self.peek().cloned() else {
                     return self.err("expected a field name after `.`");
@@ -196,67 +230,75 @@ impl Parser {
                         return self.err("a call needs a plain (dotted) function name");
                     };
                     self.at += 1;
-                    e = Expr::Call(format!("{prefix}.{name}"), self.args()?);
+                    let (args, ah) = self.args()?;
+                    h = self.grow(h.max(ah) + 1, at)?;
+                    e = Expr::Call(format!("{prefix}.{name}"), args);
                 } else {
+                    h = self.grow(h + 1, at)?;
                     e = Expr::Field(Box::new(e), name);
                 }
             } else if self.eat("[") {
-                let index = self.expr(0)?;
+                let (index, ih) = self.expr_h(0)?;
                 self.expect("]")?;
+                h = self.grow(h.max(ih) + 1, at)?;
                 e = Expr::Index(Box::new(e), Box::new(index));
             } else {
-                return Ok(e);
+                return Ok((e, h));
             }
         }
     }
 
-    fn args(&mut self) -> Result<Vec<Expr>, SyntaxError> {
-        let mut args = Vec::new();
-        if self.eat(")") {
-            return Ok(args);
+    /// Call arguments up to the closing `)`, and the height of the tallest.
+    fn args(&mut self) -> Result<(Vec<Expr>, usize), SyntaxError> {
+        self.list(")")
+    }
+
+    /// Comma-separated expressions up to `close`, and the height of the tallest.
+    fn list(&mut self, close: &str) -> Result<(Vec<Expr>, usize), SyntaxError> {
+        let mut items = Vec::new();
+        let mut h = 0;
+        if self.eat(close) {
+            return Ok((items, h));
         }
         loop {
-            args.push(self.expr(0)?);
-            if self.eat(")") {
-                return Ok(args);
+            let (e, eh) = self.expr_h(0)?;
+            h = h.max(eh);
+            items.push(e);
+            if self.eat(close) {
+                return Ok((items, h));
             }
             self.expect(",")?;
         }
     }
 
-    fn primary(&mut self) -> Result<Expr, SyntaxError> {
+    fn primary(&mut self) -> Result<(Expr, usize), SyntaxError> {
+        let at = self.offset();
         let Some(tok) = self.peek().cloned() else {
             return self.err("expression ends too early");
         };
         self.at += 1;
         match tok {
-            Tok::Num(n) => Ok(Expr::Literal(Value::Number(n))),
-            Tok::Str(s) => Ok(Expr::Literal(Value::String(s))),
+            Tok::Num(n) => Ok((Expr::Literal(Value::Number(n)), 1)),
+            Tok::Str(s) => Ok((Expr::Literal(Value::String(s)), 1)),
             Tok::Ident(name) => Ok(match name.as_str() {
-                "true" => Expr::Literal(Value::Bool(true)),
-                "false" => Expr::Literal(Value::Bool(false)),
-                "null" => Expr::Literal(Value::Null),
-                "undefined" => Expr::Literal(Value::Undefined),
-                _ if self.eat("(") => Expr::Call(name, self.args()?),
-                _ => Expr::Var(name),
+                "true" => (Expr::Literal(Value::Bool(true)), 1),
+                "false" => (Expr::Literal(Value::Bool(false)), 1),
+                "null" => (Expr::Literal(Value::Null), 1),
+                "undefined" => (Expr::Literal(Value::Undefined), 1),
+                _ if self.eat("(") => {
+                    let (args, h) = self.args()?;
+                    (Expr::Call(name, args), self.grow(h + 1, at)?)
+                }
+                _ => (Expr::Var(name), 1),
             }),
             Tok::Punct("(") => {
-                let e = self.expr(0)?;
+                let e = self.expr_h(0)?;
                 self.expect(")")?;
                 Ok(e)
             }
             Tok::Punct("[") => {
-                let mut items = Vec::new();
-                if !self.eat("]") {
-                    loop {
-                        items.push(self.expr(0)?);
-                        if self.eat("]") {
-                            break;
-                        }
-                        self.expect(",")?;
-                    }
-                }
-                Ok(Expr::Array(items))
+                let (items, h) = self.list("]")?;
+                Ok((Expr::Array(items), self.grow(h + 1, at)?))
             }
             Tok::Punct(p) => {
                 self.at -= 1;

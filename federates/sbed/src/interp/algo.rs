@@ -155,11 +155,7 @@ impl Interpreter {
 
     fn set_event(&mut self, event: &QueuedEvent) {
         self.current_event = Some(event.name.clone());
-        let origin = if event.kind == "external" && event.sendid.is_some() {
-            Value::from("#_scxml_sbed")
-        } else {
-            Value::Undefined
-        };
+        let origin = event.origin.clone().map_or(Value::Undefined, Value::String);
         self.vars.insert(
             "_event".into(),
             Value::object([
@@ -175,7 +171,7 @@ impl Interpreter {
                         Value::from("http://www.w3.org/TR/scxml/#SCXMLEventProcessor")
                     },
                 ),
-                ("invokeid", Value::Undefined),
+                ("invokeid", event.invokeid.clone().map_or(Value::Undefined, Value::String)),
                 ("data", event.data.clone()),
             ]),
         );
@@ -390,12 +386,7 @@ impl Interpreter {
     }
 
     fn push_done(&mut self, id: String) {
-        self.internal.push_back(QueuedEvent {
-            name: format!("done.state.{id}"),
-            data: Value::Undefined,
-            kind: "platform",
-            sendid: None,
-        });
+        self.internal.push_back(QueuedEvent::new(format!("done.state.{id}"), Value::Undefined, "platform"));
     }
 
     fn in_final(&self, s: usize) -> bool {

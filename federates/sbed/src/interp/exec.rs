@@ -1,18 +1,17 @@
 //! Executable content: raise, send, cancel, log, if, assign. An error stops the block and raises
 //! `error.execution`, as the spec requires; later blocks still run.
 
-use super::{Dest, Interpreter, Output, PendingSend, QueuedEvent, SESSION_ID};
+use super::{Dest, Interpreter, Output, PendingSend, QueuedEvent, SCXML_PROCESSOR};
 use crate::Value;
 use crate::expr::{Expr, Location};
 use crate::model::{Attr, Block, Delay, ExecKind, SendSpec};
 use crate::time::{Time, parse_delay};
 
-const SCXML_PROCESSOR: &str = "http://www.w3.org/TR/scxml/#SCXMLEventProcessor";
-
 impl Interpreter {
     pub(super) fn run_block(&mut self, block: &Block) {
         if let Err(message) = self.exec_block(block) {
-            self.raise_error(message);
+            let sendid = self.error_sendid.take();
+            self.raise_platform_error("error.execution", message, sendid);
         }
     }
 
@@ -22,12 +21,7 @@ impl Interpreter {
             let at = |m: String| format!("{}:{}:{}: {m}", origin.origin, item.pos.line, item.pos.col);
             let result = match &item.kind {
                 ExecKind::Raise(name) => {
-                    self.internal.push_back(QueuedEvent {
-                        name: name.clone(),
-                        data: Value::Undefined,
-                        kind: "internal",
-                        sendid: None,
-                    });
+                    self.internal.push_back(QueuedEvent::new(name.clone(), Value::Undefined, "internal"));
                     Ok(())
                 }
                 ExecKind::Send(spec) => self.exec_send(spec),
@@ -124,18 +118,29 @@ impl Interpreter {
         if let Some(loc) = &spec.idlocation {
             self.assign(loc, Value::String(sendid.clone()))?;
         }
-        let self_target = format!("#_scxml_{SESSION_ID}");
         let dest = match target.as_deref() {
             None => Dest::External,
-            Some(t) if t == self_target => Dest::External,
             Some("#_internal") => Dest::Internal,
-            Some("") => return Err("<send target=\"\">: empty target".into()),
-            Some(t) => Dest::Host(t.to_owned()),
+            Some("#_parent") => Dest::Parent,
+            Some(t) if t.starts_with("#_scxml_") => Dest::Session(t["#_scxml_".len()..].to_owned()),
+            Some(t) if self.host_targets.contains(t) => Dest::Host(t.to_owned()),
+            Some(t) if t.starts_with("#_") && t.len() > 2 => Dest::Invoked(t[2..].to_owned()),
+            Some(t) => {
+                // §6.2.4: a target the processor cannot deliver to is an error in the block.
+                self.error_sendid = Some(sendid);
+                return Err(format!(
+                    "<send target=\"{t}\">: no such target (the host declares: {})",
+                    self.declared_targets()
+                ));
+            }
         };
         let kind = if matches!(dest, Dest::Internal) { "internal" } else { "external" };
-        let event = QueuedEvent { name, data, kind, sendid: Some(sendid.clone()) };
+        // `_event.sendid` carries only an id the author gave; generated ids stay internal.
+        // `_event.origin`: where a reply to an event from a session goes.
+        let origin = (!matches!(dest, Dest::Internal)).then(|| format!("#_scxml_{}", self.session_id));
+        let event = QueuedEvent { sendid: spec.id.clone(), origin, ..QueuedEvent::new(name, data, kind) };
         if delay == Time::ZERO {
-            self.deliver(event, dest);
+            self.deliver(event, dest, &sendid);
         } else {
             self.timer_seq += 1;
             self.timers.insert(
@@ -144,6 +149,13 @@ impl Interpreter {
             );
         }
         Ok(())
+    }
+
+    fn declared_targets(&self) -> String {
+        if self.host_targets.is_empty() {
+            return "none".into();
+        }
+        self.host_targets.iter().cloned().collect::<Vec<_>>().join(", ")
     }
 
     fn send_data(&self, spec: &SendSpec) -> Result<Value, String> {

@@ -48,12 +48,18 @@ pub enum Output {
 /// Where a `<send>` goes once its delay has passed.
 #[derive(Debug, Clone)]
 enum Dest {
-    /// The chart's own external queue (no target, or `#_scxml_<session>`).
+    /// The chart's own external queue (no target).
     External,
     /// `#_internal`: the internal queue.
     Internal,
-    /// Any other target: handed to the host as [`Output::Send`].
+    /// A target the host declared ([`Interpreter::declare_target`]): an [`Output::Send`].
     Host(String),
+    /// `#_parent`: the session that invoked this one.
+    Parent,
+    /// `#_<invokeid>`: a child session this one invoked.
+    Invoked(String),
+    /// `#_scxml_<sessionid>`: this session or one of its children, by session id.
+    Session(String),
 }
 
 #[derive(Debug, Clone)]
@@ -62,7 +68,18 @@ struct QueuedEvent {
     data: Value,
     /// `platform`, `internal` or `external`, as `_event.type`.
     kind: &'static str,
+    /// Only an id the sender gave (or the failed send's id, for its error event).
     sendid: Option<String>,
+    /// `_event.origin`: where a reply can be sent (`#_scxml_<session>` of the sender).
+    origin: Option<String>,
+    /// `_event.invokeid`: set on events from an invoked child.
+    invokeid: Option<String>,
+}
+
+impl QueuedEvent {
+    fn new(name: String, data: Value, kind: &'static str) -> QueuedEvent {
+        QueuedEvent { name, data, kind, sendid: None, origin: None, invokeid: None }
+    }
 }
 
 #[derive(Debug)]
@@ -100,6 +117,12 @@ pub struct Interpreter {
     current_event: Option<String>,
     /// Variables the host set before `start`; their `<data>` initialisers are skipped.
     preset: BTreeSet<String>,
+    /// Targets the host delivers to ([`Interpreter::declare_target`]).
+    host_targets: BTreeSet<String>,
+    /// `_sessionid`, and the `X` of `#_scxml_X` that reaches this session.
+    session_id: String,
+    /// The id of a `<send>` that failed in the block being run, for its error event.
+    error_sendid: Option<String>,
 }
 
 impl std::fmt::Debug for Interpreter {
@@ -113,6 +136,8 @@ impl std::fmt::Debug for Interpreter {
 }
 
 const SESSION_ID: &str = "sbed";
+/// The type URI of the SCXML event I/O processor: the key of `_ioprocessors`, `<send type>`.
+const SCXML_PROCESSOR: &str = "http://www.w3.org/TR/scxml/#SCXMLEventProcessor";
 
 impl Interpreter {
     /// A new, not yet started, instance of `chart`.
@@ -123,7 +148,7 @@ impl Interpreter {
         vars.insert("_name".to_string(), chart.name.clone().map_or(Value::Undefined, Value::String));
         vars.insert(
             "_ioprocessors".to_string(),
-            Value::object([("scxml", Value::object([("location", Value::from("#_scxml_sbed"))]))]),
+            Value::object([(SCXML_PROCESSOR, Value::object([("location", Value::from("#_scxml_sbed"))]))]),
         );
         vars.insert("_event".to_string(), Value::Undefined);
         let data_done = vec![false; chart.states.len()];
@@ -146,6 +171,9 @@ impl Interpreter {
             log: Vec::new(),
             current_event: None,
             preset: BTreeSet::new(),
+            host_targets: BTreeSet::new(),
+            session_id: SESSION_ID.to_owned(),
+            error_sendid: None,
         }
     }
 
@@ -159,6 +187,14 @@ impl Interpreter {
     /// function raises `error.execution` in the chart.
     pub fn register_function(&mut self, name: impl Into<String>, f: HostFn) {
         self.functions.insert(name.into(), f);
+    }
+
+    /// Declares a target the host delivers `<send>`s to (e.g. `#autopilot`): a send to it comes
+    /// back as [`Output::Send`]. A send to a target neither declared nor SCXML's own
+    /// (`#_internal`, `#_parent`, `#_<invokeid>`, `#_scxml_<session>`) raises `error.execution`
+    /// in the chart and ends its block (SCXML §6.2.4).
+    pub fn declare_target(&mut self, target: impl Into<String>) {
+        self.host_targets.insert(target.into());
     }
 
     /// Initialises the datamodel and enters the initial configuration at logical time `now`,
@@ -182,12 +218,7 @@ impl Interpreter {
     /// `start` wait in the queue.
     pub fn send_external(&mut self, event: Event, now: Time) -> Vec<Output> {
         let mut out = self.advance_to(now);
-        self.external.push_back(QueuedEvent {
-            name: event.name,
-            data: event.data,
-            kind: "external",
-            sendid: None,
-        });
+        self.external.push_back(QueuedEvent::new(event.name, event.data, "external"));
         if self.running {
             self.drain_external();
         }
@@ -207,7 +238,7 @@ impl Interpreter {
             }
             let pending = entry.remove();
             self.now = self.now.max(due);
-            self.deliver(pending.event, pending.dest);
+            self.deliver(pending.event, pending.dest, &pending.sendid);
             self.run_macrostep();
             self.drain_external();
         }
@@ -279,12 +310,28 @@ impl Interpreter {
         std::mem::take(&mut self.log)
     }
 
-    fn deliver(&mut self, event: QueuedEvent, dest: Dest) {
+    /// Hands a due `<send>` to its destination; one that cannot be reached raises
+    /// `error.communication` (with the send's id) on the internal queue.
+    fn deliver(&mut self, event: QueuedEvent, dest: Dest, sendid: &str) {
         match dest {
             Dest::External => self.external.push_back(event),
             Dest::Internal => self.internal.push_back(event),
             Dest::Host(target) => {
                 self.outputs.push(Output::Send { event: event.name, target, data: event.data });
+            }
+            Dest::Session(id) if id == self.session_id => self.external.push_back(event),
+            Dest::Parent | Dest::Invoked(_) | Dest::Session(_) => {
+                let target = match &dest {
+                    Dest::Parent => "#_parent".to_owned(),
+                    Dest::Invoked(id) => format!("#_{id}"),
+                    Dest::Session(id) => format!("#_scxml_{id}"),
+                    _ => String::new(),
+                };
+                self.raise_platform_error(
+                    "error.communication",
+                    format!("<send target=\"{target}\">: no such session"),
+                    Some(sendid.to_owned()),
+                );
             }
         }
     }
@@ -309,12 +356,14 @@ impl Interpreter {
     }
 
     fn raise_error(&mut self, message: String) {
-        self.outputs.push(Output::Log { label: Some("error.execution".into()), message: message.clone() });
-        self.internal.push_back(QueuedEvent {
-            name: "error.execution".into(),
-            data: Value::object([("message", Value::String(message))]),
-            kind: "platform",
-            sendid: None,
-        });
+        self.raise_platform_error("error.execution", message, None);
+    }
+
+    /// Puts `error.execution` or `error.communication` on the internal queue, and logs it so
+    /// the host sees evaluation and delivery errors.
+    fn raise_platform_error(&mut self, name: &str, message: String, sendid: Option<String>) {
+        self.outputs.push(Output::Log { label: Some(name.into()), message: message.clone() });
+        let data = Value::object([("message", Value::String(message))]);
+        self.internal.push_back(QueuedEvent { sendid, ..QueuedEvent::new(name.into(), data, "platform") });
     }
 }

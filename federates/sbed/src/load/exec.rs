@@ -2,7 +2,9 @@
 
 use super::build::Builder;
 use super::xml::Element;
+use crate::Value;
 use crate::error::{LoadError, Problem};
+use crate::expr::Expr;
 use crate::model::{Attr, Block, Delay, Exec, ExecKind, SendSpec};
 use crate::time::parse_delay;
 
@@ -141,7 +143,7 @@ impl Builder<'_> {
                 "content" => {
                     content = Some(match child.attr("expr") {
                         Some(t) => self.expr(child, "expr", t)?,
-                        None => self.content_expr(child, child.text.trim())?,
+                        None => content_literal(&child.text),
                     });
                 }
                 other => {
@@ -176,6 +178,15 @@ impl Builder<'_> {
             (None, Some(t)) => Ok(Some(Attr::Expr(self.expr(el, expr_name, t)?))),
             (None, None) => Ok(None),
         }
+    }
+}
+
+/// Inline `<content>` is data, never an expression: JSON if it parses as JSON, otherwise the
+/// space-normalised text (SCXML B.2, the ECMAScript datamodel's rule for content).
+pub(super) fn content_literal(text: &str) -> Expr {
+    match serde_json::from_str::<serde_json::Value>(text) {
+        Ok(json) => Expr::Literal(Value::from_json(&json)),
+        Err(_) => Expr::Literal(Value::String(text.split_whitespace().collect::<Vec<_>>().join(" "))),
     }
 }
 

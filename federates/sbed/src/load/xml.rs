@@ -1,14 +1,16 @@
 //! A minimal element tree over quick-xml, keeping the source position of every element.
 
-use quick_xml::Reader;
+use quick_xml::NsReader;
 use quick_xml::events::{BytesStart, Event};
+use quick_xml::name::{Namespace, ResolveResult};
 
 use crate::error::Problem;
 use crate::model::Pos;
 
 #[derive(Debug)]
 pub(crate) struct Element {
-    /// Local name (namespace prefix, if any, kept as written: `conf:pass`).
+    /// Local name for elements in the SCXML namespace, whatever prefix they were written with
+    /// (`<ns0:scxml>` is `scxml`); any other prefixed name is kept as written (`conf:pass`).
     pub(crate) name: String,
     pub(crate) attrs: Vec<(String, String)>,
     pub(crate) children: Vec<Element>,
@@ -42,8 +44,16 @@ impl LineIndex {
     }
 }
 
-fn start_element(e: &BytesStart<'_>, pos: Pos) -> Result<Element, (Pos, Problem)> {
-    let name = String::from_utf8_lossy(e.name().as_ref()).into_owned();
+/// The SCXML namespace: a prefix bound to it names SCXML elements.
+const SCXML_NS: &[u8] = b"http://www.w3.org/2005/07/scxml";
+
+fn start_element(reader: &NsReader<&[u8]>, e: &BytesStart<'_>, pos: Pos) -> Result<Element, (Pos, Problem)> {
+    let name = match reader.resolve_element(e.name()) {
+        (ResolveResult::Bound(Namespace(ns)), local) if ns == SCXML_NS => {
+            String::from_utf8_lossy(local.as_ref()).into_owned()
+        }
+        _ => String::from_utf8_lossy(e.name().as_ref()).into_owned(),
+    };
     let mut attrs = Vec::new();
     for attr in e.attributes() {
         let attr = attr.map_err(|err| (pos, Problem::Xml(format!("bad attribute in <{name}>: {err}"))))?;
@@ -76,7 +86,7 @@ const MAX_NESTING: usize = 256;
 /// Parses the whole document into its root element.
 pub(crate) fn parse(text: &str) -> Result<Element, (Pos, Problem)> {
     let lines = LineIndex::new(text);
-    let mut reader = Reader::from_str(text);
+    let mut reader = NsReader::from_str(text);
     reader.config_mut().check_end_names = true;
     let mut stack: Vec<Element> = Vec::new();
     let mut root: Option<Element> = None;
@@ -98,10 +108,10 @@ pub(crate) fn parse(text: &str) -> Result<Element, (Pos, Problem)> {
                 if stack.len() >= MAX_NESTING {
                     return Err((pos, Problem::Xml(format!("elements nested more than {MAX_NESTING} deep"))));
                 }
-                stack.push(start_element(&e, pos)?);
+                stack.push(start_element(&reader, &e, pos)?);
             }
             Event::Empty(e) => {
-                let el = start_element(&e, pos)?;
+                let el = start_element(&reader, &e, pos)?;
                 match stack.last_mut() {
                     Some(parent) => parent.children.push(el),
                     None if root.is_none() => root = Some(el),
