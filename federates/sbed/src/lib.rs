@@ -25,6 +25,7 @@
 //! ```
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
+mod datamodel;
 mod diagram;
 mod error;
 mod expr;

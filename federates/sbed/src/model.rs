@@ -6,6 +6,7 @@
 use std::collections::HashMap;
 
 use crate::Value;
+use crate::datamodel::SlotMap;
 use crate::expr::{Expr, Location};
 use crate::time::Time;
 
@@ -140,6 +141,8 @@ pub struct Chart {
     pub(crate) transitions: Vec<Transition>,
     pub(crate) late_binding: bool,
     pub(crate) ids: HashMap<String, usize>,
+    /// The slot of every variable name the chart mentions (system variables first).
+    pub(crate) slots: SlotMap,
 }
 
 impl Chart {

@@ -4,15 +4,17 @@
 //! string is involved, `==` converting numbers and strings), so the W3C tests written for the
 //! ECMAScript datamodel run unchanged.
 
-use std::collections::{BTreeMap, HashMap};
+use std::borrow::Cow;
+use std::collections::HashMap;
 
 use super::{BinOp, Expr, UnOp};
 use crate::Value;
+use crate::datamodel::Vars;
 use crate::interp::HostFn;
 
 /// Everything an expression can see.
 pub(crate) struct EvalContext<'a> {
-    pub(crate) vars: &'a BTreeMap<String, Value>,
+    pub(crate) vars: &'a Vars,
     pub(crate) functions: &'a HashMap<String, HostFn>,
     pub(crate) in_state: &'a dyn Fn(&str) -> bool,
 }
@@ -92,80 +94,116 @@ fn number_fn(name: &str, args: &[Value]) -> Option<Result<Value, String>> {
 
 /// Evaluates `expr`; the error text becomes the data of the `error.execution` event.
 pub(crate) fn eval(expr: &Expr, cx: &EvalContext<'_>) -> Result<Value, String> {
+    eval_ref(expr, cx).map(Cow::into_owned)
+}
+
+/// A field of a value that may be borrowed from the datamodel: borrowing in, borrowing out, so
+/// `_event.data.latitude` copies one number, not the event.
+fn field<'a>(base: Cow<'a, Value>, name: &str) -> Cow<'a, Value> {
+    match base {
+        Cow::Borrowed(Value::Object(map)) => {
+            map.get(name).map_or(Cow::Owned(Value::Undefined), Cow::Borrowed)
+        }
+        Cow::Owned(Value::Object(mut map)) => Cow::Owned(map.remove(name).unwrap_or_default()),
+        other => Cow::Owned(other.field(name)),
+    }
+}
+
+/// The slot a numeric index names in an array of `len` items (a whole number in range).
+fn array_slot(len: usize, n: f64) -> Option<usize> {
+    (n.fract() == 0.0 && n >= 0.0 && n < len as f64).then_some(n as usize)
+}
+
+/// Evaluates `expr`, borrowing from the datamodel where the result is a variable or a part of
+/// one; the evaluator's hot path allocates nothing for reads of numbers and fields.
+pub(crate) fn eval_ref<'a>(expr: &'a Expr, cx: &EvalContext<'a>) -> Result<Cow<'a, Value>, String> {
     Ok(match expr {
-        Expr::Literal(v) => v.clone(),
-        Expr::Var(name) => match cx.vars.get(name) {
-            Some(v) => v.clone(),
-            None => return Err(format!("`{name}` is not defined")),
+        Expr::Literal(v) => Cow::Borrowed(v),
+        Expr::Var(var) => match cx.vars.get(var) {
+            Some(v) => Cow::Borrowed(v),
+            None => return Err(format!("`{}` is not defined", var.name)),
         },
         Expr::Field(inner, name) => {
-            let base = eval(inner, cx)?;
-            if matches!(base, Value::Undefined | Value::Null) {
+            let base = eval_ref(inner, cx)?;
+            if matches!(*base, Value::Undefined | Value::Null) {
                 return Err(format!("cannot read field `{name}` of {}", base.type_name()));
             }
-            base.field(name)
+            field(base, name)
         }
         Expr::Index(inner, index) => {
-            let base = eval(inner, cx)?;
-            let index = eval(index, cx)?;
-            match (&base, &index) {
-                (Value::Array(items), Value::Number(n)) => {
-                    let i = *n as usize;
-                    if n.fract() == 0.0 && *n >= 0.0 {
-                        items.get(i).cloned().unwrap_or_default()
-                    } else {
-                        Value::Undefined
-                    }
+            let base = eval_ref(inner, cx)?;
+            let index = eval_ref(index, cx)?;
+            if matches!(*base, Value::Undefined | Value::Null) {
+                return Err(format!("cannot index {}", base.type_name()));
+            }
+            match (base, &*index) {
+                (Cow::Borrowed(Value::Array(items)), Value::Number(n)) => array_slot(items.len(), *n)
+                    .and_then(|i| items.get(i))
+                    .map_or(Cow::Owned(Value::Undefined), Cow::Borrowed),
+                (Cow::Owned(Value::Array(mut items)), Value::Number(n)) => {
+                    Cow::Owned(array_slot(items.len(), *n).map(|i| items.swap_remove(i)).unwrap_or_default())
                 }
-                (Value::Undefined | Value::Null, _) => {
-                    return Err(format!("cannot index {}", base.type_name()));
+                (base, key) => {
+                    let key = key.to_string();
+                    field(base, &key)
                 }
-                (_, key) => base.field(&key.to_string()),
             }
         }
+        other => Cow::Owned(eval_owned(other, cx)?),
+    })
+}
+
+/// The forms that compute a new value.
+fn eval_owned(expr: &Expr, cx: &EvalContext<'_>) -> Result<Value, String> {
+    Ok(match expr {
+        Expr::Literal(_) | Expr::Var(_) | Expr::Field(..) | Expr::Index(..) => eval(expr, cx)?,
         Expr::Array(items) => Value::Array(items.iter().map(|i| eval(i, cx)).collect::<Result<_, _>>()?),
-        Expr::Unary(UnOp::Plus, e) => Value::Number(to_number(&eval(e, cx)?)),
-        Expr::Unary(UnOp::Neg, e) => Value::Number(-to_number(&eval(e, cx)?)),
-        Expr::Unary(UnOp::Not, e) => Value::Bool(!eval(e, cx)?.truthy()),
+        Expr::Unary(UnOp::Plus, e) => Value::Number(to_number(&*eval_ref(e, cx)?)),
+        Expr::Unary(UnOp::Neg, e) => Value::Number(-to_number(&*eval_ref(e, cx)?)),
+        Expr::Unary(UnOp::Not, e) => Value::Bool(!eval_ref(e, cx)?.truthy()),
         Expr::Binary(BinOp::And, a, b) => {
-            let a = eval(a, cx)?;
-            if a.truthy() { eval(b, cx)? } else { a }
+            let a = eval_ref(a, cx)?;
+            if a.truthy() { eval(b, cx)? } else { a.into_owned() }
         }
         Expr::Binary(BinOp::Or, a, b) => {
-            let a = eval(a, cx)?;
-            if a.truthy() { a } else { eval(b, cx)? }
+            let a = eval_ref(a, cx)?;
+            if a.truthy() { a.into_owned() } else { eval(b, cx)? }
         }
         Expr::Binary(op, a, b) => {
-            let (a, b) = (eval(a, cx)?, eval(b, cx)?);
+            let (a, b) = (eval_ref(a, cx)?, eval_ref(b, cx)?);
+            let (a, b) = (&*a, &*b);
             match op {
-                BinOp::Add => match (&a, &b) {
+                BinOp::Add => match (a, b) {
                     (Value::String(_) | Value::Array(_) | Value::Object(_), _)
                     | (_, Value::String(_) | Value::Array(_) | Value::Object(_)) => {
                         Value::String(format!("{a}{b}"))
                     }
-                    _ => Value::Number(to_number(&a) + to_number(&b)),
+                    _ => Value::Number(to_number(a) + to_number(b)),
                 },
-                BinOp::Sub => Value::Number(to_number(&a) - to_number(&b)),
-                BinOp::Mul => Value::Number(to_number(&a) * to_number(&b)),
-                BinOp::Div => Value::Number(to_number(&a) / to_number(&b)),
-                BinOp::Rem => Value::Number(to_number(&a) % to_number(&b)),
-                BinOp::Eq => Value::Bool(loose_eq(&a, &b)),
-                BinOp::Ne => Value::Bool(!loose_eq(&a, &b)),
+                BinOp::Sub => Value::Number(to_number(a) - to_number(b)),
+                BinOp::Mul => Value::Number(to_number(a) * to_number(b)),
+                BinOp::Div => Value::Number(to_number(a) / to_number(b)),
+                BinOp::Rem => Value::Number(to_number(a) % to_number(b)),
+                BinOp::Eq => Value::Bool(loose_eq(a, b)),
+                BinOp::Ne => Value::Bool(!loose_eq(a, b)),
                 BinOp::StrictEq => Value::Bool(a == b),
                 BinOp::StrictNe => Value::Bool(a != b),
-                BinOp::Lt | BinOp::Le | BinOp::Gt | BinOp::Ge => Value::Bool(compare(*op, &a, &b)),
+                BinOp::Lt | BinOp::Le | BinOp::Gt | BinOp::Ge => Value::Bool(compare(*op, a, b)),
                 // Short-circuit operators returned above; this arm only keeps the match total.
                 BinOp::And | BinOp::Or => Value::Undefined,
             }
         }
         Expr::Call(name, args) => {
-            let args: Vec<Value> = args.iter().map(|a| eval(a, cx)).collect::<Result<_, _>>()?;
             if name == "In" {
                 return match args.as_slice() {
-                    [Value::String(id)] => Ok(Value::Bool((cx.in_state)(id))),
+                    [arg] => match &*eval_ref(arg, cx)? {
+                        Value::String(id) => Ok(Value::Bool((cx.in_state)(id))),
+                        _ => Err("In() takes one state id string".into()),
+                    },
                     _ => Err("In() takes one state id string".into()),
                 };
             }
+            let args: Vec<Value> = args.iter().map(|a| eval(a, cx)).collect::<Result<_, _>>()?;
             if let Some(f) = cx.functions.get(name) {
                 return f(&args).map_err(|e| format!("{name}(): {e}"));
             }
@@ -179,7 +217,7 @@ pub(crate) fn eval(expr: &Expr, cx: &EvalContext<'_>) -> Result<Value, String> {
 
 /// Evaluates a guard to its truthiness.
 pub(crate) fn eval_bool(expr: &Expr, cx: &EvalContext<'_>) -> Result<bool, String> {
-    eval(expr, cx).map(|v| v.truthy())
+    eval_ref(expr, cx).map(|v| v.truthy())
 }
 
 #[cfg(test)]
@@ -188,10 +226,10 @@ mod tests {
     use crate::expr::parse_expr;
 
     fn run(text: &str) -> Result<Value, String> {
-        let mut vars = BTreeMap::new();
-        vars.insert("Var1".to_string(), Value::Number(2.0));
+        let mut vars = Vars::default();
+        vars.insert("Var1", Value::Number(2.0));
         vars.insert(
-            "_event".to_string(),
+            "_event",
             Value::object([
                 ("name", Value::from("pos")),
                 ("data", Value::object([("altitude", Value::from(120.0))])),

@@ -3,6 +3,8 @@
 //! Expressions are parsed once when a chart is loaded, so a typo fails at load with its position,
 //! and evaluated many times at run time against the datamodel.
 
+use crate::datamodel::VarRef;
+
 mod eval;
 mod parse;
 
@@ -13,7 +15,7 @@ pub(crate) use parse::{parse_expr, parse_location};
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) enum Expr {
     Literal(crate::Value),
-    Var(String),
+    Var(VarRef),
     Field(Box<Expr>, String),
     Index(Box<Expr>, Box<Expr>),
     Array(Vec<Expr>),
@@ -53,13 +55,13 @@ pub(crate) enum BinOp {
 /// An assignable place: a variable followed by zero or more field names (`a.b.c`).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub(crate) struct Location {
-    pub(crate) var: String,
+    pub(crate) var: VarRef,
     pub(crate) fields: Vec<String>,
 }
 
 impl std::fmt::Display for Location {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.var)?;
+        f.write_str(&self.var.name)?;
         for field in &self.fields {
             write!(f, ".{field}")?;
         }
@@ -88,5 +90,19 @@ pub(crate) fn in_literals<'a>(expr: &'a Expr, visit: &mut dyn FnMut(&'a str)) {
         }
         Expr::Array(items) => items.iter().for_each(|i| in_literals(i, visit)),
         Expr::Literal(_) | Expr::Var(_) => {}
+    }
+}
+
+/// Calls `visit` on every variable reference, so the loader can give each its slot.
+pub(crate) fn vars_mut(expr: &mut Expr, visit: &mut dyn FnMut(&mut VarRef)) {
+    match expr {
+        Expr::Var(v) => visit(v),
+        Expr::Call(_, items) | Expr::Array(items) => items.iter_mut().for_each(|i| vars_mut(i, visit)),
+        Expr::Field(e, _) | Expr::Unary(_, e) => vars_mut(e, visit),
+        Expr::Index(a, b) | Expr::Binary(_, a, b) => {
+            vars_mut(a, visit);
+            vars_mut(b, visit);
+        }
+        Expr::Literal(_) => {}
     }
 }

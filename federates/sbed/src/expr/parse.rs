@@ -2,6 +2,7 @@
 
 use super::{BinOp, Expr, Location, UnOp};
 use crate::Value;
+use crate::datamodel::VarRef;
 
 /// What is wrong with an expression, and at which character offset (0-based) in its text.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -289,7 +290,7 @@ impl Parser {
                     let (args, h) = self.args()?;
                     (Expr::Call(name, args), self.grow(h + 1, at)?)
                 }
-                _ => (Expr::Var(name), 1),
+                _ => (Expr::Var(VarRef::new(name)), 1),
             }),
             Tok::Punct("(") => {
                 let e = self.expr_h(0)?;
@@ -310,7 +311,7 @@ impl Parser {
 
 fn dotted_name(e: &Expr) -> Option<String> {
     match e {
-        Expr::Var(v) => Some(v.clone()),
+        Expr::Var(v) => Some(v.name.clone()),
         Expr::Field(inner, f) => dotted_name(inner).map(|p| format!("{p}.{f}")),
         _ => None,
     }

@@ -1,13 +1,34 @@
 //! The SCXML 1.0 step algorithm (spec Appendix D, informal semantics), written over the chart's
 //! index arena: state indices are document order, so ordered sets are `BTreeSet<usize>`.
 
-use std::collections::{BTreeSet, HashMap};
+use std::collections::{BTreeMap, BTreeSet, HashMap};
 
-use super::{Interpreter, MAX_MICROSTEPS, QueuedEvent};
+use super::{Interpreter, MAX_MICROSTEPS, QueuedEvent, SCXML_PROCESSOR};
 use crate::Value;
 use crate::expr::{EvalContext, eval, eval_bool};
 use crate::log::TransitionRecord;
 use crate::model::{Chart, DataInit, StateKind};
+
+fn set_field(map: &mut BTreeMap<String, Value>, key: &str, value: Value) {
+    match map.get_mut(key) {
+        Some(slot) => *slot = value,
+        None => {
+            map.insert(key.to_owned(), value);
+        }
+    }
+}
+
+/// Sets a field to a constant string (or undefined), allocating only when it changes.
+fn set_str(map: &mut BTreeMap<String, Value>, key: &str, value: Option<&str>) {
+    let same = match (map.get(key), value) {
+        (Some(Value::String(old)), Some(new)) => old == new,
+        (Some(Value::Undefined), None) => true,
+        _ => false,
+    };
+    if !same {
+        set_field(map, key, value.map_or(Value::Undefined, Value::from));
+    }
+}
 
 /// The states to enter in one microstep, as the algorithm's `computeEntrySet` fills them.
 #[derive(Default)]
@@ -57,7 +78,9 @@ impl Interpreter {
             } else {
                 // Late binding still declares every variable up front, as undefined.
                 for d in &state.data {
-                    self.vars.entry(d.id.clone()).or_insert(Value::Undefined);
+                    if !self.vars.contains(&d.id) {
+                        self.vars.insert(&d.id, Value::Undefined);
+                    }
                 }
             }
         }
@@ -82,10 +105,10 @@ impl Interpreter {
             };
             match value {
                 Ok(v) => {
-                    self.vars.insert(d.id.clone(), v);
+                    self.vars.insert(&d.id, v);
                 }
                 Err(message) => {
-                    self.vars.insert(d.id.clone(), Value::Undefined);
+                    self.vars.insert(&d.id, Value::Undefined);
                     let at = format!("{}:{}:{}", chart.origin, d.pos.line, d.pos.col);
                     self.raise_error(format!("{at}: <data id=\"{}\">: {message}", d.id));
                 }
@@ -136,8 +159,8 @@ impl Interpreter {
                 self.current_event = None;
             } else {
                 let Some(event) = self.internal.pop_front() else { return };
-                self.set_event(&event);
-                enabled = self.select_transitions(Some(&event.name));
+                let name = self.set_event(event);
+                enabled = self.select_transitions(Some(&name));
             }
             if !enabled.is_empty() {
                 self.microstep(&enabled);
@@ -146,39 +169,50 @@ impl Interpreter {
     }
 
     pub(super) fn process_event(&mut self, event: QueuedEvent) {
-        self.set_event(&event);
-        let enabled = self.select_transitions(Some(&event.name));
+        let name = self.set_event(event);
+        let enabled = self.select_transitions(Some(&name));
         if !enabled.is_empty() {
             self.microstep(&enabled);
         }
     }
 
-    fn set_event(&mut self, event: &QueuedEvent) {
-        self.current_event = Some(event.name.clone());
-        let origin = event.origin.clone().map_or(Value::Undefined, Value::String);
-        self.vars.insert(
-            "_event".into(),
-            Value::object([
-                ("name", Value::String(event.name.clone())),
-                ("type", Value::from(event.kind)),
-                ("sendid", event.sendid.clone().map_or(Value::Undefined, Value::String)),
-                ("origin", origin.clone()),
-                (
-                    "origintype",
-                    if origin == Value::Undefined {
-                        Value::Undefined
-                    } else {
-                        Value::from("http://www.w3.org/TR/scxml/#SCXMLEventProcessor")
-                    },
-                ),
-                ("invokeid", event.invokeid.clone().map_or(Value::Undefined, Value::String)),
-                ("data", event.data.clone()),
-            ]),
-        );
+    /// Makes `event` the current `_event`, returning its name. The `_event` object is updated
+    /// in place (its keys and unchanged strings are kept) and the data moved in, not copied:
+    /// this runs for every event.
+    fn set_event(&mut self, event: QueuedEvent) -> String {
+        let QueuedEvent { name, data, kind, sendid, origin, invokeid } = event;
+        self.current_event = Some(name.clone());
+        let origintype = origin.as_ref().map(|_| SCXML_PROCESSOR);
+        let opt = |s: Option<String>| s.map_or(Value::Undefined, Value::String);
+        let mut map = self.vars.take_event();
+        set_field(&mut map, "name", Value::String(name.clone()));
+        set_str(&mut map, "type", Some(kind));
+        set_field(&mut map, "sendid", opt(sendid));
+        set_field(&mut map, "origin", opt(origin));
+        set_str(&mut map, "origintype", origintype);
+        set_field(&mut map, "invokeid", opt(invokeid));
+        set_field(&mut map, "data", data);
+        self.vars.put_event(map);
+        name
     }
 
     fn microstep(&mut self, enabled: &[usize]) {
         let before: Vec<String> = self.leaf_ids();
+        if enabled.iter().all(|&t| self.target_slice(t).is_empty()) {
+            // Targetless (the common case of a refresh such as positionUpdate): nothing exits
+            // or enters, so no exit or entry sets are built.
+            let chart = self.chart.clone();
+            for &t in enabled {
+                if let Some(tx) = chart.transitions.get(t) {
+                    self.run_block(&tx.content);
+                }
+            }
+            let none = BTreeSet::new();
+            for &t in enabled {
+                self.record(&chart, t, &before, &none, &none);
+            }
+            return;
+        }
         let exits: Vec<BTreeSet<usize>> = enabled.iter().map(|&t| self.exit_set(&[t])).collect();
         self.exit_states(enabled);
         let chart = self.chart.clone();

@@ -3,6 +3,7 @@
 
 use super::{Dest, Interpreter, Output, PendingSend, QueuedEvent, SCXML_PROCESSOR};
 use crate::Value;
+use crate::datamodel::SYSTEM_VARS;
 use crate::expr::{Expr, Location};
 use crate::model::{Attr, Block, Delay, ExecKind, SendSpec};
 use crate::time::{Time, parse_delay};
@@ -74,13 +75,11 @@ impl Interpreter {
     /// Writes `value` at `location`; the variable must be declared (spec: assigning to an
     /// undeclared location is an error) and system variables are read-only.
     pub(super) fn assign(&mut self, location: &Location, value: Value) -> Result<(), String> {
-        if location.var.starts_with('_')
-            && matches!(location.var.as_str(), "_event" | "_sessionid" | "_name" | "_ioprocessors")
-        {
-            return Err(format!("`{}` is a read-only system variable", location.var));
+        if SYSTEM_VARS.contains(&location.var.name.as_str()) {
+            return Err(format!("`{}` is a read-only system variable", location.var.name));
         }
         let Some(mut slot) = self.vars.get_mut(&location.var) else {
-            return Err(format!("`{}` is not declared in the datamodel", location.var));
+            return Err(format!("`{}` is not declared in the datamodel", location.var.name));
         };
         for field in &location.fields {
             if matches!(slot, Value::Undefined | Value::Null) {

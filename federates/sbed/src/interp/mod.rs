@@ -11,6 +11,7 @@ use std::collections::{BTreeMap, BTreeSet, HashMap, VecDeque};
 use std::sync::Arc;
 
 use crate::Value;
+use crate::datamodel::Vars;
 use crate::log::TransitionRecord;
 use crate::model::{Chart, StateKind};
 use crate::time::Time;
@@ -100,7 +101,7 @@ pub struct Interpreter {
     /// Active states (never the root, never history pseudo-states).
     config: BTreeSet<usize>,
     history: HashMap<usize, Vec<usize>>,
-    vars: BTreeMap<String, Value>,
+    vars: Vars,
     functions: HashMap<String, HostFn>,
     internal: VecDeque<QueuedEvent>,
     external: VecDeque<QueuedEvent>,
@@ -143,14 +144,14 @@ impl Interpreter {
     /// A new, not yet started, instance of `chart`.
     pub fn new(chart: impl Into<Arc<Chart>>) -> Interpreter {
         let chart = chart.into();
-        let mut vars = BTreeMap::new();
-        vars.insert("_sessionid".to_string(), Value::from(SESSION_ID));
-        vars.insert("_name".to_string(), chart.name.clone().map_or(Value::Undefined, Value::String));
+        let mut vars = Vars::new(chart.slots.clone());
+        vars.insert("_sessionid", Value::from(SESSION_ID));
+        vars.insert("_name", chart.name.clone().map_or(Value::Undefined, Value::String));
         vars.insert(
-            "_ioprocessors".to_string(),
+            "_ioprocessors",
             Value::object([(SCXML_PROCESSOR, Value::object([("location", Value::from("#_scxml_sbed"))]))]),
         );
-        vars.insert("_event".to_string(), Value::Undefined);
+        vars.insert("_event", Value::Undefined);
         let data_done = vec![false; chart.states.len()];
         Interpreter {
             chart,
@@ -286,7 +287,7 @@ impl Interpreter {
 
     /// A datamodel variable (also `_event`, `_sessionid`, `_name`).
     pub fn get_var(&self, name: &str) -> Option<&Value> {
-        self.vars.get(name)
+        self.vars.get_by_name(name)
     }
 
     /// Sets (or declares) a datamodel variable, e.g. a parameter such as `OperationalAltitude`.
@@ -297,7 +298,7 @@ impl Interpreter {
         if !self.started {
             self.preset.insert(name.clone());
         }
-        self.vars.insert(name, value);
+        self.vars.insert(&name, value);
     }
 
     /// Every transition taken so far.

@@ -18,16 +18,21 @@ pub(crate) fn descriptor_matches(descriptor: &str, name: &str) -> bool {
 }
 
 impl Interpreter {
-    /// The optimal enabled transition set for `event` (None: eventless transitions).
+    /// The optimal enabled transition set for `event` (None: eventless transitions). Walks the
+    /// configuration and the parent links in place: this runs at least twice per event.
     pub(super) fn select_transitions(&mut self, event: Option<&str>) -> Vec<usize> {
         let chart = self.chart.clone();
-        let atomic: Vec<usize> = self.config.iter().copied().filter(|&s| self.is_atomic(s)).collect();
         let mut enabled: Vec<usize> = Vec::new();
-        for s in atomic {
-            let mut chain = vec![s];
-            chain.extend(self.proper_ancestors(s, None));
-            'search: for state in chain {
-                let Some(node) = chart.state(state) else { continue };
+        let mut cursor = 0;
+        while let Some(&s) = self.config.range(cursor..).next() {
+            cursor = s + 1;
+            if !self.is_atomic(s) {
+                continue;
+            }
+            let mut state = Some(s);
+            'search: while let Some(at) = state {
+                let Some(node) = chart.state(at) else { break };
+                state = node.parent;
                 for &t in &node.transitions {
                     let Some(tx) = chart.transitions.get(t) else { continue };
                     let event_ok = match event {
@@ -42,6 +47,9 @@ impl Interpreter {
                     }
                 }
             }
+        }
+        if enabled.len() < 2 {
+            return enabled;
         }
         self.remove_conflicts(enabled)
     }
@@ -78,13 +86,17 @@ impl Interpreter {
     }
 
     pub(super) fn targets(&self, t: usize) -> Vec<usize> {
-        self.chart.transitions.get(t).map(|t| t.targets.clone()).unwrap_or_default()
+        self.target_slice(t).to_vec()
+    }
+
+    pub(super) fn target_slice(&self, t: usize) -> &[usize] {
+        self.chart.transitions.get(t).map_or(&[], |t| t.targets.as_slice())
     }
 
     pub(super) fn exit_set(&self, transitions: &[usize]) -> BTreeSet<usize> {
         let mut out = BTreeSet::new();
         for &t in transitions {
-            if self.targets(t).is_empty() {
+            if self.target_slice(t).is_empty() {
                 continue;
             }
             if let Some(domain) = self.domain(t) {

@@ -5,8 +5,9 @@ use std::collections::HashMap;
 
 use super::xml::Element;
 use crate::Value;
+use crate::datamodel::SYSTEM_VARS;
 use crate::error::{LoadError, Problem};
-use crate::expr::{Expr, Location, in_literals, parse_expr, parse_location};
+use crate::expr::{Expr, Location, in_literals, parse_expr, parse_location, vars_mut};
 use crate::model::{Chart, Guard, Pos, StateKind, StateNode, Transition};
 
 pub(super) struct Builder<'a> {
@@ -18,6 +19,8 @@ pub(super) struct Builder<'a> {
     pub(super) pending: Vec<(usize, Vec<String>, Pos, &'static str)>,
     /// Literal `In('id')` arguments, checked once every state is known.
     pub(super) in_refs: Vec<(String, Pos)>,
+    /// The slot of every variable name seen so far.
+    pub(super) slots: HashMap<String, u32>,
 }
 
 pub(super) fn build(root: &Element, origin: &str) -> Result<Chart, LoadError> {
@@ -28,6 +31,7 @@ pub(super) fn build(root: &Element, origin: &str) -> Result<Chart, LoadError> {
         ids: HashMap::new(),
         pending: Vec::new(),
         in_refs: Vec::new(),
+        slots: SYSTEM_VARS.iter().zip(0..).map(|(n, i)| ((*n).to_owned(), i)).collect(),
     };
     if root.name != "scxml" {
         return Err(b.err(root.pos, Problem::NotScxml(root.name.clone())));
@@ -61,6 +65,7 @@ pub(super) fn build(root: &Element, origin: &str) -> Result<Chart, LoadError> {
         transitions: b.transitions,
         late_binding,
         ids: b.ids,
+        slots: std::sync::Arc::new(b.slots),
     })
 }
 
@@ -96,14 +101,28 @@ impl Builder<'_> {
                 },
             )
         })?;
+        let mut expr = expr;
+        vars_mut(&mut expr, &mut |v| v.slot = self.slot(&v.name));
         let mut found = Vec::new();
         in_literals(&expr, &mut |id| found.push(id.to_owned()));
         self.in_refs.extend(found.into_iter().map(|id| (id, el.pos)));
         Ok(expr)
     }
 
-    pub(super) fn location(&self, el: &Element, attr: &str, text: &str) -> Result<Location, LoadError> {
-        parse_location(text).map_err(|e| {
+    /// The slot of a variable name, given out on first sight.
+    pub(super) fn slot(&mut self, name: &str) -> u32 {
+        if let Some(&s) = self.slots.get(name) {
+            return s;
+        }
+        let s = u32::try_from(self.slots.len()).unwrap_or(crate::datamodel::UNRESOLVED);
+        if s != crate::datamodel::UNRESOLVED {
+            self.slots.insert(name.to_owned(), s);
+        }
+        s
+    }
+
+    pub(super) fn location(&mut self, el: &Element, attr: &str, text: &str) -> Result<Location, LoadError> {
+        let mut loc = parse_location(text).map_err(|e| {
             self.err(
                 el.pos,
                 Problem::BadExpr {
@@ -113,7 +132,9 @@ impl Builder<'_> {
                     message: e.message,
                 },
             )
-        })
+        })?;
+        loc.var.slot = self.slot(&loc.var.name);
+        Ok(loc)
     }
 
     /// Inline content (`<data>` body, `<assign>` body, `<content>`): JSON if it parses as JSON,

@@ -1,0 +1,112 @@
+//! The datamodel's variables, stored by slot.
+//!
+//! The loader gives every variable name a chart mentions (declared or not) a slot number and
+//! writes it into the parsed expressions, so reading `altitude` at run time is an index, not a
+//! string comparison per map level. Names the chart never mentions (a host's `set_var` of its
+//! own) live in a small map beside the slots.
+
+use std::collections::{BTreeMap, HashMap};
+use std::sync::Arc;
+
+use crate::Value;
+
+/// A variable name in a parsed expression or location, with the slot the loader gave it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(crate) struct VarRef {
+    pub(crate) name: String,
+    pub(crate) slot: u32,
+}
+
+/// The slot of a name not (yet) resolved by the loader: looked up by name.
+pub(crate) const UNRESOLVED: u32 = u32::MAX;
+
+impl VarRef {
+    pub(crate) fn new(name: String) -> VarRef {
+        VarRef { name, slot: UNRESOLVED }
+    }
+}
+
+/// The system variables, in the first slots of every chart.
+pub(crate) const SYSTEM_VARS: [&str; 4] = ["_event", "_sessionid", "_name", "_ioprocessors"];
+
+/// Names → slots of one chart, shared by all its instances.
+pub(crate) type SlotMap = Arc<HashMap<String, u32>>;
+
+/// The variables of one running instance. `None` in a slot: not declared (reading it is an
+/// error, as reading an undeclared ECMAScript variable is).
+#[derive(Debug, Default)]
+pub(crate) struct Vars {
+    slots: SlotMap,
+    values: Vec<Option<Value>>,
+    others: BTreeMap<String, Value>,
+}
+
+impl Vars {
+    pub(crate) fn new(slots: SlotMap) -> Vars {
+        let values = vec![None; slots.len()];
+        Vars { slots, values, others: BTreeMap::new() }
+    }
+
+    fn slot_of(&self, name: &str) -> Option<usize> {
+        self.slots.get(name).map(|&s| s as usize)
+    }
+
+    fn index(&self, var: &VarRef) -> Option<usize> {
+        match var.slot {
+            UNRESOLVED => self.slot_of(&var.name),
+            s => Some(s as usize),
+        }
+    }
+
+    pub(crate) fn get(&self, var: &VarRef) -> Option<&Value> {
+        match self.index(var) {
+            Some(i) => self.values.get(i).and_then(Option::as_ref),
+            None => self.others.get(&var.name),
+        }
+    }
+
+    pub(crate) fn get_mut(&mut self, var: &VarRef) -> Option<&mut Value> {
+        match self.index(var) {
+            Some(i) => self.values.get_mut(i).and_then(Option::as_mut),
+            None => self.others.get_mut(&var.name),
+        }
+    }
+
+    pub(crate) fn get_by_name(&self, name: &str) -> Option<&Value> {
+        match self.slot_of(name) {
+            Some(i) => self.values.get(i).and_then(Option::as_ref),
+            None => self.others.get(name),
+        }
+    }
+
+    pub(crate) fn contains(&self, name: &str) -> bool {
+        self.get_by_name(name).is_some()
+    }
+
+    /// Declares (or overwrites) a variable.
+    pub(crate) fn insert(&mut self, name: &str, value: Value) {
+        match self.slot_of(name).and_then(|i| self.values.get_mut(i)) {
+            Some(slot) => *slot = Some(value),
+            None => {
+                self.others.insert(name.to_owned(), value);
+            }
+        }
+    }
+
+    /// Takes the `_event` object out (an empty one if it is not an object), to refill it in
+    /// place and hand back with [`Vars::put_event`]: its keys are kept between events.
+    pub(crate) fn take_event(&mut self) -> BTreeMap<String, Value> {
+        let slot = match self.slot_of("_event") {
+            Some(i) => self.values.get_mut(i).and_then(Option::as_mut),
+            None => self.others.get_mut("_event"),
+        };
+        match slot.map(std::mem::take) {
+            Some(Value::Object(map)) => map,
+            _ => BTreeMap::new(),
+        }
+    }
+
+    pub(crate) fn put_event(&mut self, map: BTreeMap<String, Value>) {
+        self.insert("_event", Value::Object(map));
+    }
+}
