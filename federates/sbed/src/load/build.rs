@@ -58,6 +58,16 @@ pub(super) fn build(root: &Element, origin: &str) -> Result<Chart, LoadError> {
     b.check_attributes(root)?;
     b.state(root, None)?;
     b.resolve()?;
+    // The arenas grew by doubling; a big chart keeps them for its whole life.
+    for s in &mut b.states {
+        s.children.shrink_to_fit();
+        s.transitions.shrink_to_fit();
+        s.onentry.shrink_to_fit();
+        s.onexit.shrink_to_fit();
+        s.data.shrink_to_fit();
+    }
+    b.states.shrink_to_fit();
+    b.transitions.shrink_to_fit();
     Ok(Chart {
         origin: origin.to_owned(),
         name: root.attr("name").map(str::to_owned),

@@ -43,12 +43,12 @@ impl Builder<'_> {
     pub(super) fn check_attributes(&self, el: &Element) -> Result<(), LoadError> {
         if let Some(allowed) = allowed_attributes(&el.name) {
             for (key, _) in &el.attrs {
-                if !key.contains(':') && !allowed.contains(&key.as_str()) {
+                if !key.contains(':') && !allowed.contains(&key.as_ref()) {
                     return Err(self.err(
                         el.pos,
                         Problem::UnknownAttr {
                             element: el.name.clone(),
-                            attr: key.clone(),
+                            attr: key.to_string(),
                             allowed: if allowed.is_empty() { "none".into() } else { allowed.join(", ") },
                         },
                     ));

@@ -11,7 +11,8 @@ use crate::time::parse_delay;
 impl Builder<'_> {
     /// Reads the element's children as a block of executable content.
     pub(super) fn block(&mut self, parent: &Element) -> Result<Block, LoadError> {
-        let mut out = Vec::new();
+        // Exact capacity: a big chart has hundreds of thousands of small blocks.
+        let mut out = Vec::with_capacity(parent.children.len());
         for child in &parent.children {
             out.push(self.exec(child, &parent.name)?);
         }

@@ -1,5 +1,7 @@
 //! A minimal element tree over quick-xml, keeping the source position of every element.
 
+use std::borrow::Cow;
+
 use quick_xml::NsReader;
 use quick_xml::events::{BytesStart, Event};
 use quick_xml::name::{Namespace, ResolveResult};
@@ -7,21 +9,23 @@ use quick_xml::name::{Namespace, ResolveResult};
 use crate::error::Problem;
 use crate::model::Pos;
 
+/// One element, borrowing attribute names and values from the document where no entity had to
+/// be replaced: a big chart's tree must stay a small multiple of its text.
 #[derive(Debug)]
-pub(crate) struct Element {
+pub(crate) struct Element<'a> {
     /// Local name for elements in the SCXML namespace, whatever prefix they were written with
     /// (`<ns0:scxml>` is `scxml`); any other prefixed name is kept as written (`conf:pass`).
     pub(crate) name: String,
-    pub(crate) attrs: Vec<(String, String)>,
-    pub(crate) children: Vec<Element>,
+    pub(crate) attrs: Vec<(Cow<'a, str>, Cow<'a, str>)>,
+    pub(crate) children: Vec<Element<'a>>,
     /// Concatenated character data directly inside this element.
     pub(crate) text: String,
     pub(crate) pos: Pos,
 }
 
-impl Element {
+impl Element<'_> {
     pub(crate) fn attr(&self, name: &str) -> Option<&str> {
-        self.attrs.iter().find(|(k, _)| k == name).map(|(_, v)| v.as_str())
+        self.attrs.iter().find(|(k, _)| k == name).map(|(_, v)| v.as_ref())
     }
 }
 
@@ -47,7 +51,12 @@ impl LineIndex {
 /// The SCXML namespace: a prefix bound to it names SCXML elements.
 const SCXML_NS: &[u8] = b"http://www.w3.org/2005/07/scxml";
 
-fn start_element(reader: &NsReader<&[u8]>, e: &BytesStart<'_>, pos: Pos) -> Result<Element, (Pos, Problem)> {
+fn start_element<'a>(
+    text: &'a str,
+    reader: &NsReader<&[u8]>,
+    e: &BytesStart<'a>,
+    pos: Pos,
+) -> Result<Element<'a>, (Pos, Problem)> {
     let name = match reader.resolve_element(e.name()) {
         (ResolveResult::Bound(Namespace(ns)), local) if ns == SCXML_NS => {
             String::from_utf8_lossy(local.as_ref()).into_owned()
@@ -57,16 +66,31 @@ fn start_element(reader: &NsReader<&[u8]>, e: &BytesStart<'_>, pos: Pos) -> Resu
     let mut attrs = Vec::new();
     for attr in e.attributes() {
         let attr = attr.map_err(|err| (pos, Problem::Xml(format!("bad attribute in <{name}>: {err}"))))?;
-        let key = String::from_utf8_lossy(attr.key.as_ref()).into_owned();
+        let key = borrowed(text, attr.key.as_ref());
         if key == "xmlns" || key.starts_with("xmlns:") {
             continue;
         }
         let value = attr
             .unescape_value()
             .map_err(|err| (pos, Problem::Xml(format!("bad value of `{key}` in <{name}>: {err}"))))?;
-        attrs.push((key, value.into_owned()));
+        let value = match value {
+            Cow::Borrowed(v) => borrowed(text, v.as_bytes()),
+            Cow::Owned(v) => Cow::Owned(v),
+        };
+        attrs.push((key, value));
     }
+    attrs.shrink_to_fit();
     Ok(Element { name, attrs, children: Vec::new(), text: String::new(), pos })
+}
+
+/// `bytes`, a slice of the document `text` the reader handed out, as a `&str` of the document's
+/// lifetime (the reader's slices only live as long as its event); a copy if it is not one.
+fn borrowed<'a>(text: &'a str, bytes: &[u8]) -> Cow<'a, str> {
+    let start = (bytes.as_ptr() as usize).wrapping_sub(text.as_ptr() as usize);
+    match text.get(start..start.wrapping_add(bytes.len())) {
+        Some(s) if s.as_bytes().as_ptr() == bytes.as_ptr() => Cow::Borrowed(s),
+        _ => Cow::Owned(String::from_utf8_lossy(bytes).into_owned()),
+    }
 }
 
 fn named_entity(name: &str) -> Option<char> {
@@ -84,7 +108,7 @@ fn named_entity(name: &str) -> Option<char> {
 const MAX_NESTING: usize = 256;
 
 /// Parses the whole document into its root element.
-pub(crate) fn parse(text: &str) -> Result<Element, (Pos, Problem)> {
+pub(crate) fn parse(text: &str) -> Result<Element<'_>, (Pos, Problem)> {
     let lines = LineIndex::new(text);
     let mut reader = NsReader::from_str(text);
     reader.config_mut().check_end_names = true;
@@ -108,10 +132,10 @@ pub(crate) fn parse(text: &str) -> Result<Element, (Pos, Problem)> {
                 if stack.len() >= MAX_NESTING {
                     return Err((pos, Problem::Xml(format!("elements nested more than {MAX_NESTING} deep"))));
                 }
-                stack.push(start_element(&reader, &e, pos)?);
+                stack.push(start_element(text, &reader, &e, pos)?);
             }
             Event::Empty(e) => {
-                let el = start_element(&reader, &e, pos)?;
+                let el = start_element(text, &reader, &e, pos)?;
                 match stack.last_mut() {
                     Some(parent) => parent.children.push(el),
                     None if root.is_none() => root = Some(el),
@@ -119,9 +143,10 @@ pub(crate) fn parse(text: &str) -> Result<Element, (Pos, Problem)> {
                 }
             }
             Event::End(_) => {
-                let Some(el) = stack.pop() else {
+                let Some(mut el) = stack.pop() else {
                     return Err((pos, Problem::Xml("unexpected end tag".into())));
                 };
+                el.children.shrink_to_fit();
                 match stack.last_mut() {
                     Some(parent) => parent.children.push(el),
                     None if root.is_none() => root = Some(el),
@@ -131,6 +156,9 @@ pub(crate) fn parse(text: &str) -> Result<Element, (Pos, Problem)> {
             Event::Text(t) => {
                 let raw = t.decode().map_err(|err| (pos, Problem::Xml(err.to_string())))?;
                 match stack.last_mut() {
+                    // Whitespace before any text (indentation between child elements) is not
+                    // kept: every consumer of text trims it, and most elements have none.
+                    Some(el) if el.text.is_empty() && raw.trim().is_empty() => {}
                     Some(el) => el.text.push_str(&raw),
                     None if raw.trim().is_empty() => {}
                     None => return Err((pos, Problem::Xml("text outside the root element".into()))),
