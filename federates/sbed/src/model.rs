@@ -43,6 +43,41 @@ pub(crate) struct StateNode {
     pub(crate) onentry: Vec<Block>,
     pub(crate) onexit: Vec<Block>,
     pub(crate) data: Vec<DataDecl>,
+    /// `<donedata>` of a `<final>`: the data of its `done.state` (or `done.invoke`) event.
+    pub(crate) donedata: Option<Box<Payload>>,
+    /// `<invoke>`s started when the state is entered (and still active at the macrostep's end).
+    pub(crate) invokes: Vec<Invoke>,
+    pub(crate) pos: Pos,
+}
+
+/// The data of a `<send>` or `<donedata>`: `<content>` or `<param>`s (and a namelist).
+#[derive(Debug, Default)]
+pub(crate) struct Payload {
+    pub(crate) params: Vec<(String, Expr)>,
+    pub(crate) namelist: Vec<Location>,
+    pub(crate) content: Option<Expr>,
+}
+
+/// Where an invoked chart comes from.
+#[derive(Debug)]
+pub(crate) enum InvokeSource {
+    /// `src="file"` or inline `<content><scxml>…</scxml></content>`, loaded with the parent.
+    Chart(std::sync::Arc<Chart>),
+    /// `srcexpr`: a file path evaluated when the invocation starts.
+    SrcExpr(Expr),
+    /// `<content expr>`: SCXML text evaluated when the invocation starts.
+    ContentExpr(Expr),
+}
+
+/// An `<invoke>` of an SCXML child chart.
+#[derive(Debug)]
+pub(crate) struct Invoke {
+    pub(crate) source: InvokeSource,
+    pub(crate) id: Option<String>,
+    pub(crate) idlocation: Option<Location>,
+    pub(crate) autoforward: bool,
+    pub(crate) payload: Payload,
+    pub(crate) finalize: Block,
     pub(crate) pos: Pos,
 }
 
@@ -90,9 +125,7 @@ pub(crate) struct SendSpec {
     pub(crate) id: Option<String>,
     pub(crate) idlocation: Option<Location>,
     pub(crate) delay: Option<Delay>,
-    pub(crate) params: Vec<(String, Expr)>,
-    pub(crate) namelist: Vec<Location>,
-    pub(crate) content: Option<Expr>,
+    pub(crate) payload: Payload,
 }
 
 #[derive(Debug)]
@@ -110,6 +143,16 @@ pub(crate) enum ExecKind {
         location: Location,
         expr: Expr,
     },
+    /// `<foreach array item index>`: the body once per item of a copy of the array.
+    Foreach(Box<Foreach>),
+}
+
+#[derive(Debug)]
+pub(crate) struct Foreach {
+    pub(crate) array: Expr,
+    pub(crate) item: Location,
+    pub(crate) index: Option<Location>,
+    pub(crate) body: Block,
 }
 
 #[derive(Debug)]

@@ -10,12 +10,12 @@ use std::collections::HashMap;
 use super::{BinOp, Expr, UnOp};
 use crate::Value;
 use crate::datamodel::Vars;
-use crate::interp::HostFn;
+use crate::interp::SharedFn;
 
 /// Everything an expression can see.
 pub(crate) struct EvalContext<'a> {
     pub(crate) vars: &'a Vars,
-    pub(crate) functions: &'a HashMap<String, HostFn>,
+    pub(crate) functions: &'a HashMap<String, SharedFn>,
     pub(crate) in_state: &'a dyn Fn(&str) -> bool,
 }
 

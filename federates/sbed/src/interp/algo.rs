@@ -7,7 +7,7 @@ use super::{Interpreter, MAX_MICROSTEPS, QueuedEvent, SCXML_PROCESSOR};
 use crate::Value;
 use crate::expr::{EvalContext, eval, eval_bool};
 use crate::log::TransitionRecord;
-use crate::model::{Chart, DataInit, StateKind};
+use crate::model::{Chart, DataInit, Payload, StateKind};
 
 fn set_field(map: &mut BTreeMap<String, Value>, key: &str, value: Value) {
     match map.get_mut(key) {
@@ -169,7 +169,12 @@ impl Interpreter {
     }
 
     pub(super) fn process_event(&mut self, event: QueuedEvent) {
+        // `<finalize>` sees the event as `_event`; autoforwarded copies go out after it ran.
+        let copy = (!self.invocations.is_empty()).then(|| event.clone());
         let name = self.set_event(event);
+        if let Some(copy) = copy {
+            self.finalize_and_forward(&copy);
+        }
         let enabled = self.select_transitions(Some(&name));
         if !enabled.is_empty() {
             self.microstep(&enabled);
@@ -285,6 +290,9 @@ impl Interpreter {
                 }
             }
             self.config.remove(&s);
+            if !self.invocations.is_empty() || !self.to_invoke.is_empty() {
+                self.cancel_invocations(s);
+            }
         }
     }
 
@@ -375,6 +383,9 @@ impl Interpreter {
         for &s in &set.states {
             let Some(node) = chart.state(s) else { continue };
             self.config.insert(s);
+            if !node.invokes.is_empty() {
+                self.to_invoke.insert(s);
+            }
             if chart.late_binding {
                 self.init_state_data(&chart, s);
             }
@@ -399,12 +410,14 @@ impl Interpreter {
                 continue;
             }
             let Some(parent) = node.parent else { continue };
+            let data = self.donedata(node.donedata.as_deref());
             if parent == 0 {
+                self.done_data = data;
                 self.running = false;
                 continue;
             }
             let parent_id = chart.state(parent).map(|p| p.id.clone()).unwrap_or_default();
-            self.push_done(parent_id);
+            self.push_done(parent_id, data);
             if let Some(grand) = self.parent(parent)
                 && self.kind(grand) == StateKind::Parallel
                 && self
@@ -414,13 +427,26 @@ impl Interpreter {
                     .all(|&c| self.in_final(c))
             {
                 let grand_id = chart.state(grand).map(|g| g.id.clone()).unwrap_or_default();
-                self.push_done(grand_id);
+                self.push_done(grand_id, Value::Undefined);
             }
         }
     }
 
-    fn push_done(&mut self, id: String) {
-        self.internal.push_back(QueuedEvent::new(format!("done.state.{id}"), Value::Undefined, "platform"));
+    fn push_done(&mut self, id: String, data: Value) {
+        self.internal.push_back(QueuedEvent::new(format!("done.state.{id}"), data, "platform"));
+    }
+
+    /// A final state's `<donedata>`; an error raises `error.execution` and leaves the done
+    /// event without data.
+    fn donedata(&mut self, payload: Option<&Payload>) -> Value {
+        let Some(payload) = payload else { return Value::Undefined };
+        match self.payload(payload) {
+            Ok(v) => v,
+            Err(message) => {
+                self.raise_error(format!("<donedata>: {message}"));
+                Value::Undefined
+            }
+        }
     }
 
     fn in_final(&self, s: usize) -> bool {

@@ -5,7 +5,7 @@ use super::{Dest, Interpreter, Output, PendingSend, QueuedEvent, SCXML_PROCESSOR
 use crate::Value;
 use crate::datamodel::SYSTEM_VARS;
 use crate::expr::{Expr, Location};
-use crate::model::{Attr, Block, Delay, ExecKind, SendSpec};
+use crate::model::{Attr, Block, Delay, ExecKind, Foreach, Payload, SendSpec};
 use crate::time::{Time, parse_delay};
 
 impl Interpreter {
@@ -53,6 +53,7 @@ impl Interpreter {
                         None => Ok(()),
                     }
                 }
+                ExecKind::Foreach(each) => self.foreach(each),
                 ExecKind::Assign { location, expr } => {
                     let value = self.eval(expr);
                     value
@@ -62,6 +63,31 @@ impl Interpreter {
             };
             result.map_err(&at)?;
         }
+        Ok(())
+    }
+
+    /// `<foreach>`: iterates over a copy of the array, so the body may change the original;
+    /// `item` and `index` are declared if they are not yet. An error ends the whole loop.
+    fn foreach(&mut self, each: &Foreach) -> Result<(), String> {
+        let items = match self.eval(&each.array)? {
+            Value::Array(items) => items,
+            other => return Err(format!("<foreach array>: a {} is not an array", other.type_name())),
+        };
+        for (i, item) in items.into_iter().enumerate() {
+            self.declare(&each.item, item)?;
+            if let Some(index) = &each.index {
+                self.declare(index, Value::from(i as f64))?;
+            }
+            self.exec_block(&each.body)?;
+        }
+        Ok(())
+    }
+
+    fn declare(&mut self, var: &Location, value: Value) -> Result<(), String> {
+        if SYSTEM_VARS.contains(&var.var.name.as_str()) {
+            return Err(format!("`{}` is a read-only system variable", var.var.name));
+        }
+        self.vars.insert(&var.var.name, value);
         Ok(())
     }
 
@@ -158,18 +184,24 @@ impl Interpreter {
     }
 
     fn send_data(&self, spec: &SendSpec) -> Result<Value, String> {
-        if let Some(content) = &spec.content {
+        self.payload(&spec.payload)
+    }
+
+    /// The value of a `<send>`, `<invoke>` or `<donedata>` payload: the `<content>`, or an
+    /// object of the namelist and `<param>`s (undefined when there are none).
+    pub(super) fn payload(&self, payload: &Payload) -> Result<Value, String> {
+        if let Some(content) = &payload.content {
             return self.eval(content);
         }
         let mut map = std::collections::BTreeMap::new();
-        for loc in &spec.namelist {
+        for loc in &payload.namelist {
             let expr = loc
                 .fields
                 .iter()
                 .fold(Expr::Var(loc.var.clone()), |e, f| Expr::Field(Box::new(e), f.clone()));
             map.insert(loc.to_string(), self.eval(&expr)?);
         }
-        for (name, expr) in &spec.params {
+        for (name, expr) in &payload.params {
             map.insert(name.clone(), self.eval(expr)?);
         }
         Ok(if map.is_empty() { Value::Undefined } else { Value::Object(map) })

@@ -5,9 +5,11 @@
 
 mod algo;
 mod exec;
+mod invoke;
 mod select;
 
 use std::collections::{BTreeMap, BTreeSet, HashMap, VecDeque};
+use std::rc::Rc;
 use std::sync::Arc;
 
 use crate::Value;
@@ -18,6 +20,9 @@ use crate::time::Time;
 
 /// A host-registered function callable from expressions, e.g. `plan.kindOf(id)`.
 pub type HostFn = Box<dyn Fn(&[Value]) -> Result<Value, String>>;
+
+/// A registered function as stored: shared with the charts this one invokes.
+pub(crate) type SharedFn = Rc<dyn Fn(&[Value]) -> Result<Value, String>>;
 
 /// An event given to the chart by the host.
 #[derive(Debug, Clone, PartialEq)]
@@ -102,7 +107,7 @@ pub struct Interpreter {
     config: BTreeSet<usize>,
     history: HashMap<usize, Vec<usize>>,
     vars: Vars,
-    functions: HashMap<String, HostFn>,
+    functions: Rc<HashMap<String, SharedFn>>,
     internal: VecDeque<QueuedEvent>,
     external: VecDeque<QueuedEvent>,
     timers: BTreeMap<(Time, u64), PendingSend>,
@@ -124,6 +129,15 @@ pub struct Interpreter {
     session_id: String,
     /// The id of a `<send>` that failed in the block being run, for its error event.
     error_sendid: Option<String>,
+    /// States entered in this macrostep whose `<invoke>`s start when it ends.
+    to_invoke: BTreeSet<usize>,
+    invocations: Vec<invoke::Invocation>,
+    invoke_seq: u64,
+    /// When this chart was invoked: the parent's session id, and the events sent to it.
+    parent_session: Option<String>,
+    to_parent: Vec<QueuedEvent>,
+    /// The `<donedata>` of the top-level final state reached: `done.invoke`'s data.
+    done_data: Value,
 }
 
 impl std::fmt::Debug for Interpreter {
@@ -145,20 +159,15 @@ impl Interpreter {
     pub fn new(chart: impl Into<Arc<Chart>>) -> Interpreter {
         let chart = chart.into();
         let mut vars = Vars::new(chart.slots.clone());
-        vars.insert("_sessionid", Value::from(SESSION_ID));
         vars.insert("_name", chart.name.clone().map_or(Value::Undefined, Value::String));
-        vars.insert(
-            "_ioprocessors",
-            Value::object([(SCXML_PROCESSOR, Value::object([("location", Value::from("#_scxml_sbed"))]))]),
-        );
         vars.insert("_event", Value::Undefined);
         let data_done = vec![false; chart.states.len()];
-        Interpreter {
+        let mut interp = Interpreter {
             chart,
             config: BTreeSet::new(),
             history: HashMap::new(),
             vars,
-            functions: HashMap::new(),
+            functions: Rc::new(HashMap::new()),
             internal: VecDeque::new(),
             external: VecDeque::new(),
             timers: BTreeMap::new(),
@@ -175,7 +184,28 @@ impl Interpreter {
             host_targets: BTreeSet::new(),
             session_id: SESSION_ID.to_owned(),
             error_sendid: None,
-        }
+            to_invoke: BTreeSet::new(),
+            invocations: Vec::new(),
+            invoke_seq: 0,
+            parent_session: None,
+            to_parent: Vec::new(),
+            done_data: Value::Undefined,
+        };
+        interp.init_system_vars();
+        interp
+    }
+
+    /// `_sessionid` and `_ioprocessors`, from the session id.
+    fn init_system_vars(&mut self) {
+        let location = Value::String(format!("#_scxml_{}", self.session_id));
+        self.vars.insert("_sessionid", Value::String(self.session_id.clone()));
+        self.vars.insert(
+            "_ioprocessors",
+            Value::object([
+                (SCXML_PROCESSOR, Value::object([("location", location.clone())])),
+                ("scxml", Value::object([("location", location)])),
+            ]),
+        );
     }
 
     /// The chart this instance runs.
@@ -187,7 +217,7 @@ impl Interpreter {
     /// (`plan.kindOf`); a host function shadows a built-in of the same name. An `Err` from the
     /// function raises `error.execution` in the chart.
     pub fn register_function(&mut self, name: impl Into<String>, f: HostFn) {
-        self.functions.insert(name.into(), f);
+        Rc::make_mut(&mut self.functions).insert(name.into(), Rc::from(f));
     }
 
     /// Declares a target the host delivers `<send>`s to (e.g. `#autopilot`): a send to it comes
@@ -209,7 +239,7 @@ impl Interpreter {
         self.now = now;
         self.init_data();
         self.enter_initial();
-        self.run_macrostep();
+        self.settle();
         self.drain_external();
         std::mem::take(&mut self.outputs)
     }
@@ -218,8 +248,13 @@ impl Interpreter {
     /// fire first, in time order. Events after the chart has halted are ignored; events before
     /// `start` wait in the queue.
     pub fn send_external(&mut self, event: Event, now: Time) -> Vec<Output> {
+        self.receive(QueuedEvent::new(event.name, event.data, "external"), now)
+    }
+
+    /// An external event from the host, the parent or a child.
+    fn receive(&mut self, event: QueuedEvent, now: Time) -> Vec<Output> {
         let mut out = self.advance_to(now);
-        self.external.push_back(QueuedEvent::new(event.name, event.data, "external"));
+        self.external.push_back(event);
         if self.running {
             self.drain_external();
         }
@@ -227,20 +262,53 @@ impl Interpreter {
         out
     }
 
+    /// Runs the macrostep to its end, starting the invocations of the states it entered (which
+    /// may raise internal events, so the macrostep can go on).
+    fn settle(&mut self) {
+        loop {
+            self.run_macrostep();
+            if self.to_invoke.is_empty() || !self.running {
+                return;
+            }
+            self.start_invocations();
+            if self.internal.is_empty() {
+                return;
+            }
+        }
+    }
+
     /// Moves logical time to `now`, firing every delayed `<send>` due by then in order of due
     /// time (ties in order of sending); each is fully processed before the next. Time never goes
     /// backwards: an earlier `now` is treated as the current time.
     pub fn advance_to(&mut self, now: Time) -> Vec<Output> {
         while self.running {
-            let Some(entry) = self.timers.first_entry() else { break };
-            let (due, _) = *entry.key();
+            let own = self.timers.keys().next().map(|(t, _)| *t);
+            // A tie goes to this chart's own timer, then to children in invocation order.
+            let (due, child) = match (own, self.next_child_timer()) {
+                (None, None) => break,
+                (Some(t), None) => (t, None),
+                (None, Some((t, i))) => (t, Some(i)),
+                (Some(a), Some((b, i))) => {
+                    if a <= b {
+                        (a, None)
+                    } else {
+                        (b, Some(i))
+                    }
+                }
+            };
             if due > now {
                 break;
             }
-            let pending = entry.remove();
             self.now = self.now.max(due);
-            self.deliver(pending.event, pending.dest, &pending.sendid);
-            self.run_macrostep();
+            match child {
+                Some(i) => self.call_child(i, |c| c.advance_to(due)),
+                None => {
+                    let Some(entry) = self.timers.first_entry() else { break };
+                    let pending = entry.remove();
+                    self.deliver(pending.event, pending.dest, &pending.sendid);
+                }
+            }
+            self.settle();
             self.drain_external();
         }
         self.now = self.now.max(now);
@@ -252,7 +320,9 @@ impl Interpreter {
         if !self.running {
             return None;
         }
-        self.timers.keys().next().map(|(t, _)| *t)
+        let own = self.timers.keys().next().map(|(t, _)| *t);
+        let child = self.next_child_timer().map(|(t, _)| t);
+        own.into_iter().chain(child).min()
     }
 
     /// The current logical time.
@@ -321,6 +391,10 @@ impl Interpreter {
                 self.outputs.push(Output::Send { event: event.name, target, data: event.data });
             }
             Dest::Session(id) if id == self.session_id => self.external.push_back(event),
+            Dest::Parent if self.parent_session.is_some() => self.to_parent.push(event),
+            Dest::Session(ref id) if self.parent_session.as_deref() == Some(id) => self.to_parent.push(event),
+            Dest::Invoked(ref id) if self.send_to_child(event.clone(), Some(id), None) => {}
+            Dest::Session(ref id) if self.send_to_child(event.clone(), None, Some(id)) => {}
             Dest::Parent | Dest::Invoked(_) | Dest::Session(_) => {
                 let target = match &dest {
                     Dest::Parent => "#_parent".to_owned(),
@@ -352,7 +426,7 @@ impl Interpreter {
                 break;
             }
             self.process_event(event);
-            self.run_macrostep();
+            self.settle();
         }
     }
 

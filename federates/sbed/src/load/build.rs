@@ -21,9 +21,11 @@ pub(super) struct Builder<'a> {
     pub(super) in_refs: Vec<(String, Pos)>,
     /// The slot of every variable name seen so far.
     pub(super) slots: HashMap<String, u32>,
+    /// How many `<invoke>`s deep this chart sits below the first one loaded.
+    pub(super) depth: usize,
 }
 
-pub(super) fn build(root: &Element, origin: &str) -> Result<Chart, LoadError> {
+pub(super) fn build(root: &Element, origin: &str, depth: usize) -> Result<Chart, LoadError> {
     let mut b = Builder {
         origin,
         states: Vec::new(),
@@ -32,6 +34,7 @@ pub(super) fn build(root: &Element, origin: &str) -> Result<Chart, LoadError> {
         pending: Vec::new(),
         in_refs: Vec::new(),
         slots: SYSTEM_VARS.iter().zip(0..).map(|(n, i)| ((*n).to_owned(), i)).collect(),
+        depth,
     };
     if root.name != "scxml" {
         return Err(b.err(root.pos, Problem::NotScxml(root.name.clone())));
@@ -210,6 +213,8 @@ impl Builder<'_> {
             onentry: Vec::new(),
             onexit: Vec::new(),
             data: Vec::new(),
+            donedata: None,
+            invokes: Vec::new(),
             pos: el.pos,
         });
         let mut initial_element: Option<&Element> = None;
@@ -218,17 +223,24 @@ impl Builder<'_> {
             let name = child.name.as_str();
             let allowed = match kind {
                 StateKind::History { .. } => name == "transition",
-                StateKind::Final => matches!(name, "onentry" | "onexit"),
+                StateKind::Final => matches!(name, "onentry" | "onexit" | "donedata"),
                 StateKind::Root => matches!(name, "state" | "parallel" | "final" | "datamodel"),
                 StateKind::Parallel => {
                     matches!(
                         name,
-                        "state" | "parallel" | "history" | "transition" | "onentry" | "onexit" | "datamodel"
+                        "state"
+                            | "parallel"
+                            | "history"
+                            | "transition"
+                            | "onentry"
+                            | "onexit"
+                            | "datamodel"
+                            | "invoke"
                     )
                 }
                 _ => true,
             };
-            let unsupported = matches!(name, "invoke" | "donedata" | "script");
+            let unsupported = name == "script";
             if unsupported {
                 return Err(self.err(
                     child.pos,
@@ -285,6 +297,20 @@ impl Builder<'_> {
                 "datamodel" => {
                     let data = self.datamodel(child)?;
                     self.node_mut(index).data.extend(data);
+                }
+                "invoke" => {
+                    let invoke = self.invoke(child)?;
+                    self.node_mut(index).invokes.push(invoke);
+                }
+                "donedata" => {
+                    if self.node(index).donedata.is_some() {
+                        return Err(self.err(
+                            child.pos,
+                            Problem::Inconsistent("a <final> has at most one <donedata>".into()),
+                        ));
+                    }
+                    let data = self.donedata(child)?;
+                    self.node_mut(index).donedata = Some(Box::new(data));
                 }
                 other => {
                     return Err(self.err(

@@ -35,6 +35,9 @@ fn allowed_attributes(element: &str) -> Option<&'static [&'static str]> {
         "log" => &["label", "expr"],
         "if" | "elseif" => &["cond"],
         "assign" => &["location", "expr"],
+        "foreach" => &["array", "item", "index"],
+        "invoke" => &["type", "typeexpr", "src", "srcexpr", "id", "idlocation", "namelist", "autoforward"],
+        "finalize" | "donedata" => &[],
         _ => return None,
     })
 }

@@ -1,11 +1,11 @@
 //! Executable content (`<onentry>`, `<onexit>`, transition bodies) → [`Exec`] items.
 
-use super::build::Builder;
+use super::build::{Builder, bad_attr};
 use super::xml::Element;
 use crate::Value;
 use crate::error::{LoadError, Problem};
-use crate::expr::Expr;
-use crate::model::{Attr, Block, Delay, Exec, ExecKind, SendSpec};
+use crate::expr::{Expr, Location};
+use crate::model::{Attr, Block, Delay, Exec, ExecKind, Foreach, Payload, SendSpec};
 use crate::time::parse_delay;
 
 impl Builder<'_> {
@@ -58,10 +58,14 @@ impl Builder<'_> {
                 ));
             }
             "foreach" => {
-                return Err(self.err(
-                    el.pos,
-                    Problem::Unsupported { element: "foreach".into(), why: "not implemented".into() },
-                ));
+                let array = self.required(el, "array")?;
+                let array = self.expr(el, "array", array)?;
+                let item = self.variable(el, "item")?;
+                let index = match el.attr("index") {
+                    Some(_) => Some(self.variable(el, "index")?),
+                    None => None,
+                };
+                ExecKind::Foreach(Box::new(Foreach { array, item, index, body: self.block(el)? }))
             }
             other => {
                 return Err(
@@ -121,6 +125,26 @@ impl Builder<'_> {
                 )
             })?)),
         };
+        let payload = self.payload(el)?;
+        if event.is_none() && payload.content.is_none() {
+            return Err(self.err(el.pos, missing(el, "event")));
+        }
+        Ok(SendSpec { event, target, kind, id: el.attr("id").map(str::to_owned), idlocation, delay, payload })
+    }
+
+    /// `<foreach item>` / `index`: a plain variable name (declared on first use if need be).
+    fn variable(&mut self, el: &Element, attr: &str) -> Result<Location, LoadError> {
+        let text = self.required(el, attr)?;
+        let loc = self.location(el, attr, text)?;
+        if !loc.fields.is_empty() {
+            return Err(self.err(el.pos, bad_attr(&el.name, attr, text, "must be a variable name")));
+        }
+        Ok(loc)
+    }
+
+    /// The `namelist`, `<param>`s and `<content>` of a `<send>`, `<invoke>` or `<donedata>`.
+    /// Other children are left to the caller (an `<invoke>`'s `<finalize>`).
+    pub(super) fn payload(&mut self, el: &Element) -> Result<Payload, LoadError> {
         let mut namelist = Vec::new();
         for name in el.attr("namelist").unwrap_or("").split_whitespace() {
             namelist.push(self.location(el, "namelist", name)?);
@@ -141,34 +165,38 @@ impl Builder<'_> {
                     };
                     params.push((name, expr));
                 }
+                "content" if el.name == "invoke" => {}
                 "content" => {
+                    if content.is_some() {
+                        return Err(self.err(
+                            child.pos,
+                            Problem::Inconsistent(format!("<{}> has more than one <content>", el.name)),
+                        ));
+                    }
                     content = Some(match child.attr("expr") {
                         Some(t) => self.expr(child, "expr", t)?,
                         None => content_literal(&child.text),
                     });
                 }
+                "finalize" if el.name == "invoke" => {}
                 other => {
                     return Err(self.err(
                         child.pos,
-                        Problem::UnexpectedChild { child: other.into(), parent: "send".into() },
+                        Problem::UnexpectedChild { child: other.into(), parent: el.name.clone() },
                     ));
                 }
             }
         }
-        if event.is_none() && content.is_none() {
-            return Err(self.err(el.pos, missing(el, "event")));
+        if content.is_some() && !(params.is_empty() && namelist.is_empty()) {
+            return Err(self.err(
+                el.pos,
+                Problem::Inconsistent(format!(
+                    "<{}> may have <content> or namelist/<param>, not both",
+                    el.name
+                )),
+            ));
         }
-        Ok(SendSpec {
-            event,
-            target,
-            kind,
-            id: el.attr("id").map(str::to_owned),
-            idlocation,
-            delay,
-            params,
-            namelist,
-            content,
-        })
+        Ok(Payload { params, namelist, content })
     }
 
     /// `name="literal"` or `nameexpr="expression"`, never both.
