@@ -94,7 +94,8 @@ pub(crate) struct Transition {
     /// Normalised descriptors (`error.*` → `error`); empty for eventless transitions.
     pub(crate) events: Vec<String>,
     pub(crate) event_text: Option<String>,
-    pub(crate) cond: Option<Guard>,
+    /// Boxed: most transitions have none, and a big chart has many transitions.
+    pub(crate) cond: Option<Box<Guard>>,
     pub(crate) targets: Vec<usize>,
     pub(crate) internal: bool,
     pub(crate) content: Block,
@@ -121,10 +122,11 @@ pub(crate) enum Delay {
 pub(crate) struct SendSpec {
     pub(crate) event: Option<Attr>,
     pub(crate) target: Option<Attr>,
-    pub(crate) kind: Option<Attr>,
+    // The rarer attributes are boxed: a big chart has many sends, most without them.
+    pub(crate) kind: Option<Box<Attr>>,
     pub(crate) id: Option<String>,
-    pub(crate) idlocation: Option<Location>,
-    pub(crate) delay: Option<Delay>,
+    pub(crate) idlocation: Option<Box<Location>>,
+    pub(crate) delay: Option<Box<Delay>>,
     pub(crate) payload: Payload,
 }
 

@@ -266,6 +266,7 @@ impl Parser {
             h = h.max(eh);
             items.push(e);
             if self.eat(close) {
+                items.shrink_to_fit();
                 return Ok((items, h));
             }
             self.expect(",")?;

@@ -126,13 +126,13 @@ impl Interpreter {
             None => String::new(),
         };
         let target = spec.target.as_ref().map(|a| self.attr_string(a)).transpose()?;
-        if let Some(kind) = spec.kind.as_ref().map(|a| self.attr_string(a)).transpose()?
+        if let Some(kind) = spec.kind.as_deref().map(|a| self.attr_string(a)).transpose()?
             && kind != SCXML_PROCESSOR
             && kind != "scxml"
         {
             return Err(format!("<send type=\"{kind}\">: unsupported event processor"));
         }
-        let delay = match &spec.delay {
+        let delay = match spec.delay.as_deref() {
             None => Time::ZERO,
             Some(Delay::Static(t)) => *t,
             Some(Delay::Expr(e)) => parse_delay(&self.eval(e)?.to_string())?,

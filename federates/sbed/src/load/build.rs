@@ -25,7 +25,9 @@ pub(super) struct Builder<'a> {
     pub(super) depth: usize,
 }
 
-pub(super) fn build(root: &Element, origin: &str, depth: usize) -> Result<Chart, LoadError> {
+/// Builds the chart of `root`, taking its children as it goes: each state's subtree is freed once
+/// built, so a big chart's element tree and model are not both whole in memory at once.
+pub(super) fn build(root: &mut Element, origin: &str, depth: usize) -> Result<Chart, LoadError> {
     let mut b = Builder {
         origin,
         states: Vec::new(),
@@ -59,6 +61,7 @@ pub(super) fn build(root: &Element, origin: &str, depth: usize) -> Result<Chart,
         }
     };
     b.check_attributes(root)?;
+    let name = root.attr("name").map(str::to_owned);
     b.state(root, None)?;
     b.resolve()?;
     // The arenas grew by doubling; a big chart keeps them for its whole life.
@@ -73,7 +76,7 @@ pub(super) fn build(root: &Element, origin: &str, depth: usize) -> Result<Chart,
     b.transitions.shrink_to_fit();
     Ok(Chart {
         origin: origin.to_owned(),
-        name: root.attr("name").map(str::to_owned),
+        name,
         states: b.states,
         transitions: b.transitions,
         late_binding,
@@ -169,7 +172,7 @@ impl Builder<'_> {
     }
 
     /// Builds the state for `el` (and, recursively, its children); returns its index.
-    fn state(&mut self, el: &Element, parent: Option<usize>) -> Result<usize, LoadError> {
+    fn state(&mut self, el: &mut Element, parent: Option<usize>) -> Result<usize, LoadError> {
         let index = self.states.len();
         let kind = match el.name.as_str() {
             "scxml" => StateKind::Root,
@@ -217,10 +220,11 @@ impl Builder<'_> {
             invokes: Vec::new(),
             pos: el.pos,
         });
-        let mut initial_element: Option<&Element> = None;
-        let mut history_default: Option<&Element> = None;
-        for child in &el.children {
-            let name = child.name.as_str();
+        let mut initial_element: Option<Element> = None;
+        let mut history_default: Option<Element> = None;
+        for mut child in std::mem::take(&mut el.children) {
+            let name = std::mem::take(&mut child.name);
+            let name = name.as_str();
             let allowed = match kind {
                 StateKind::History { .. } => name == "transition",
                 StateKind::Final => matches!(name, "onentry" | "onexit" | "donedata"),
@@ -258,7 +262,8 @@ impl Builder<'_> {
             }
             match name {
                 "state" | "parallel" | "final" | "history" => {
-                    let c = self.state(child, Some(index))?;
+                    child.name = name.to_owned();
+                    let c = self.state(&mut child, Some(index))?;
                     self.node_mut(index).children.push(c);
                 }
                 "initial" => {
@@ -283,23 +288,24 @@ impl Builder<'_> {
                     history_default = Some(child);
                 }
                 "transition" => {
-                    let t = self.transition(child, index, false)?;
+                    let t = self.transition(&child, index, false)?;
                     self.node_mut(index).transitions.push(t);
                 }
                 "onentry" => {
-                    let block = self.block(child)?;
+                    let block = self.block(&child)?;
                     self.node_mut(index).onentry.push(block);
                 }
                 "onexit" => {
-                    let block = self.block(child)?;
+                    let block = self.block(&child)?;
                     self.node_mut(index).onexit.push(block);
                 }
                 "datamodel" => {
-                    let data = self.datamodel(child)?;
+                    let data = self.datamodel(&child)?;
                     self.node_mut(index).data.extend(data);
                 }
                 "invoke" => {
-                    let invoke = self.invoke(child)?;
+                    child.name = name.to_owned();
+                    let invoke = self.invoke(&mut child)?;
                     self.node_mut(index).invokes.push(invoke);
                 }
                 "donedata" => {
@@ -309,7 +315,8 @@ impl Builder<'_> {
                             Problem::Inconsistent("a <final> has at most one <donedata>".into()),
                         ));
                     }
-                    let data = self.donedata(child)?;
+                    child.name = name.to_owned();
+                    let data = self.donedata(&child)?;
                     self.node_mut(index).donedata = Some(Box::new(data));
                 }
                 other => {
@@ -340,7 +347,7 @@ impl Builder<'_> {
                         )),
                     ));
                 };
-                let tx = self.default_transition(t, parent.unwrap_or(0))?;
+                let tx = self.default_transition(&t, parent.unwrap_or(0))?;
                 self.node_mut(index).initial = Some(tx);
             }
             StateKind::Compound | StateKind::Root => {
@@ -477,7 +484,7 @@ impl Builder<'_> {
             ));
         }
         let cond = match el.attr("cond") {
-            Some(text) => Some(Guard { text: text.to_owned(), expr: self.expr(el, "cond", text)? }),
+            Some(text) => Some(Box::new(Guard { text: text.to_owned(), expr: self.expr(el, "cond", text)? })),
             None => None,
         };
         let internal = match el.attr("type") {
@@ -490,6 +497,7 @@ impl Builder<'_> {
             }
         };
         let content = self.block(el)?;
+        events.shrink_to_fit();
         let index = self.transitions.len();
         self.transitions.push(Transition {
             source,

@@ -114,7 +114,8 @@ impl Builder<'_> {
         if el.attr("id").is_some() && el.attr("idlocation").is_some() {
             return Err(self.err(el.pos, exclusive("send", "id", "idlocation")));
         }
-        let idlocation = el.attr("idlocation").map(|t| self.location(el, "idlocation", t)).transpose()?;
+        let idlocation =
+            el.attr("idlocation").map(|t| self.location(el, "idlocation", t)).transpose()?.map(Box::new);
         let delay = match self.either(el, "delay", "delayexpr")? {
             None => None,
             Some(Attr::Expr(e)) => Some(Delay::Expr(e)),
@@ -124,11 +125,13 @@ impl Builder<'_> {
                     Problem::BadAttr { element: "send".into(), attr: "delay".into(), value: text, why },
                 )
             })?)),
-        };
+        }
+        .map(Box::new);
         let payload = self.payload(el)?;
         if event.is_none() && payload.content.is_none() {
             return Err(self.err(el.pos, missing(el, "event")));
         }
+        let kind = kind.map(Box::new);
         Ok(SendSpec { event, target, kind, id: el.attr("id").map(str::to_owned), idlocation, delay, payload })
     }
 
@@ -196,6 +199,8 @@ impl Builder<'_> {
                 )),
             ));
         }
+        params.shrink_to_fit();
+        namelist.shrink_to_fit();
         Ok(Payload { params, namelist, content })
     }
 

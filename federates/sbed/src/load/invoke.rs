@@ -17,7 +17,7 @@ const SCXML_TYPES: [&str; 3] = ["http://www.w3.org/TR/scxml/", "http://www.w3.or
 pub(super) const MAX_INVOKE_NESTING: usize = 16;
 
 impl Builder<'_> {
-    pub(super) fn invoke(&mut self, el: &Element) -> Result<Invoke, LoadError> {
+    pub(super) fn invoke(&mut self, el: &mut Element) -> Result<Invoke, LoadError> {
         match (el.attr("type"), el.attr("typeexpr")) {
             (Some(_), Some(_)) => return Err(self.err(el.pos, exclusive("type", "typeexpr"))),
             (Some(t), None) if !SCXML_TYPES.contains(&t) => {
@@ -55,29 +55,37 @@ impl Builder<'_> {
                 );
             }
         };
-        let contents: Vec<&Element> = el.children.iter().filter(|c| c.name == "content").collect();
-        if contents.len() > 1 {
+        if el.children.iter().filter(|c| c.name == "content").count() > 1 {
             return Err(
                 self.err(el.pos, Problem::Inconsistent("<invoke> has more than one <content>".into()))
             );
         }
-        let source = match (el.attr("src"), el.attr("srcexpr"), contents.first()) {
-            (Some(src), None, None) => InvokeSource::Chart(Arc::new(self.child_file(el, src)?)),
-            (None, Some(t), None) => InvokeSource::SrcExpr(self.expr(el, "srcexpr", t)?),
-            (None, None, Some(content)) => match (content.attr("expr"), content.children.as_slice()) {
-                (Some(t), []) => InvokeSource::ContentExpr(self.expr(content, "expr", t)?),
-                (None, [chart]) if chart.name == "scxml" => {
-                    InvokeSource::Chart(Arc::new(super::build::build(chart, self.origin, self.depth + 1)?))
+        let src = el.attr("src").map(str::to_owned);
+        let srcexpr = el.attr("srcexpr").map(str::to_owned);
+        let (invoke_pos, origin, depth) = (el.pos, self.origin, self.depth);
+        let content = el.children.iter_mut().find(|c| c.name == "content");
+        let source = match (src.as_deref(), srcexpr.as_deref(), content) {
+            (Some(src), None, None) => InvokeSource::Chart(Arc::new(self.child_file(invoke_pos, src)?)),
+            (None, Some(t), None) => {
+                let at = Element { pos: invoke_pos, ..Element::default() };
+                InvokeSource::SrcExpr(self.expr(&at, "srcexpr", t)?)
+            }
+            (None, None, Some(content)) => {
+                match (content.attr("expr").map(str::to_owned), content.children.as_mut_slice()) {
+                    (Some(t), []) => InvokeSource::ContentExpr(self.expr(content, "expr", &t)?),
+                    (None, [chart]) if chart.name == "scxml" => {
+                        InvokeSource::Chart(Arc::new(super::build::build(chart, origin, depth + 1)?))
+                    }
+                    _ => {
+                        return Err(self.err(
+                            content.pos,
+                            Problem::Inconsistent(
+                                "an <invoke>'s <content> holds one <scxml> element or has an `expr`".into(),
+                            ),
+                        ));
+                    }
                 }
-                _ => {
-                    return Err(self.err(
-                        content.pos,
-                        Problem::Inconsistent(
-                            "an <invoke>'s <content> holds one <scxml> element or has an `expr`".into(),
-                        ),
-                    ));
-                }
-            },
+            }
             _ => {
                 return Err(self.err(
                     el.pos,
@@ -109,10 +117,10 @@ impl Builder<'_> {
     }
 
     /// `<invoke src="child.scxml">`, relative to this document's directory.
-    fn child_file(&self, el: &Element, src: &str) -> Result<crate::Chart, LoadError> {
+    fn child_file(&self, pos: crate::model::Pos, src: &str) -> Result<crate::Chart, LoadError> {
         if self.depth >= MAX_INVOKE_NESTING {
             return Err(self.err(
-                el.pos,
+                pos,
                 bad_attr(
                     "invoke",
                     "src",

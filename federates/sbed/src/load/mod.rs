@@ -32,11 +32,11 @@ pub fn load_str(text: &str, origin: &str) -> Result<Chart, LoadError> {
 }
 
 fn load_nested(text: &str, origin: &str, depth: usize) -> Result<Chart, LoadError> {
-    let root = xml::parse(text).map_err(|(pos, problem)| LoadError::Invalid {
+    let mut root = xml::parse(text).map_err(|(pos, problem)| LoadError::Invalid {
         file: origin.to_owned(),
         line: pos.line,
         col: pos.col,
         problem: Box::new(problem),
     })?;
-    build::build(&root, origin, depth)
+    build::build(&mut root, origin, depth)
 }

@@ -11,7 +11,7 @@ use crate::model::Pos;
 
 /// One element, borrowing attribute names and values from the document where no entity had to
 /// be replaced: a big chart's tree must stay a small multiple of its text.
-#[derive(Debug)]
+#[derive(Debug, Default)]
 pub(crate) struct Element<'a> {
     /// Local name for elements in the SCXML namespace, whatever prefix they were written with
     /// (`<ns0:scxml>` is `scxml`); any other prefixed name is kept as written (`conf:pass`).
