@@ -6,6 +6,7 @@
 use std::collections::HashMap;
 
 use crate::Value;
+use crate::datamodel::SlotMap;
 use crate::expr::{Expr, Location};
 use crate::time::Time;
 
@@ -42,6 +43,41 @@ pub(crate) struct StateNode {
     pub(crate) onentry: Vec<Block>,
     pub(crate) onexit: Vec<Block>,
     pub(crate) data: Vec<DataDecl>,
+    /// `<donedata>` of a `<final>`: the data of its `done.state` (or `done.invoke`) event.
+    pub(crate) donedata: Option<Box<Payload>>,
+    /// `<invoke>`s started when the state is entered (and still active at the macrostep's end).
+    pub(crate) invokes: Vec<Invoke>,
+    pub(crate) pos: Pos,
+}
+
+/// The data of a `<send>` or `<donedata>`: `<content>` or `<param>`s (and a namelist).
+#[derive(Debug, Default)]
+pub(crate) struct Payload {
+    pub(crate) params: Vec<(String, Expr)>,
+    pub(crate) namelist: Vec<Location>,
+    pub(crate) content: Option<Expr>,
+}
+
+/// Where an invoked chart comes from.
+#[derive(Debug)]
+pub(crate) enum InvokeSource {
+    /// `src="file"` or inline `<content><scxml>…</scxml></content>`, loaded with the parent.
+    Chart(std::sync::Arc<Chart>),
+    /// `srcexpr`: a file path evaluated when the invocation starts.
+    SrcExpr(Expr),
+    /// `<content expr>`: SCXML text evaluated when the invocation starts.
+    ContentExpr(Expr),
+}
+
+/// An `<invoke>` of an SCXML child chart.
+#[derive(Debug)]
+pub(crate) struct Invoke {
+    pub(crate) source: InvokeSource,
+    pub(crate) id: Option<String>,
+    pub(crate) idlocation: Option<Location>,
+    pub(crate) autoforward: bool,
+    pub(crate) payload: Payload,
+    pub(crate) finalize: Block,
     pub(crate) pos: Pos,
 }
 
@@ -58,7 +94,8 @@ pub(crate) struct Transition {
     /// Normalised descriptors (`error.*` → `error`); empty for eventless transitions.
     pub(crate) events: Vec<String>,
     pub(crate) event_text: Option<String>,
-    pub(crate) cond: Option<Guard>,
+    /// Boxed: most transitions have none, and a big chart has many transitions.
+    pub(crate) cond: Option<Box<Guard>>,
     pub(crate) targets: Vec<usize>,
     pub(crate) internal: bool,
     pub(crate) content: Block,
@@ -85,13 +122,12 @@ pub(crate) enum Delay {
 pub(crate) struct SendSpec {
     pub(crate) event: Option<Attr>,
     pub(crate) target: Option<Attr>,
-    pub(crate) kind: Option<Attr>,
+    // The rarer attributes are boxed: a big chart has many sends, most without them.
+    pub(crate) kind: Option<Box<Attr>>,
     pub(crate) id: Option<String>,
-    pub(crate) idlocation: Option<Location>,
-    pub(crate) delay: Option<Delay>,
-    pub(crate) params: Vec<(String, Expr)>,
-    pub(crate) namelist: Vec<Location>,
-    pub(crate) content: Option<Expr>,
+    pub(crate) idlocation: Option<Box<Location>>,
+    pub(crate) delay: Option<Box<Delay>>,
+    pub(crate) payload: Payload,
 }
 
 #[derive(Debug)]
@@ -109,6 +145,16 @@ pub(crate) enum ExecKind {
         location: Location,
         expr: Expr,
     },
+    /// `<foreach array item index>`: the body once per item of a copy of the array.
+    Foreach(Box<Foreach>),
+}
+
+#[derive(Debug)]
+pub(crate) struct Foreach {
+    pub(crate) array: Expr,
+    pub(crate) item: Location,
+    pub(crate) index: Option<Location>,
+    pub(crate) body: Block,
 }
 
 #[derive(Debug)]
@@ -140,6 +186,8 @@ pub struct Chart {
     pub(crate) transitions: Vec<Transition>,
     pub(crate) late_binding: bool,
     pub(crate) ids: HashMap<String, usize>,
+    /// The slot of every variable name the chart mentions (system variables first).
+    pub(crate) slots: SlotMap,
 }
 
 impl Chart {

@@ -1,13 +1,34 @@
 //! The SCXML 1.0 step algorithm (spec Appendix D, informal semantics), written over the chart's
 //! index arena: state indices are document order, so ordered sets are `BTreeSet<usize>`.
 
-use std::collections::{BTreeSet, HashMap};
+use std::collections::{BTreeMap, BTreeSet, HashMap};
 
-use super::{Interpreter, MAX_MICROSTEPS, QueuedEvent};
+use super::{Interpreter, MAX_MICROSTEPS, QueuedEvent, SCXML_PROCESSOR};
 use crate::Value;
 use crate::expr::{EvalContext, eval, eval_bool};
 use crate::log::TransitionRecord;
-use crate::model::{Chart, DataInit, StateKind};
+use crate::model::{Chart, DataInit, Payload, StateKind};
+
+fn set_field(map: &mut BTreeMap<String, Value>, key: &str, value: Value) {
+    match map.get_mut(key) {
+        Some(slot) => *slot = value,
+        None => {
+            map.insert(key.to_owned(), value);
+        }
+    }
+}
+
+/// Sets a field to a constant string (or undefined), allocating only when it changes.
+fn set_str(map: &mut BTreeMap<String, Value>, key: &str, value: Option<&str>) {
+    let same = match (map.get(key), value) {
+        (Some(Value::String(old)), Some(new)) => old == new,
+        (Some(Value::Undefined), None) => true,
+        _ => false,
+    };
+    if !same {
+        set_field(map, key, value.map_or(Value::Undefined, Value::from));
+    }
+}
 
 /// The states to enter in one microstep, as the algorithm's `computeEntrySet` fills them.
 #[derive(Default)]
@@ -57,7 +78,9 @@ impl Interpreter {
             } else {
                 // Late binding still declares every variable up front, as undefined.
                 for d in &state.data {
-                    self.vars.entry(d.id.clone()).or_insert(Value::Undefined);
+                    if !self.vars.contains(&d.id) {
+                        self.vars.insert(&d.id, Value::Undefined);
+                    }
                 }
             }
         }
@@ -82,10 +105,10 @@ impl Interpreter {
             };
             match value {
                 Ok(v) => {
-                    self.vars.insert(d.id.clone(), v);
+                    self.vars.insert(&d.id, v);
                 }
                 Err(message) => {
-                    self.vars.insert(d.id.clone(), Value::Undefined);
+                    self.vars.insert(&d.id, Value::Undefined);
                     let at = format!("{}:{}:{}", chart.origin, d.pos.line, d.pos.col);
                     self.raise_error(format!("{at}: <data id=\"{}\">: {message}", d.id));
                 }
@@ -136,8 +159,8 @@ impl Interpreter {
                 self.current_event = None;
             } else {
                 let Some(event) = self.internal.pop_front() else { return };
-                self.set_event(&event);
-                enabled = self.select_transitions(Some(&event.name));
+                let name = self.set_event(event);
+                enabled = self.select_transitions(Some(&name));
             }
             if !enabled.is_empty() {
                 self.microstep(&enabled);
@@ -146,43 +169,55 @@ impl Interpreter {
     }
 
     pub(super) fn process_event(&mut self, event: QueuedEvent) {
-        self.set_event(&event);
-        let enabled = self.select_transitions(Some(&event.name));
+        // `<finalize>` sees the event as `_event`; autoforwarded copies go out after it ran.
+        let copy = (!self.invocations.is_empty()).then(|| event.clone());
+        let name = self.set_event(event);
+        if let Some(copy) = copy {
+            self.finalize_and_forward(&copy);
+        }
+        let enabled = self.select_transitions(Some(&name));
         if !enabled.is_empty() {
             self.microstep(&enabled);
         }
     }
 
-    fn set_event(&mut self, event: &QueuedEvent) {
-        self.current_event = Some(event.name.clone());
-        let origin = if event.kind == "external" && event.sendid.is_some() {
-            Value::from("#_scxml_sbed")
-        } else {
-            Value::Undefined
-        };
-        self.vars.insert(
-            "_event".into(),
-            Value::object([
-                ("name", Value::String(event.name.clone())),
-                ("type", Value::from(event.kind)),
-                ("sendid", event.sendid.clone().map_or(Value::Undefined, Value::String)),
-                ("origin", origin.clone()),
-                (
-                    "origintype",
-                    if origin == Value::Undefined {
-                        Value::Undefined
-                    } else {
-                        Value::from("http://www.w3.org/TR/scxml/#SCXMLEventProcessor")
-                    },
-                ),
-                ("invokeid", Value::Undefined),
-                ("data", event.data.clone()),
-            ]),
-        );
+    /// Makes `event` the current `_event`, returning its name. The `_event` object is updated
+    /// in place (its keys and unchanged strings are kept) and the data moved in, not copied:
+    /// this runs for every event.
+    fn set_event(&mut self, event: QueuedEvent) -> String {
+        let QueuedEvent { name, data, kind, sendid, origin, invokeid } = event;
+        self.current_event = Some(name.clone());
+        let origintype = origin.as_ref().map(|_| SCXML_PROCESSOR);
+        let opt = |s: Option<String>| s.map_or(Value::Undefined, Value::String);
+        let mut map = self.vars.take_event();
+        set_field(&mut map, "name", Value::String(name.clone()));
+        set_str(&mut map, "type", Some(kind));
+        set_field(&mut map, "sendid", opt(sendid));
+        set_field(&mut map, "origin", opt(origin));
+        set_str(&mut map, "origintype", origintype);
+        set_field(&mut map, "invokeid", opt(invokeid));
+        set_field(&mut map, "data", data);
+        self.vars.put_event(map);
+        name
     }
 
     fn microstep(&mut self, enabled: &[usize]) {
         let before: Vec<String> = self.leaf_ids();
+        if enabled.iter().all(|&t| self.target_slice(t).is_empty()) {
+            // Targetless (the common case of a refresh such as positionUpdate): nothing exits
+            // or enters, so no exit or entry sets are built.
+            let chart = self.chart.clone();
+            for &t in enabled {
+                if let Some(tx) = chart.transitions.get(t) {
+                    self.run_block(&tx.content);
+                }
+            }
+            let none = BTreeSet::new();
+            for &t in enabled {
+                self.record(&chart, t, &before, &none, &none);
+            }
+            return;
+        }
         let exits: Vec<BTreeSet<usize>> = enabled.iter().map(|&t| self.exit_set(&[t])).collect();
         self.exit_states(enabled);
         let chart = self.chart.clone();
@@ -255,6 +290,9 @@ impl Interpreter {
                 }
             }
             self.config.remove(&s);
+            if !self.invocations.is_empty() || !self.to_invoke.is_empty() {
+                self.cancel_invocations(s);
+            }
         }
     }
 
@@ -345,6 +383,9 @@ impl Interpreter {
         for &s in &set.states {
             let Some(node) = chart.state(s) else { continue };
             self.config.insert(s);
+            if !node.invokes.is_empty() {
+                self.to_invoke.insert(s);
+            }
             if chart.late_binding {
                 self.init_state_data(&chart, s);
             }
@@ -369,12 +410,14 @@ impl Interpreter {
                 continue;
             }
             let Some(parent) = node.parent else { continue };
+            let data = self.donedata(node.donedata.as_deref());
             if parent == 0 {
+                self.done_data = data;
                 self.running = false;
                 continue;
             }
             let parent_id = chart.state(parent).map(|p| p.id.clone()).unwrap_or_default();
-            self.push_done(parent_id);
+            self.push_done(parent_id, data);
             if let Some(grand) = self.parent(parent)
                 && self.kind(grand) == StateKind::Parallel
                 && self
@@ -384,18 +427,26 @@ impl Interpreter {
                     .all(|&c| self.in_final(c))
             {
                 let grand_id = chart.state(grand).map(|g| g.id.clone()).unwrap_or_default();
-                self.push_done(grand_id);
+                self.push_done(grand_id, Value::Undefined);
             }
         }
     }
 
-    fn push_done(&mut self, id: String) {
-        self.internal.push_back(QueuedEvent {
-            name: format!("done.state.{id}"),
-            data: Value::Undefined,
-            kind: "platform",
-            sendid: None,
-        });
+    fn push_done(&mut self, id: String, data: Value) {
+        self.internal.push_back(QueuedEvent::new(format!("done.state.{id}"), data, "platform"));
+    }
+
+    /// A final state's `<donedata>`; an error raises `error.execution` and leaves the done
+    /// event without data.
+    fn donedata(&mut self, payload: Option<&Payload>) -> Value {
+        let Some(payload) = payload else { return Value::Undefined };
+        match self.payload(payload) {
+            Ok(v) => v,
+            Err(message) => {
+                self.raise_error(format!("<donedata>: {message}"));
+                Value::Undefined
+            }
+        }
     }
 
     fn in_final(&self, s: usize) -> bool {

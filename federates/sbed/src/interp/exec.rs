@@ -1,18 +1,18 @@
 //! Executable content: raise, send, cancel, log, if, assign. An error stops the block and raises
 //! `error.execution`, as the spec requires; later blocks still run.
 
-use super::{Dest, Interpreter, Output, PendingSend, QueuedEvent, SESSION_ID};
+use super::{Dest, Interpreter, Output, PendingSend, QueuedEvent, SCXML_PROCESSOR};
 use crate::Value;
+use crate::datamodel::SYSTEM_VARS;
 use crate::expr::{Expr, Location};
-use crate::model::{Attr, Block, Delay, ExecKind, SendSpec};
+use crate::model::{Attr, Block, Delay, ExecKind, Foreach, Payload, SendSpec};
 use crate::time::{Time, parse_delay};
-
-const SCXML_PROCESSOR: &str = "http://www.w3.org/TR/scxml/#SCXMLEventProcessor";
 
 impl Interpreter {
     pub(super) fn run_block(&mut self, block: &Block) {
         if let Err(message) = self.exec_block(block) {
-            self.raise_error(message);
+            let sendid = self.error_sendid.take();
+            self.raise_platform_error("error.execution", message, sendid);
         }
     }
 
@@ -22,12 +22,7 @@ impl Interpreter {
             let at = |m: String| format!("{}:{}:{}: {m}", origin.origin, item.pos.line, item.pos.col);
             let result = match &item.kind {
                 ExecKind::Raise(name) => {
-                    self.internal.push_back(QueuedEvent {
-                        name: name.clone(),
-                        data: Value::Undefined,
-                        kind: "internal",
-                        sendid: None,
-                    });
+                    self.internal.push_back(QueuedEvent::new(name.clone(), Value::Undefined, "internal"));
                     Ok(())
                 }
                 ExecKind::Send(spec) => self.exec_send(spec),
@@ -58,6 +53,7 @@ impl Interpreter {
                         None => Ok(()),
                     }
                 }
+                ExecKind::Foreach(each) => self.foreach(each),
                 ExecKind::Assign { location, expr } => {
                     let value = self.eval(expr);
                     value
@@ -67,6 +63,31 @@ impl Interpreter {
             };
             result.map_err(&at)?;
         }
+        Ok(())
+    }
+
+    /// `<foreach>`: iterates over a copy of the array, so the body may change the original;
+    /// `item` and `index` are declared if they are not yet. An error ends the whole loop.
+    fn foreach(&mut self, each: &Foreach) -> Result<(), String> {
+        let items = match self.eval(&each.array)? {
+            Value::Array(items) => items,
+            other => return Err(format!("<foreach array>: a {} is not an array", other.type_name())),
+        };
+        for (i, item) in items.into_iter().enumerate() {
+            self.declare(&each.item, item)?;
+            if let Some(index) = &each.index {
+                self.declare(index, Value::from(i as f64))?;
+            }
+            self.exec_block(&each.body)?;
+        }
+        Ok(())
+    }
+
+    fn declare(&mut self, var: &Location, value: Value) -> Result<(), String> {
+        if SYSTEM_VARS.contains(&var.var.name.as_str()) {
+            return Err(format!("`{}` is a read-only system variable", var.var.name));
+        }
+        self.vars.insert(&var.var.name, value);
         Ok(())
     }
 
@@ -80,13 +101,11 @@ impl Interpreter {
     /// Writes `value` at `location`; the variable must be declared (spec: assigning to an
     /// undeclared location is an error) and system variables are read-only.
     pub(super) fn assign(&mut self, location: &Location, value: Value) -> Result<(), String> {
-        if location.var.starts_with('_')
-            && matches!(location.var.as_str(), "_event" | "_sessionid" | "_name" | "_ioprocessors")
-        {
-            return Err(format!("`{}` is a read-only system variable", location.var));
+        if SYSTEM_VARS.contains(&location.var.name.as_str()) {
+            return Err(format!("`{}` is a read-only system variable", location.var.name));
         }
         let Some(mut slot) = self.vars.get_mut(&location.var) else {
-            return Err(format!("`{}` is not declared in the datamodel", location.var));
+            return Err(format!("`{}` is not declared in the datamodel", location.var.name));
         };
         for field in &location.fields {
             if matches!(slot, Value::Undefined | Value::Null) {
@@ -107,13 +126,13 @@ impl Interpreter {
             None => String::new(),
         };
         let target = spec.target.as_ref().map(|a| self.attr_string(a)).transpose()?;
-        if let Some(kind) = spec.kind.as_ref().map(|a| self.attr_string(a)).transpose()?
+        if let Some(kind) = spec.kind.as_deref().map(|a| self.attr_string(a)).transpose()?
             && kind != SCXML_PROCESSOR
             && kind != "scxml"
         {
             return Err(format!("<send type=\"{kind}\">: unsupported event processor"));
         }
-        let delay = match &spec.delay {
+        let delay = match spec.delay.as_deref() {
             None => Time::ZERO,
             Some(Delay::Static(t)) => *t,
             Some(Delay::Expr(e)) => parse_delay(&self.eval(e)?.to_string())?,
@@ -124,18 +143,29 @@ impl Interpreter {
         if let Some(loc) = &spec.idlocation {
             self.assign(loc, Value::String(sendid.clone()))?;
         }
-        let self_target = format!("#_scxml_{SESSION_ID}");
         let dest = match target.as_deref() {
             None => Dest::External,
-            Some(t) if t == self_target => Dest::External,
             Some("#_internal") => Dest::Internal,
-            Some("") => return Err("<send target=\"\">: empty target".into()),
-            Some(t) => Dest::Host(t.to_owned()),
+            Some("#_parent") => Dest::Parent,
+            Some(t) if t.starts_with("#_scxml_") => Dest::Session(t["#_scxml_".len()..].to_owned()),
+            Some(t) if self.host_targets.contains(t) => Dest::Host(t.to_owned()),
+            Some(t) if t.starts_with("#_") && t.len() > 2 => Dest::Invoked(t[2..].to_owned()),
+            Some(t) => {
+                // §6.2.4: a target the processor cannot deliver to is an error in the block.
+                self.error_sendid = Some(sendid);
+                return Err(format!(
+                    "<send target=\"{t}\">: no such target (the host declares: {})",
+                    self.declared_targets()
+                ));
+            }
         };
         let kind = if matches!(dest, Dest::Internal) { "internal" } else { "external" };
-        let event = QueuedEvent { name, data, kind, sendid: Some(sendid.clone()) };
+        // `_event.sendid` carries only an id the author gave; generated ids stay internal.
+        // `_event.origin`: where a reply to an event from a session goes.
+        let origin = (!matches!(dest, Dest::Internal)).then(|| format!("#_scxml_{}", self.session_id));
+        let event = QueuedEvent { sendid: spec.id.clone(), origin, ..QueuedEvent::new(name, data, kind) };
         if delay == Time::ZERO {
-            self.deliver(event, dest);
+            self.deliver(event, dest, &sendid);
         } else {
             self.timer_seq += 1;
             self.timers.insert(
@@ -146,19 +176,32 @@ impl Interpreter {
         Ok(())
     }
 
+    fn declared_targets(&self) -> String {
+        if self.host_targets.is_empty() {
+            return "none".into();
+        }
+        self.host_targets.iter().cloned().collect::<Vec<_>>().join(", ")
+    }
+
     fn send_data(&self, spec: &SendSpec) -> Result<Value, String> {
-        if let Some(content) = &spec.content {
+        self.payload(&spec.payload)
+    }
+
+    /// The value of a `<send>`, `<invoke>` or `<donedata>` payload: the `<content>`, or an
+    /// object of the namelist and `<param>`s (undefined when there are none).
+    pub(super) fn payload(&self, payload: &Payload) -> Result<Value, String> {
+        if let Some(content) = &payload.content {
             return self.eval(content);
         }
         let mut map = std::collections::BTreeMap::new();
-        for loc in &spec.namelist {
+        for loc in &payload.namelist {
             let expr = loc
                 .fields
                 .iter()
                 .fold(Expr::Var(loc.var.clone()), |e, f| Expr::Field(Box::new(e), f.clone()));
             map.insert(loc.to_string(), self.eval(&expr)?);
         }
-        for (name, expr) in &spec.params {
+        for (name, expr) in &payload.params {
             map.insert(name.clone(), self.eval(expr)?);
         }
         Ok(if map.is_empty() { Value::Undefined } else { Value::Object(map) })

@@ -5,18 +5,24 @@
 
 mod algo;
 mod exec;
+mod invoke;
 mod select;
 
 use std::collections::{BTreeMap, BTreeSet, HashMap, VecDeque};
+use std::rc::Rc;
 use std::sync::Arc;
 
 use crate::Value;
+use crate::datamodel::Vars;
 use crate::log::TransitionRecord;
 use crate::model::{Chart, StateKind};
 use crate::time::Time;
 
 /// A host-registered function callable from expressions, e.g. `plan.kindOf(id)`.
 pub type HostFn = Box<dyn Fn(&[Value]) -> Result<Value, String>>;
+
+/// A registered function as stored: shared with the charts this one invokes.
+pub(crate) type SharedFn = Rc<dyn Fn(&[Value]) -> Result<Value, String>>;
 
 /// An event given to the chart by the host.
 #[derive(Debug, Clone, PartialEq)]
@@ -48,12 +54,18 @@ pub enum Output {
 /// Where a `<send>` goes once its delay has passed.
 #[derive(Debug, Clone)]
 enum Dest {
-    /// The chart's own external queue (no target, or `#_scxml_<session>`).
+    /// The chart's own external queue (no target).
     External,
     /// `#_internal`: the internal queue.
     Internal,
-    /// Any other target: handed to the host as [`Output::Send`].
+    /// A target the host declared ([`Interpreter::declare_target`]): an [`Output::Send`].
     Host(String),
+    /// `#_parent`: the session that invoked this one.
+    Parent,
+    /// `#_<invokeid>`: a child session this one invoked.
+    Invoked(String),
+    /// `#_scxml_<sessionid>`: this session or one of its children, by session id.
+    Session(String),
 }
 
 #[derive(Debug, Clone)]
@@ -62,7 +74,18 @@ struct QueuedEvent {
     data: Value,
     /// `platform`, `internal` or `external`, as `_event.type`.
     kind: &'static str,
+    /// Only an id the sender gave (or the failed send's id, for its error event).
     sendid: Option<String>,
+    /// `_event.origin`: where a reply can be sent (`#_scxml_<session>` of the sender).
+    origin: Option<String>,
+    /// `_event.invokeid`: set on events from an invoked child.
+    invokeid: Option<String>,
+}
+
+impl QueuedEvent {
+    fn new(name: String, data: Value, kind: &'static str) -> QueuedEvent {
+        QueuedEvent { name, data, kind, sendid: None, origin: None, invokeid: None }
+    }
 }
 
 #[derive(Debug)]
@@ -83,8 +106,8 @@ pub struct Interpreter {
     /// Active states (never the root, never history pseudo-states).
     config: BTreeSet<usize>,
     history: HashMap<usize, Vec<usize>>,
-    vars: BTreeMap<String, Value>,
-    functions: HashMap<String, HostFn>,
+    vars: Vars,
+    functions: Rc<HashMap<String, SharedFn>>,
     internal: VecDeque<QueuedEvent>,
     external: VecDeque<QueuedEvent>,
     timers: BTreeMap<(Time, u64), PendingSend>,
@@ -100,6 +123,21 @@ pub struct Interpreter {
     current_event: Option<String>,
     /// Variables the host set before `start`; their `<data>` initialisers are skipped.
     preset: BTreeSet<String>,
+    /// Targets the host delivers to ([`Interpreter::declare_target`]).
+    host_targets: BTreeSet<String>,
+    /// `_sessionid`, and the `X` of `#_scxml_X` that reaches this session.
+    session_id: String,
+    /// The id of a `<send>` that failed in the block being run, for its error event.
+    error_sendid: Option<String>,
+    /// States entered in this macrostep whose `<invoke>`s start when it ends.
+    to_invoke: BTreeSet<usize>,
+    invocations: Vec<invoke::Invocation>,
+    invoke_seq: u64,
+    /// When this chart was invoked: the parent's session id, and the events sent to it.
+    parent_session: Option<String>,
+    to_parent: Vec<QueuedEvent>,
+    /// The `<donedata>` of the top-level final state reached: `done.invoke`'s data.
+    done_data: Value,
 }
 
 impl std::fmt::Debug for Interpreter {
@@ -113,26 +151,23 @@ impl std::fmt::Debug for Interpreter {
 }
 
 const SESSION_ID: &str = "sbed";
+/// The type URI of the SCXML event I/O processor: the key of `_ioprocessors`, `<send type>`.
+const SCXML_PROCESSOR: &str = "http://www.w3.org/TR/scxml/#SCXMLEventProcessor";
 
 impl Interpreter {
     /// A new, not yet started, instance of `chart`.
     pub fn new(chart: impl Into<Arc<Chart>>) -> Interpreter {
         let chart = chart.into();
-        let mut vars = BTreeMap::new();
-        vars.insert("_sessionid".to_string(), Value::from(SESSION_ID));
-        vars.insert("_name".to_string(), chart.name.clone().map_or(Value::Undefined, Value::String));
-        vars.insert(
-            "_ioprocessors".to_string(),
-            Value::object([("scxml", Value::object([("location", Value::from("#_scxml_sbed"))]))]),
-        );
-        vars.insert("_event".to_string(), Value::Undefined);
+        let mut vars = Vars::new(chart.slots.clone());
+        vars.insert("_name", chart.name.clone().map_or(Value::Undefined, Value::String));
+        vars.insert("_event", Value::Undefined);
         let data_done = vec![false; chart.states.len()];
-        Interpreter {
+        let mut interp = Interpreter {
             chart,
             config: BTreeSet::new(),
             history: HashMap::new(),
             vars,
-            functions: HashMap::new(),
+            functions: Rc::new(HashMap::new()),
             internal: VecDeque::new(),
             external: VecDeque::new(),
             timers: BTreeMap::new(),
@@ -146,7 +181,31 @@ impl Interpreter {
             log: Vec::new(),
             current_event: None,
             preset: BTreeSet::new(),
-        }
+            host_targets: BTreeSet::new(),
+            session_id: SESSION_ID.to_owned(),
+            error_sendid: None,
+            to_invoke: BTreeSet::new(),
+            invocations: Vec::new(),
+            invoke_seq: 0,
+            parent_session: None,
+            to_parent: Vec::new(),
+            done_data: Value::Undefined,
+        };
+        interp.init_system_vars();
+        interp
+    }
+
+    /// `_sessionid` and `_ioprocessors`, from the session id.
+    fn init_system_vars(&mut self) {
+        let location = Value::String(format!("#_scxml_{}", self.session_id));
+        self.vars.insert("_sessionid", Value::String(self.session_id.clone()));
+        self.vars.insert(
+            "_ioprocessors",
+            Value::object([
+                (SCXML_PROCESSOR, Value::object([("location", location.clone())])),
+                ("scxml", Value::object([("location", location)])),
+            ]),
+        );
     }
 
     /// The chart this instance runs.
@@ -158,7 +217,15 @@ impl Interpreter {
     /// (`plan.kindOf`); a host function shadows a built-in of the same name. An `Err` from the
     /// function raises `error.execution` in the chart.
     pub fn register_function(&mut self, name: impl Into<String>, f: HostFn) {
-        self.functions.insert(name.into(), f);
+        Rc::make_mut(&mut self.functions).insert(name.into(), Rc::from(f));
+    }
+
+    /// Declares a target the host delivers `<send>`s to (e.g. `#autopilot`): a send to it comes
+    /// back as [`Output::Send`]. A send to a target neither declared nor SCXML's own
+    /// (`#_internal`, `#_parent`, `#_<invokeid>`, `#_scxml_<session>`) raises `error.execution`
+    /// in the chart and ends its block (SCXML §6.2.4).
+    pub fn declare_target(&mut self, target: impl Into<String>) {
+        self.host_targets.insert(target.into());
     }
 
     /// Initialises the datamodel and enters the initial configuration at logical time `now`,
@@ -172,7 +239,7 @@ impl Interpreter {
         self.now = now;
         self.init_data();
         self.enter_initial();
-        self.run_macrostep();
+        self.settle();
         self.drain_external();
         std::mem::take(&mut self.outputs)
     }
@@ -181,13 +248,13 @@ impl Interpreter {
     /// fire first, in time order. Events after the chart has halted are ignored; events before
     /// `start` wait in the queue.
     pub fn send_external(&mut self, event: Event, now: Time) -> Vec<Output> {
+        self.receive(QueuedEvent::new(event.name, event.data, "external"), now)
+    }
+
+    /// An external event from the host, the parent or a child.
+    fn receive(&mut self, event: QueuedEvent, now: Time) -> Vec<Output> {
         let mut out = self.advance_to(now);
-        self.external.push_back(QueuedEvent {
-            name: event.name,
-            data: event.data,
-            kind: "external",
-            sendid: None,
-        });
+        self.external.push_back(event);
         if self.running {
             self.drain_external();
         }
@@ -195,20 +262,53 @@ impl Interpreter {
         out
     }
 
+    /// Runs the macrostep to its end, starting the invocations of the states it entered (which
+    /// may raise internal events, so the macrostep can go on).
+    fn settle(&mut self) {
+        loop {
+            self.run_macrostep();
+            if self.to_invoke.is_empty() || !self.running {
+                return;
+            }
+            self.start_invocations();
+            if self.internal.is_empty() {
+                return;
+            }
+        }
+    }
+
     /// Moves logical time to `now`, firing every delayed `<send>` due by then in order of due
     /// time (ties in order of sending); each is fully processed before the next. Time never goes
     /// backwards: an earlier `now` is treated as the current time.
     pub fn advance_to(&mut self, now: Time) -> Vec<Output> {
         while self.running {
-            let Some(entry) = self.timers.first_entry() else { break };
-            let (due, _) = *entry.key();
+            let own = self.timers.keys().next().map(|(t, _)| *t);
+            // A tie goes to this chart's own timer, then to children in invocation order.
+            let (due, child) = match (own, self.next_child_timer()) {
+                (None, None) => break,
+                (Some(t), None) => (t, None),
+                (None, Some((t, i))) => (t, Some(i)),
+                (Some(a), Some((b, i))) => {
+                    if a <= b {
+                        (a, None)
+                    } else {
+                        (b, Some(i))
+                    }
+                }
+            };
             if due > now {
                 break;
             }
-            let pending = entry.remove();
             self.now = self.now.max(due);
-            self.deliver(pending.event, pending.dest);
-            self.run_macrostep();
+            match child {
+                Some(i) => self.call_child(i, |c| c.advance_to(due)),
+                None => {
+                    let Some(entry) = self.timers.first_entry() else { break };
+                    let pending = entry.remove();
+                    self.deliver(pending.event, pending.dest, &pending.sendid);
+                }
+            }
+            self.settle();
             self.drain_external();
         }
         self.now = self.now.max(now);
@@ -220,7 +320,9 @@ impl Interpreter {
         if !self.running {
             return None;
         }
-        self.timers.keys().next().map(|(t, _)| *t)
+        let own = self.timers.keys().next().map(|(t, _)| *t);
+        let child = self.next_child_timer().map(|(t, _)| t);
+        own.into_iter().chain(child).min()
     }
 
     /// The current logical time.
@@ -255,7 +357,7 @@ impl Interpreter {
 
     /// A datamodel variable (also `_event`, `_sessionid`, `_name`).
     pub fn get_var(&self, name: &str) -> Option<&Value> {
-        self.vars.get(name)
+        self.vars.get_by_name(name)
     }
 
     /// Sets (or declares) a datamodel variable, e.g. a parameter such as `OperationalAltitude`.
@@ -266,7 +368,7 @@ impl Interpreter {
         if !self.started {
             self.preset.insert(name.clone());
         }
-        self.vars.insert(name, value);
+        self.vars.insert(&name, value);
     }
 
     /// Every transition taken so far.
@@ -279,12 +381,32 @@ impl Interpreter {
         std::mem::take(&mut self.log)
     }
 
-    fn deliver(&mut self, event: QueuedEvent, dest: Dest) {
+    /// Hands a due `<send>` to its destination; one that cannot be reached raises
+    /// `error.communication` (with the send's id) on the internal queue.
+    fn deliver(&mut self, event: QueuedEvent, dest: Dest, sendid: &str) {
         match dest {
             Dest::External => self.external.push_back(event),
             Dest::Internal => self.internal.push_back(event),
             Dest::Host(target) => {
                 self.outputs.push(Output::Send { event: event.name, target, data: event.data });
+            }
+            Dest::Session(id) if id == self.session_id => self.external.push_back(event),
+            Dest::Parent if self.parent_session.is_some() => self.to_parent.push(event),
+            Dest::Session(ref id) if self.parent_session.as_deref() == Some(id) => self.to_parent.push(event),
+            Dest::Invoked(ref id) if self.send_to_child(event.clone(), Some(id), None) => {}
+            Dest::Session(ref id) if self.send_to_child(event.clone(), None, Some(id)) => {}
+            Dest::Parent | Dest::Invoked(_) | Dest::Session(_) => {
+                let target = match &dest {
+                    Dest::Parent => "#_parent".to_owned(),
+                    Dest::Invoked(id) => format!("#_{id}"),
+                    Dest::Session(id) => format!("#_scxml_{id}"),
+                    _ => String::new(),
+                };
+                self.raise_platform_error(
+                    "error.communication",
+                    format!("<send target=\"{target}\">: no such session"),
+                    Some(sendid.to_owned()),
+                );
             }
         }
     }
@@ -304,17 +426,19 @@ impl Interpreter {
                 break;
             }
             self.process_event(event);
-            self.run_macrostep();
+            self.settle();
         }
     }
 
     fn raise_error(&mut self, message: String) {
-        self.outputs.push(Output::Log { label: Some("error.execution".into()), message: message.clone() });
-        self.internal.push_back(QueuedEvent {
-            name: "error.execution".into(),
-            data: Value::object([("message", Value::String(message))]),
-            kind: "platform",
-            sendid: None,
-        });
+        self.raise_platform_error("error.execution", message, None);
+    }
+
+    /// Puts `error.execution` or `error.communication` on the internal queue, and logs it so
+    /// the host sees evaluation and delivery errors.
+    fn raise_platform_error(&mut self, name: &str, message: String, sendid: Option<String>) {
+        self.outputs.push(Output::Log { label: Some(name.into()), message: message.clone() });
+        let data = Value::object([("message", Value::String(message))]);
+        self.internal.push_back(QueuedEvent { sendid, ..QueuedEvent::new(name.into(), data, "platform") });
     }
 }

@@ -5,8 +5,9 @@ use std::collections::HashMap;
 
 use super::xml::Element;
 use crate::Value;
+use crate::datamodel::SYSTEM_VARS;
 use crate::error::{LoadError, Problem};
-use crate::expr::{Expr, Location, in_literals, parse_expr, parse_location};
+use crate::expr::{Expr, Location, in_literals, parse_expr, parse_location, vars_mut};
 use crate::model::{Chart, Guard, Pos, StateKind, StateNode, Transition};
 
 pub(super) struct Builder<'a> {
@@ -18,9 +19,15 @@ pub(super) struct Builder<'a> {
     pub(super) pending: Vec<(usize, Vec<String>, Pos, &'static str)>,
     /// Literal `In('id')` arguments, checked once every state is known.
     pub(super) in_refs: Vec<(String, Pos)>,
+    /// The slot of every variable name seen so far.
+    pub(super) slots: HashMap<String, u32>,
+    /// How many `<invoke>`s deep this chart sits below the first one loaded.
+    pub(super) depth: usize,
 }
 
-pub(super) fn build(root: &Element, origin: &str) -> Result<Chart, LoadError> {
+/// Builds the chart of `root`, taking its children as it goes: each state's subtree is freed once
+/// built, so a big chart's element tree and model are not both whole in memory at once.
+pub(super) fn build(root: &mut Element, origin: &str, depth: usize) -> Result<Chart, LoadError> {
     let mut b = Builder {
         origin,
         states: Vec::new(),
@@ -28,6 +35,8 @@ pub(super) fn build(root: &Element, origin: &str) -> Result<Chart, LoadError> {
         ids: HashMap::new(),
         pending: Vec::new(),
         in_refs: Vec::new(),
+        slots: SYSTEM_VARS.iter().zip(0..).map(|(n, i)| ((*n).to_owned(), i)).collect(),
+        depth,
     };
     if root.name != "scxml" {
         return Err(b.err(root.pos, Problem::NotScxml(root.name.clone())));
@@ -52,15 +61,27 @@ pub(super) fn build(root: &Element, origin: &str) -> Result<Chart, LoadError> {
         }
     };
     b.check_attributes(root)?;
+    let name = root.attr("name").map(str::to_owned);
     b.state(root, None)?;
     b.resolve()?;
+    // The arenas grew by doubling; a big chart keeps them for its whole life.
+    for s in &mut b.states {
+        s.children.shrink_to_fit();
+        s.transitions.shrink_to_fit();
+        s.onentry.shrink_to_fit();
+        s.onexit.shrink_to_fit();
+        s.data.shrink_to_fit();
+    }
+    b.states.shrink_to_fit();
+    b.transitions.shrink_to_fit();
     Ok(Chart {
         origin: origin.to_owned(),
-        name: root.attr("name").map(str::to_owned),
+        name,
         states: b.states,
         transitions: b.transitions,
         late_binding,
         ids: b.ids,
+        slots: std::sync::Arc::new(b.slots),
     })
 }
 
@@ -96,14 +117,28 @@ impl Builder<'_> {
                 },
             )
         })?;
+        let mut expr = expr;
+        vars_mut(&mut expr, &mut |v| v.slot = self.slot(&v.name));
         let mut found = Vec::new();
         in_literals(&expr, &mut |id| found.push(id.to_owned()));
         self.in_refs.extend(found.into_iter().map(|id| (id, el.pos)));
         Ok(expr)
     }
 
-    pub(super) fn location(&self, el: &Element, attr: &str, text: &str) -> Result<Location, LoadError> {
-        parse_location(text).map_err(|e| {
+    /// The slot of a variable name, given out on first sight.
+    pub(super) fn slot(&mut self, name: &str) -> u32 {
+        if let Some(&s) = self.slots.get(name) {
+            return s;
+        }
+        let s = u32::try_from(self.slots.len()).unwrap_or(crate::datamodel::UNRESOLVED);
+        if s != crate::datamodel::UNRESOLVED {
+            self.slots.insert(name.to_owned(), s);
+        }
+        s
+    }
+
+    pub(super) fn location(&mut self, el: &Element, attr: &str, text: &str) -> Result<Location, LoadError> {
+        let mut loc = parse_location(text).map_err(|e| {
             self.err(
                 el.pos,
                 Problem::BadExpr {
@@ -113,7 +148,9 @@ impl Builder<'_> {
                     message: e.message,
                 },
             )
-        })
+        })?;
+        loc.var.slot = self.slot(&loc.var.name);
+        Ok(loc)
     }
 
     /// Inline content (`<data>` body, `<assign>` body, `<content>`): JSON if it parses as JSON,
@@ -135,7 +172,7 @@ impl Builder<'_> {
     }
 
     /// Builds the state for `el` (and, recursively, its children); returns its index.
-    fn state(&mut self, el: &Element, parent: Option<usize>) -> Result<usize, LoadError> {
+    fn state(&mut self, el: &mut Element, parent: Option<usize>) -> Result<usize, LoadError> {
         let index = self.states.len();
         let kind = match el.name.as_str() {
             "scxml" => StateKind::Root,
@@ -179,25 +216,35 @@ impl Builder<'_> {
             onentry: Vec::new(),
             onexit: Vec::new(),
             data: Vec::new(),
+            donedata: None,
+            invokes: Vec::new(),
             pos: el.pos,
         });
-        let mut initial_element: Option<&Element> = None;
-        let mut history_default: Option<&Element> = None;
-        for child in &el.children {
-            let name = child.name.as_str();
+        let mut initial_element: Option<Element> = None;
+        let mut history_default: Option<Element> = None;
+        for mut child in std::mem::take(&mut el.children) {
+            let name = std::mem::take(&mut child.name);
+            let name = name.as_str();
             let allowed = match kind {
                 StateKind::History { .. } => name == "transition",
-                StateKind::Final => matches!(name, "onentry" | "onexit"),
+                StateKind::Final => matches!(name, "onentry" | "onexit" | "donedata"),
                 StateKind::Root => matches!(name, "state" | "parallel" | "final" | "datamodel"),
                 StateKind::Parallel => {
                     matches!(
                         name,
-                        "state" | "parallel" | "history" | "transition" | "onentry" | "onexit" | "datamodel"
+                        "state"
+                            | "parallel"
+                            | "history"
+                            | "transition"
+                            | "onentry"
+                            | "onexit"
+                            | "datamodel"
+                            | "invoke"
                     )
                 }
                 _ => true,
             };
-            let unsupported = matches!(name, "invoke" | "donedata" | "script");
+            let unsupported = name == "script";
             if unsupported {
                 return Err(self.err(
                     child.pos,
@@ -215,7 +262,8 @@ impl Builder<'_> {
             }
             match name {
                 "state" | "parallel" | "final" | "history" => {
-                    let c = self.state(child, Some(index))?;
+                    child.name = name.to_owned();
+                    let c = self.state(&mut child, Some(index))?;
                     self.node_mut(index).children.push(c);
                 }
                 "initial" => {
@@ -240,20 +288,36 @@ impl Builder<'_> {
                     history_default = Some(child);
                 }
                 "transition" => {
-                    let t = self.transition(child, index, false)?;
+                    let t = self.transition(&child, index, false)?;
                     self.node_mut(index).transitions.push(t);
                 }
                 "onentry" => {
-                    let block = self.block(child)?;
+                    let block = self.block(&child)?;
                     self.node_mut(index).onentry.push(block);
                 }
                 "onexit" => {
-                    let block = self.block(child)?;
+                    let block = self.block(&child)?;
                     self.node_mut(index).onexit.push(block);
                 }
                 "datamodel" => {
-                    let data = self.datamodel(child)?;
+                    let data = self.datamodel(&child)?;
                     self.node_mut(index).data.extend(data);
+                }
+                "invoke" => {
+                    child.name = name.to_owned();
+                    let invoke = self.invoke(&mut child)?;
+                    self.node_mut(index).invokes.push(invoke);
+                }
+                "donedata" => {
+                    if self.node(index).donedata.is_some() {
+                        return Err(self.err(
+                            child.pos,
+                            Problem::Inconsistent("a <final> has at most one <donedata>".into()),
+                        ));
+                    }
+                    child.name = name.to_owned();
+                    let data = self.donedata(&child)?;
+                    self.node_mut(index).donedata = Some(Box::new(data));
                 }
                 other => {
                     return Err(self.err(
@@ -283,7 +347,7 @@ impl Builder<'_> {
                         )),
                     ));
                 };
-                let tx = self.default_transition(t, parent.unwrap_or(0))?;
+                let tx = self.default_transition(&t, parent.unwrap_or(0))?;
                 self.node_mut(index).initial = Some(tx);
             }
             StateKind::Compound | StateKind::Root => {
@@ -420,7 +484,7 @@ impl Builder<'_> {
             ));
         }
         let cond = match el.attr("cond") {
-            Some(text) => Some(Guard { text: text.to_owned(), expr: self.expr(el, "cond", text)? }),
+            Some(text) => Some(Box::new(Guard { text: text.to_owned(), expr: self.expr(el, "cond", text)? })),
             None => None,
         };
         let internal = match el.attr("type") {
@@ -433,6 +497,7 @@ impl Builder<'_> {
             }
         };
         let content = self.block(el)?;
+        events.shrink_to_fit();
         let index = self.transitions.len();
         self.transitions.push(Transition {
             source,

@@ -1,15 +1,18 @@
 //! Executable content (`<onentry>`, `<onexit>`, transition bodies) → [`Exec`] items.
 
-use super::build::Builder;
+use super::build::{Builder, bad_attr};
 use super::xml::Element;
+use crate::Value;
 use crate::error::{LoadError, Problem};
-use crate::model::{Attr, Block, Delay, Exec, ExecKind, SendSpec};
+use crate::expr::{Expr, Location};
+use crate::model::{Attr, Block, Delay, Exec, ExecKind, Foreach, Payload, SendSpec};
 use crate::time::parse_delay;
 
 impl Builder<'_> {
     /// Reads the element's children as a block of executable content.
     pub(super) fn block(&mut self, parent: &Element) -> Result<Block, LoadError> {
-        let mut out = Vec::new();
+        // Exact capacity: a big chart has hundreds of thousands of small blocks.
+        let mut out = Vec::with_capacity(parent.children.len());
         for child in &parent.children {
             out.push(self.exec(child, &parent.name)?);
         }
@@ -55,10 +58,14 @@ impl Builder<'_> {
                 ));
             }
             "foreach" => {
-                return Err(self.err(
-                    el.pos,
-                    Problem::Unsupported { element: "foreach".into(), why: "not implemented".into() },
-                ));
+                let array = self.required(el, "array")?;
+                let array = self.expr(el, "array", array)?;
+                let item = self.variable(el, "item")?;
+                let index = match el.attr("index") {
+                    Some(_) => Some(self.variable(el, "index")?),
+                    None => None,
+                };
+                ExecKind::Foreach(Box::new(Foreach { array, item, index, body: self.block(el)? }))
             }
             other => {
                 return Err(
@@ -107,7 +114,8 @@ impl Builder<'_> {
         if el.attr("id").is_some() && el.attr("idlocation").is_some() {
             return Err(self.err(el.pos, exclusive("send", "id", "idlocation")));
         }
-        let idlocation = el.attr("idlocation").map(|t| self.location(el, "idlocation", t)).transpose()?;
+        let idlocation =
+            el.attr("idlocation").map(|t| self.location(el, "idlocation", t)).transpose()?.map(Box::new);
         let delay = match self.either(el, "delay", "delayexpr")? {
             None => None,
             Some(Attr::Expr(e)) => Some(Delay::Expr(e)),
@@ -117,7 +125,29 @@ impl Builder<'_> {
                     Problem::BadAttr { element: "send".into(), attr: "delay".into(), value: text, why },
                 )
             })?)),
-        };
+        }
+        .map(Box::new);
+        let payload = self.payload(el)?;
+        if event.is_none() && payload.content.is_none() {
+            return Err(self.err(el.pos, missing(el, "event")));
+        }
+        let kind = kind.map(Box::new);
+        Ok(SendSpec { event, target, kind, id: el.attr("id").map(str::to_owned), idlocation, delay, payload })
+    }
+
+    /// `<foreach item>` / `index`: a plain variable name (declared on first use if need be).
+    fn variable(&mut self, el: &Element, attr: &str) -> Result<Location, LoadError> {
+        let text = self.required(el, attr)?;
+        let loc = self.location(el, attr, text)?;
+        if !loc.fields.is_empty() {
+            return Err(self.err(el.pos, bad_attr(&el.name, attr, text, "must be a variable name")));
+        }
+        Ok(loc)
+    }
+
+    /// The `namelist`, `<param>`s and `<content>` of a `<send>`, `<invoke>` or `<donedata>`.
+    /// Other children are left to the caller (an `<invoke>`'s `<finalize>`).
+    pub(super) fn payload(&mut self, el: &Element) -> Result<Payload, LoadError> {
         let mut namelist = Vec::new();
         for name in el.attr("namelist").unwrap_or("").split_whitespace() {
             namelist.push(self.location(el, "namelist", name)?);
@@ -138,34 +168,40 @@ impl Builder<'_> {
                     };
                     params.push((name, expr));
                 }
+                "content" if el.name == "invoke" => {}
                 "content" => {
+                    if content.is_some() {
+                        return Err(self.err(
+                            child.pos,
+                            Problem::Inconsistent(format!("<{}> has more than one <content>", el.name)),
+                        ));
+                    }
                     content = Some(match child.attr("expr") {
                         Some(t) => self.expr(child, "expr", t)?,
-                        None => self.content_expr(child, child.text.trim())?,
+                        None => content_literal(&child.text),
                     });
                 }
+                "finalize" if el.name == "invoke" => {}
                 other => {
                     return Err(self.err(
                         child.pos,
-                        Problem::UnexpectedChild { child: other.into(), parent: "send".into() },
+                        Problem::UnexpectedChild { child: other.into(), parent: el.name.clone() },
                     ));
                 }
             }
         }
-        if event.is_none() && content.is_none() {
-            return Err(self.err(el.pos, missing(el, "event")));
+        if content.is_some() && !(params.is_empty() && namelist.is_empty()) {
+            return Err(self.err(
+                el.pos,
+                Problem::Inconsistent(format!(
+                    "<{}> may have <content> or namelist/<param>, not both",
+                    el.name
+                )),
+            ));
         }
-        Ok(SendSpec {
-            event,
-            target,
-            kind,
-            id: el.attr("id").map(str::to_owned),
-            idlocation,
-            delay,
-            params,
-            namelist,
-            content,
-        })
+        params.shrink_to_fit();
+        namelist.shrink_to_fit();
+        Ok(Payload { params, namelist, content })
     }
 
     /// `name="literal"` or `nameexpr="expression"`, never both.
@@ -176,6 +212,15 @@ impl Builder<'_> {
             (None, Some(t)) => Ok(Some(Attr::Expr(self.expr(el, expr_name, t)?))),
             (None, None) => Ok(None),
         }
+    }
+}
+
+/// Inline `<content>` is data, never an expression: JSON if it parses as JSON, otherwise the
+/// space-normalised text (SCXML B.2, the ECMAScript datamodel's rule for content).
+pub(super) fn content_literal(text: &str) -> Expr {
+    match serde_json::from_str::<serde_json::Value>(text) {
+        Ok(json) => Expr::Literal(Value::from_json(&json)),
+        Err(_) => Expr::Literal(Value::String(text.split_whitespace().collect::<Vec<_>>().join(" "))),
     }
 }
 
