@@ -109,16 +109,18 @@ pub enum OrderType {
 pub enum ResignAction {
     /// Give up ownership; the objects stay in the federation, unowned.
     UnconditionallyDivestAttributes,
-    /// Delete every object the federate owns (others get remove callbacks).
+    /// Delete every object whose delete privilege the federate holds (others get remove
+    /// callbacks); refused with `FederateOwnsAttributes` if attributes of other objects
+    /// would stay owned.
     #[default]
     DeleteObjects,
-    /// No ownership acquisitions exist in this RTI, so this equals `NoAction`.
+    /// Cancel pending ownership acquisitions; refused while the federate owns attributes.
     CancelPendingOwnershipAcquisitions,
-    /// Delete owned objects, then divest whatever is left.
+    /// Delete what the federate may delete, then divest whatever is left.
     DeleteObjectsThenDivest,
-    /// As `DeleteObjectsThenDivest` (there is nothing pending to cancel).
+    /// Cancel pending acquisitions, delete, then divest.
     CancelThenDeleteThenDivest,
-    /// Do nothing; refused with `FederateOwnsAttributes` while the federate owns objects.
+    /// Do nothing; refused with `FederateOwnsAttributes` while the federate owns attributes.
     NoAction,
 }
 
@@ -143,7 +145,12 @@ impl ResignAction {
     }
 
     pub(crate) fn divests(self) -> bool {
-        !matches!(self, ResignAction::NoAction | ResignAction::CancelPendingOwnershipAcquisitions)
+        matches!(
+            self,
+            ResignAction::UnconditionallyDivestAttributes
+                | ResignAction::DeleteObjectsThenDivest
+                | ResignAction::CancelThenDeleteThenDivest
+        )
     }
 }
 

@@ -191,3 +191,18 @@ fn pacing_holds_advances_to_the_wall_clock_and_is_off_by_default() {
     }
     assert!(t0.elapsed() >= std::time::Duration::from_millis(30), "{:?}", t0.elapsed());
 }
+
+macro_rules! defects_in_process {
+    ($($name:ident),* $(,)?) => {$(
+        #[test]
+        fn $name() {
+            scenarios::defects::$name(&ep());
+        }
+    )*};
+}
+
+defects_in_process!(
+    nmr_send_respects_relaxed_bound,
+    update_and_delete_need_ownership,
+    synchronized_only_to_the_set
+);

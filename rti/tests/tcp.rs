@@ -90,3 +90,15 @@ fn fom_modules_travel_as_xml_and_are_parsed_by_the_rti() {
         }
     );
 }
+
+macro_rules! defects_over_tcp {
+    ($($name:ident),* $(,)?) => {$(
+        #[test]
+        fn $name() {
+            let s = server();
+            scenarios::defects::$name(&s.endpoint());
+        }
+    )*};
+}
+
+defects_over_tcp!(synchronized_only_to_the_set);

@@ -40,6 +40,8 @@ pub(crate) struct Federate {
 
 #[derive(Debug)]
 pub(crate) struct SyncPoint {
+    /// The synchronization set: who is announced the point and told it is reached.
+    pub members: BTreeSet<FederateHandle>,
     pub waiting: BTreeSet<FederateHandle>,
     pub failed: Vec<FederateHandle>,
 }
@@ -138,19 +140,32 @@ impl Federation {
         h: FederateHandle,
         action: ResignAction,
     ) -> Result<(), RtiError> {
-        let owned: Vec<u64> =
-            self.objects.iter().flatten().filter(|o| o.owner == Some(h)).map(|o| o.handle.0).collect();
-        if action == ResignAction::NoAction && !owned.is_empty() {
-            return Err(RtiError::FederateOwnsAttributes { federate: h, objects: owned.len() as u32 });
-        }
-        for obj in owned {
-            if action.deletes() {
-                self.remove_object(out, h, obj, Bytes::new(), None);
-            } else if action.divests()
-                && let Some(Some(o)) = obj.checked_sub(1).and_then(|i| self.objects.get_mut(i as usize))
-            {
-                o.owner = None;
+        let privilege = self.tables.privilege;
+        let deletable: Vec<u64> = self
+            .objects
+            .iter()
+            .flatten()
+            .filter(|o| action.deletes() && o.delete_holder(privilege) == Some(h))
+            .map(|o| o.handle.0)
+            .collect();
+        // What the action leaves owned must be nothing: the standard refuses the resign
+        // (FederateOwnsAttributes) rather than strand attributes with a gone federate.
+        if !action.divests() {
+            let left = self
+                .objects
+                .iter()
+                .flatten()
+                .filter(|o| o.owns_any(h) && !deletable.contains(&o.handle.0))
+                .count();
+            if left > 0 {
+                return Err(RtiError::FederateOwnsAttributes { federate: h, objects: left as u32 });
             }
+        }
+        for obj in deletable {
+            self.remove_object(out, h, obj, Bytes::new(), None);
+        }
+        for o in self.objects.iter_mut().flatten() {
+            o.divest_all(h);
         }
         if let Some(slot) = (h.0 as usize).checked_sub(1).and_then(|i| self.federates.get_mut(i)) {
             *slot = None;
@@ -179,8 +194,37 @@ impl Federation {
         on: bool,
     ) -> Result<(), RtiError> {
         self.tables.check_attributes(class, attrs)?;
+        let privilege = self.tables.privilege;
         let f = self.fed_mut(h)?;
-        edit_set(&mut f.published, class.0, attrs, on);
+        if on {
+            // The delete privilege is published implicitly with the class.
+            let mut attrs = attrs.to_vec();
+            attrs.extend(privilege);
+            edit_set(&mut f.published, class.0, &attrs, true);
+            return Ok(());
+        }
+        edit_set(&mut f.published, class.0, attrs, false);
+        let left = f.published.get(&class.0).cloned().unwrap_or_default();
+        if privilege.is_some_and(|p| left == [p]) {
+            f.published.remove(&class.0);
+        }
+        // What is no longer published cannot stay owned: instances this federate knows at
+        // `class` lose those attributes (unowned, as an unconditional divestiture).
+        let still = f.published.get(&class.0).cloned().unwrap_or_default();
+        for o in self.objects.iter_mut().flatten() {
+            let known_as = o.known_by.iter().find(|(f, _)| *f == h).map_or(o.class, |(_, c)| *c);
+            if known_as != class.0 {
+                continue;
+            }
+            for (a, owner) in &mut o.owners {
+                if *owner == Some(h) && still.binary_search(a).is_err() {
+                    *owner = None;
+                }
+            }
+            if o.deleter == Some(h) && still.is_empty() {
+                o.deleter = None;
+            }
+        }
         Ok(())
     }
 
@@ -257,7 +301,8 @@ impl Federation {
                 deliver(&mut self.log, out, f, cb);
             }
         }
-        self.sync_points.insert(label, SyncPoint { waiting: members, failed: Vec::new() });
+        let point = SyncPoint { waiting: members.clone(), members, failed: Vec::new() };
+        self.sync_points.insert(label, point);
         Ok(())
     }
 
@@ -288,11 +333,12 @@ impl Federation {
             return;
         }
         let Some(point) = self.sync_points.remove(label) else { return };
-        // Everyone who was announced the point and is still joined has achieved it.
-        for f in self.federates.iter().flatten() {
+        // Every member still joined has achieved it; federates outside the set never
+        // heard of the point and hear nothing now.
+        for m in &point.members {
             let cb =
                 Callback::FederationSynchronized { label: label.to_string(), failed: point.failed.clone() };
-            deliver(&mut self.log, out, f, cb);
+            self.send_to(out, *m, cb);
         }
     }
 

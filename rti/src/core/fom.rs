@@ -39,6 +39,8 @@ pub(crate) struct FomTables {
     pub attributes: Vec<AttributeInfo>,
     pub interactions: Vec<InteractionInfo>,
     pub parameters: Vec<ParameterInfo>,
+    /// `HLAprivilegeToDeleteObject` of the root class, when the FOM defines it (the MIM does).
+    pub privilege: Option<AttributeHandle>,
 }
 
 /// Parses and merges XML modules (with the standard MIM) via `cb3a_fom`.
@@ -92,7 +94,11 @@ impl FomTables {
                 timestamp_order: c.order == Order::TimeStamp,
             });
         }
-        FomTables { classes, attributes, interactions, parameters }
+        let privilege =
+            classes.iter().filter(|c| c.parent.is_none()).flat_map(|c| c.attributes.iter().copied()).find(
+                |a| attributes.get(a.0 as usize).is_some_and(|i| i.name == "HLAprivilegeToDeleteObject"),
+            );
+        FomTables { classes, attributes, interactions, parameters, privilege }
     }
 
     pub fn class(&self, class: ObjectClassHandle) -> Result<&ClassInfo, RtiError> {

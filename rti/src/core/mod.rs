@@ -65,9 +65,13 @@ impl Core {
         if let Some((fi, h)) = self.conns.get(conn.0 as usize).and_then(|c| c.joined) {
             let action = self.fed_ref(fi).and_then(|f| f.fed(h).ok()).map(|f| f.resign_directive);
             let action = match action {
-                Some(ResignAction::NoAction) => ResignAction::UnconditionallyDivestAttributes,
+                // A dropped connection cannot be refused: whatever the directive leaves
+                // owned is divested.
+                Some(ResignAction::NoAction | ResignAction::CancelPendingOwnershipAcquisitions) => {
+                    ResignAction::UnconditionallyDivestAttributes
+                }
+                Some(ResignAction::DeleteObjects) | None => ResignAction::DeleteObjectsThenDivest,
                 Some(a) => a,
-                None => ResignAction::DeleteObjects,
             };
             if let Some(Some(fed)) = self.federations.get_mut(fi) {
                 let _ = fed.resign(&mut self.out, h, action);

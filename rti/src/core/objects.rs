@@ -18,8 +18,12 @@ pub(crate) struct ObjectInstance {
     pub handle: ObjectInstanceHandle,
     pub class: u32,
     pub name: String,
-    /// The registering federate owns every attribute until it resigns with a divest action.
-    pub owner: Option<FederateHandle>,
+    /// Owner of each instance attribute (sorted by handle; `None` = unowned). An attribute
+    /// the class gained after registration (a module added at join) is absent: unowned.
+    pub owners: Vec<(AttributeHandle, Option<FederateHandle>)>,
+    /// Holder of the delete privilege when the FOM has no `HLAprivilegeToDeleteObject`
+    /// attribute to carry it (hand-built models); otherwise that attribute's owner is.
+    pub deleter: Option<FederateHandle>,
     pub producer: FederateHandle,
     /// Federates that discovered the object, and the class they know it as.
     pub known_by: Vec<(FederateHandle, u32)>,
@@ -27,7 +31,41 @@ pub(crate) struct ObjectInstance {
 
 impl ObjectInstance {
     fn known_to(&self, h: FederateHandle) -> bool {
-        self.producer == h || self.owner == Some(h) || self.known_by.iter().any(|(f, _)| *f == h)
+        self.producer == h || self.owns_any(h) || self.known_by.iter().any(|(f, _)| *f == h)
+    }
+
+    /// The owner of attribute `a` (`None` when unowned).
+    pub fn owner(&self, a: AttributeHandle) -> Option<FederateHandle> {
+        self.owners
+            .binary_search_by_key(&a, |(x, _)| *x)
+            .ok()
+            .and_then(|i| self.owners.get(i))
+            .and_then(|o| o.1)
+    }
+
+    pub fn owns_any(&self, h: FederateHandle) -> bool {
+        self.owners.iter().any(|(_, o)| *o == Some(h)) || self.deleter == Some(h)
+    }
+
+    /// Who may delete the object: the owner of `privilege` (the FOM's
+    /// `HLAprivilegeToDeleteObject`), or [`ObjectInstance::deleter`] without one.
+    pub fn delete_holder(&self, privilege: Option<AttributeHandle>) -> Option<FederateHandle> {
+        match privilege {
+            Some(p) => self.owner(p),
+            None => self.deleter,
+        }
+    }
+
+    /// Leaves every attribute `h` owns unowned (and drops its delete privilege).
+    pub fn divest_all(&mut self, h: FederateHandle) {
+        for (_, o) in &mut self.owners {
+            if *o == Some(h) {
+                *o = None;
+            }
+        }
+        if self.deleter == Some(h) {
+            self.deleter = None;
+        }
     }
 }
 
@@ -73,11 +111,23 @@ impl Federation {
         self.reservations.remove(&name);
         self.fed_mut(h)?.reserved_names.remove(&name);
         self.object_names.insert(name.clone(), handle.0);
+        // The registering federate owns what it publishes at this class (which includes
+        // the delete privilege, published implicitly); the rest starts unowned.
+        let published = self.fed(h)?.published.get(&class.0).cloned().unwrap_or_default();
+        let owners = self
+            .tables
+            .class(class)?
+            .attributes
+            .iter()
+            .map(|a| (*a, published.binary_search(a).is_ok().then_some(h)))
+            .collect();
+        let deleter = self.tables.privilege.is_none().then_some(h);
         self.objects.push(Some(ObjectInstance {
             handle,
             class: class.0,
             name,
-            owner: Some(h),
+            owners,
+            deleter,
             producer: h,
             known_by: Vec::new(),
         }));
@@ -131,15 +181,14 @@ impl Federation {
         time: Option<LogicalTime>,
     ) -> Result<(), RtiError> {
         let obj = self.known_object(h, object)?;
-        if obj.owner != Some(h) {
-            let attribute = values.first().map_or(AttributeHandle(u32::MAX), |v| v.0);
-            return Err(RtiError::AttributeNotOwned { object, attribute });
-        }
-        let class = ObjectClassHandle(obj.class);
+        let class = self.known_class(h, object)?;
         let info = self.tables.class(class)?;
         for (a, _) in &values {
             if info.attributes.binary_search(a).is_err() {
                 return Err(RtiError::AttributeNotDefined { class, attribute: *a });
+            }
+            if obj.owner(*a) != Some(h) {
+                return Err(RtiError::AttributeNotOwned { object, attribute: *a });
             }
         }
         let tso = self.timestamp_order(h, time)?;
@@ -275,7 +324,7 @@ impl Federation {
         time: Option<LogicalTime>,
     ) -> Result<(), RtiError> {
         let obj = self.known_object(h, object)?;
-        if obj.owner != Some(h) {
+        if obj.delete_holder(self.tables.privilege) != Some(h) {
             return Err(RtiError::DeletePrivilegeNotHeld { object });
         }
         let tso = self.timestamp_order(h, time)?;
@@ -331,8 +380,9 @@ impl Federation {
     ) -> Result<(), RtiError> {
         let obj = self.known_object(h, object)?;
         self.tables.check_attributes(ObjectClassHandle(obj.class), &attributes)?;
-        if let Some(owner) = obj.owner.filter(|o| *o != h) {
-            self.send_to(out, owner, Callback::ProvideAttributeValueUpdate { object, attributes, tag });
+        for (owner, attributes) in by_owner(obj, &attributes, h) {
+            let cb = Callback::ProvideAttributeValueUpdate { object, attributes, tag: tag.clone() };
+            self.send_to(out, owner, cb);
         }
         Ok(())
     }
@@ -348,18 +398,14 @@ impl Federation {
         self.tables.check_attributes(class, &attributes)?;
         let mut asks = Vec::new();
         for o in self.objects.iter().flatten() {
-            if self.tables.is_subclass_or_same(o.class, class.0)
-                && let Some(owner) = o.owner.filter(|w| *w != h)
-            {
-                asks.push((owner, o.handle));
+            if self.tables.is_subclass_or_same(o.class, class.0) {
+                for (owner, attrs) in by_owner(o, &attributes, h) {
+                    asks.push((owner, o.handle, attrs));
+                }
             }
         }
-        for (owner, object) in asks {
-            let cb = Callback::ProvideAttributeValueUpdate {
-                object,
-                attributes: attributes.clone(),
-                tag: tag.clone(),
-            };
+        for (owner, object, attributes) in asks {
+            let cb = Callback::ProvideAttributeValueUpdate { object, attributes, tag: tag.clone() };
             self.send_to(out, owner, cb);
         }
         Ok(())
@@ -387,4 +433,23 @@ impl Federation {
         let c = o.known_by.iter().find(|(f, _)| *f == h).map_or(o.class, |(_, c)| *c);
         Ok(ObjectClassHandle(c))
     }
+}
+
+/// The requested attributes of `o` grouped by their owner, leaving out the asker's own
+/// and unowned ones (owners in handle order, so callbacks go out deterministically).
+fn by_owner(
+    o: &ObjectInstance,
+    attributes: &[AttributeHandle],
+    asker: FederateHandle,
+) -> Vec<(FederateHandle, Vec<AttributeHandle>)> {
+    let mut groups: Vec<(FederateHandle, Vec<AttributeHandle>)> = Vec::new();
+    for &a in attributes {
+        let Some(owner) = o.owner(a).filter(|w| *w != asker) else { continue };
+        match groups.iter_mut().find(|(w, _)| *w == owner) {
+            Some((_, list)) => list.push(a),
+            None => groups.push((owner, vec![a])),
+        }
+    }
+    groups.sort_by_key(|(w, _)| *w);
+    groups
 }

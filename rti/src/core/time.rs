@@ -100,11 +100,8 @@ impl Federation {
         if t.0 < 0 {
             return Err(RtiError::InvalidLogicalTime { time: t, reason: "negative".into() });
         }
-        let ts = &self.fed(h)?.time;
-        if !ts.regulating {
-            return Ok(false);
-        }
-        let bound = ts.promise_base().plus(ts.lookahead);
+        let bound = self.send_bound(h)?;
+        let Some(bound) = bound else { return Ok(false) };
         if t < bound {
             return Err(RtiError::InvalidLogicalTime {
                 time: t,
@@ -112,6 +109,26 @@ impl Federation {
             });
         }
         Ok(true)
+    }
+
+    /// The least timestamp `h` may send now (`None` when it is not regulating): its
+    /// logical time, or the time of a pending TAR/TARA, plus lookahead. A pending
+    /// NMR/NMRA/FQR counts at the relaxed time GALT computations give it (the earliest
+    /// time it could still be granted), since others may already have been granted on
+    /// the strength of that promise.
+    pub fn send_bound(&self, h: FederateHandle) -> Result<Option<LogicalTime>, RtiError> {
+        let ts = &self.fed(h)?.time;
+        if !ts.regulating {
+            return Ok(None);
+        }
+        let mut base = ts.promise_base();
+        if matches!(ts.advancing, Some((AdvanceKind::Nmr | AdvanceKind::Nmra | AdvanceKind::Fqr, _))) {
+            let relaxed = self.earliest().get((h.0 as usize).saturating_sub(1)).copied().flatten();
+            if let Some(e) = relaxed {
+                base = base.max(e);
+            }
+        }
+        Ok(Some(base.plus(ts.lookahead)))
     }
 
     /// E_j for every federate slot (None when not regulating), relaxed to a fixed point.

@@ -6,6 +6,8 @@ use cb3a_rti::*;
 
 use crate::util::*;
 
+pub mod defects;
+
 /// The error name of `r`, or of the next call when `r` was pipelined (TCP update/send).
 pub fn err_name(f: &mut Fed, r: Result<(), RtiError>) -> &'static str {
     match r {
