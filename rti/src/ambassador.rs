@@ -17,6 +17,7 @@ use crate::endpoint::Endpoint;
 use crate::error::RtiError;
 use crate::inproc::InProcLink;
 use crate::pacing::Pacer;
+use crate::pipeline::PipelineGuard;
 use crate::types::{
     AttributeHandle, AttributeValues, FederateHandle, FederationExecutionInformation, FederationOptions,
     FomModule, InteractionClassHandle, LogicalTime, LogicalTimeInterval, ObjectClassHandle,
@@ -37,6 +38,15 @@ pub struct RtiAmbassador {
     queue: VecDeque<Callback>,
     federate: Option<FederateHandle>,
     pacer: Option<Pacer>,
+    /// Decides which TCP updates/sends may go pipelined (see `pipeline.rs`).
+    guard: PipelineGuard,
+}
+
+/// What a synchronous update or send proves once it succeeds.
+enum Proof {
+    Update(ObjectInstanceHandle, Vec<AttributeHandle>),
+    Send(InteractionClassHandle, Vec<ParameterHandle>),
+    Nothing,
 }
 
 fn unexpected(service: &'static str, r: Reply) -> RtiError {
@@ -61,7 +71,13 @@ impl RtiAmbassador {
             Endpoint::InProcess(rti) => Link::InProc(rti.connect()?),
             Endpoint::Tcp(addr) => Link::Tcp(Box::new(TcpLink::connect(addr)?)),
         };
-        Ok(RtiAmbassador { link, queue: VecDeque::new(), federate: None, pacer: None })
+        Ok(RtiAmbassador {
+            link,
+            queue: VecDeque::new(),
+            federate: None,
+            pacer: None,
+            guard: PipelineGuard::default(),
+        })
     }
 
     /// Connects to an endpoint given as text (`inproc`, `tcp://127.0.0.1:PORT`).
@@ -75,18 +91,41 @@ impl RtiAmbassador {
     }
 
     fn call(&mut self, req: Request) -> Result<Reply, RtiError> {
-        match &mut self.link {
+        let effect = PipelineGuard::effect_of(&req);
+        let r = match &mut self.link {
             Link::InProc(l) => l.call(req),
             Link::Tcp(l) => l.call(req),
             Link::Closed => Err(RtiError::NotConnected { service: req.service() }),
-        }
+        };
+        self.guard.after_call(effect, r.is_ok());
+        r
     }
 
-    /// Services whose failure is reported late over TCP (they are pipelined for speed).
-    fn cast(&mut self, req: Request) -> Result<(), RtiError> {
+    /// An update or send: in process it runs at once. Over TCP it is pipelined (no round
+    /// trip) only when the guard knows the RTI accepts it; otherwise it waits for the
+    /// answer, so an error is always reported by the call that caused it.
+    fn cast(&mut self, req: Request, safe: bool) -> Result<(), RtiError> {
         match &mut self.link {
             Link::InProc(l) => l.call(req).map(|_| ()),
-            Link::Tcp(l) => l.cast(req),
+            Link::Tcp(l) if safe => l.cast(req),
+            Link::Tcp(l) => {
+                let proof = match &req {
+                    Request::UpdateAttributeValues { object, values, .. } => {
+                        Proof::Update(*object, values.iter().map(|(a, _)| *a).collect())
+                    }
+                    Request::SendInteraction { class, parameters, .. } => {
+                        Proof::Send(*class, parameters.iter().map(|(p, _)| *p).collect())
+                    }
+                    _ => Proof::Nothing,
+                };
+                l.call(req)?;
+                match proof {
+                    Proof::Update(o, attrs) => self.guard.accepted_update(o, &attrs),
+                    Proof::Send(c, params) => self.guard.accepted_send(c, &params),
+                    Proof::Nothing => {}
+                }
+                Ok(())
+            }
             Link::Closed => Err(RtiError::NotConnected { service: req.service() }),
         }
     }
@@ -165,10 +204,25 @@ impl RtiAmbassador {
         federate_type: &str,
         federation: &str,
     ) -> Result<FederateHandle, RtiError> {
+        self.join_federation_execution_with_modules(federate_name, federate_type, federation, &[])
+    }
+
+    /// Joins and merges `additional_fom_modules` into the federation's FOM (1516-2010
+    /// 4.9): what they add is usable by every member from now on; a module that
+    /// contradicts the FOM is refused with `InconsistentFDD`, one that does not parse with
+    /// `ErrorReadingFDD`, and the join does not happen.
+    pub fn join_federation_execution_with_modules(
+        &mut self,
+        federate_name: &str,
+        federate_type: &str,
+        federation: &str,
+        additional_fom_modules: &[FomModule],
+    ) -> Result<FederateHandle, RtiError> {
         let req = Request::JoinFederationExecution {
             federate_name: federate_name.into(),
             federate_type: federate_type.into(),
             federation: federation.into(),
+            additional_fom_modules: additional_fom_modules.to_vec(),
         };
         let h = expect_reply!(self, req, Reply::Joined(h) => h)?;
         self.federate = Some(h);
@@ -292,8 +346,10 @@ impl RtiAmbassador {
         expect_reply!(self, req, Reply::Object(o) => o)
     }
 
-    /// Updates attribute values (bytes already HLA-encoded). Over TCP this is pipelined:
-    /// an error the RTI finds is returned by the next call of this ambassador.
+    /// Updates attribute values (bytes already HLA-encoded). Errors are reported by this
+    /// call on both transports; over TCP an update the RTI is known to accept (the same
+    /// attributes of the same object went through before, nothing revoked them since,
+    /// and the timestamp keeps the lookahead promise) is pipelined without a round trip.
     pub fn update_attribute_values(
         &mut self,
         object: ObjectInstanceHandle,
@@ -302,10 +358,11 @@ impl RtiAmbassador {
         time: Option<LogicalTime>,
     ) -> Result<(), RtiError> {
         let tag = if tag.is_empty() { Bytes::new() } else { Bytes::copy_from_slice(tag) };
-        self.cast(Request::UpdateAttributeValues { object, values, tag, time })
+        let safe = self.guard.update_is_safe(object, &values, time);
+        self.cast(Request::UpdateAttributeValues { object, values, tag, time }, safe)
     }
 
-    /// Sends an interaction; pipelined over TCP like updates.
+    /// Sends an interaction; errors and pipelining as for updates.
     pub fn send_interaction(
         &mut self,
         class: InteractionClassHandle,
@@ -314,7 +371,8 @@ impl RtiAmbassador {
         time: Option<LogicalTime>,
     ) -> Result<(), RtiError> {
         let tag = if tag.is_empty() { Bytes::new() } else { Bytes::copy_from_slice(tag) };
-        self.cast(Request::SendInteraction { class, parameters, tag, time })
+        let safe = self.guard.send_is_safe(class, &parameters, time);
+        self.cast(Request::SendInteraction { class, parameters, tag, time }, safe)
     }
 
     pub fn delete_object_instance(
@@ -505,11 +563,16 @@ impl RtiAmbassador {
     // ---- callbacks ----
 
     fn fetch(&mut self, max_wait: Duration) -> Result<(), RtiError> {
-        match &mut self.link {
+        let seen = self.queue.len();
+        let r = match &mut self.link {
             Link::InProc(l) => l.fetch(&mut self.queue, max_wait),
             Link::Tcp(l) => l.fetch(&mut self.queue, max_wait),
             Link::Closed => Err(RtiError::NotConnected { service: "evoke_callbacks" }),
+        };
+        for cb in self.queue.iter().skip(seen) {
+            self.guard.on_callback(cb);
         }
+        r
     }
 
     /// The next callback, without waiting (`None` when nothing is queued).

@@ -19,8 +19,10 @@ const CALL_TIMEOUT: Duration = Duration::from_secs(60);
 const FLUSH_AT: usize = 64 * 1024;
 /// Read timeout while waiting for a response (the call's own deadline is checked between).
 const READ_SLICE: Duration = Duration::from_secs(1);
-/// Service named in errors of pipelined requests reported late.
+/// Service named in a late error whose request is no longer remembered.
 const PIPELINED: &str = "update_attribute_values/send_interaction (pipelined)";
+/// How many pipelined requests are remembered to name the one a late error belongs to.
+const REMEMBERED: usize = 4096;
 
 /// The socket's current read mode; switched only when it must change (each switch is a syscall).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -40,6 +42,10 @@ pub(crate) struct TcpLink {
     callbacks: VecDeque<Callback>,
     response: Option<pb::Response>,
     deferred: VecDeque<RtiError>,
+    /// Pipelined requests sent so far on this connection, and the services of the last
+    /// [`REMEMBERED`] of them by their count: a failure names its request by that count.
+    pipelined: u64,
+    recent: VecDeque<(u64, &'static str)>,
     closed: Option<String>,
     /// Protocol version of the server's `Welcome`, until `connect` takes it.
     welcome: Option<u32>,
@@ -77,6 +83,8 @@ impl TcpLink {
             callbacks: VecDeque::new(),
             response: None,
             deferred: VecDeque::new(),
+            pipelined: 0,
+            recent: VecDeque::new(),
             closed: None,
             welcome: None,
         };
@@ -174,7 +182,8 @@ impl TcpLink {
                 },
                 Some(pb::server_frame::Body::Response(r)) if r.id == 0 => {
                     if let Some(pb::response::Result::Error(e)) = r.result {
-                        self.deferred.push_back(wire::error_from_pb(e, PIPELINED));
+                        let service = self.service_of(r.pipelined_seq);
+                        self.deferred.push_back(wire::error_from_pb(e, service));
                     }
                 }
                 Some(pb::server_frame::Body::Response(r)) => self.response = Some(r),
@@ -188,6 +197,12 @@ impl TcpLink {
                 _ => return Err(failed("unexpected frame from the RTI")),
             }
         }
+    }
+
+    /// The service of the `seq`-th pipelined request, if still remembered.
+    fn service_of(&self, seq: u64) -> &'static str {
+        let found = self.recent.binary_search_by_key(&seq, |(n, _)| *n).ok();
+        found.and_then(|i| self.recent.get(i)).map_or(PIPELINED, |(_, s)| *s)
     }
 
     fn take_deferred(&mut self) -> Result<(), RtiError> {
@@ -251,6 +266,11 @@ impl TcpLink {
     /// A pipelined request: buffered, no response unless it fails.
     pub fn cast(&mut self, req: Request) -> Result<(), RtiError> {
         self.take_deferred()?;
+        self.pipelined += 1;
+        if self.recent.len() == REMEMBERED {
+            self.recent.pop_front();
+        }
+        self.recent.push_back((self.pipelined, req.service()));
         self.push(0, req)?;
         if self.out.len() >= FLUSH_AT {
             self.flush()?;

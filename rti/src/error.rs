@@ -109,6 +109,9 @@ pub enum RtiError {
     /// A FOM module could not be read; carries the FOM parser's message.
     #[error("ErrorReadingFDD: FOM module `{module}`: {message}")]
     ErrorReadingFDD { module: String, message: String },
+    /// FOM modules conflict with each other or with the federation's FOM.
+    #[error("InconsistentFDD: FOM module `{module}`: {message}")]
+    InconsistentFDD { module: String, message: String },
     /// The transport could not reach (or lost) the RTI.
     #[error("ConnectionFailed: {reason}")]
     ConnectionFailed { reason: String },
@@ -167,6 +170,7 @@ impl RtiError {
             RequestForTimeConstrainedPending => "RequestForTimeConstrainedPending",
             SynchronizationPointLabelNotAnnounced { .. } => "SynchronizationPointLabelNotAnnounced",
             ErrorReadingFDD { .. } => "ErrorReadingFDD",
+            InconsistentFDD { .. } => "InconsistentFDD",
             ConnectionFailed { .. } => "ConnectionFailed",
             InvalidLocalSettingsDesignator { .. } => "InvalidLocalSettingsDesignator",
             AlreadyConnected => "AlreadyConnected",

@@ -42,6 +42,7 @@ mod endpoint;
 mod error;
 mod inproc;
 mod pacing;
+mod pipeline;
 mod server;
 mod typed;
 mod types;

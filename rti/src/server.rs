@@ -276,6 +276,8 @@ struct Peer {
     writer: Outlet,
     kill: Option<oneshot::Sender<()>>,
     out: Vec<u8>,
+    /// Pipelined (id 0) requests received so far: a failure reports its count.
+    pipelined: u64,
 }
 
 /// The server's state: the RTI and the open connections. Every event is applied at once
@@ -336,7 +338,7 @@ fn handle_event(core: &mut Core, peers: &mut BTreeMap<ConnId, Peer>, ev: Event) 
     match ev {
         Event::Open { writer, kill, reply } => {
             let conn = core.connect();
-            peers.insert(conn, Peer { writer, kill: Some(kill), out: Vec::new() });
+            peers.insert(conn, Peer { writer, kill: Some(kill), out: Vec::new(), pipelined: 0 });
             if reply.send(conn).is_err() {
                 core.disconnect(conn);
                 peers.remove(&conn);
@@ -370,6 +372,13 @@ fn handle_event(core: &mut Core, peers: &mut BTreeMap<ConnId, Peer>, ev: Event) 
                         return;
                     }
                 };
+                let mut pipelined_seq = 0;
+                if id == 0
+                    && let Some(p) = peers.get_mut(&conn)
+                {
+                    p.pipelined += 1;
+                    pipelined_seq = p.pipelined;
+                }
                 if id == 0 && result.is_ok() {
                     continue;
                 }
@@ -389,6 +398,7 @@ fn handle_event(core: &mut Core, peers: &mut BTreeMap<ConnId, Peer>, ev: Event) 
                         body: Some(pb::server_frame::Body::Response(pb::Response {
                             id,
                             result: Some(result),
+                            pipelined_seq,
                         })),
                     };
                     encode_frame(&frame, &mut p.out);

@@ -176,6 +176,7 @@ fn joined_federate_sending_garbage_is_resigned_and_its_objects_removed() {
         federate_name: "raw".into(),
         federate_type: "t".into(),
         federation: "f".into(),
+        additional_fom_modules: vec![],
     };
     assert!(matches!(raw.call(1, B::JoinFederationExecution(join)), pb::response::Result::Federate(_)));
     let publish = pb::ClassAttributes { class: h.vehicle.0, attributes: vec![h.position.0] };
@@ -216,25 +217,54 @@ fn dropped_connection_is_resigned_and_time_management_stops_waiting() {
 }
 
 #[test]
-fn pipelined_update_error_reaches_the_next_call() {
+fn failed_update_over_tcp_fails_its_own_call() {
     let s = tcp_server();
     let ep = s.endpoint();
     create(&ep, "f", FederationOptions::default());
     let mut a = Fed::join(&ep, "f", "a");
     let h = handles(&mut a.rti);
-    a.rti
+    let e = a
+        .rti
         .update_attribute_values(ObjectInstanceHandle(77), vec![(h.position, bytes(b"x"))], b"", None)
-        .unwrap();
-    a.rti.flush().unwrap();
-    let deadline = std::time::Instant::now() + Duration::from_secs(10);
-    let e = loop {
-        match a.rti.next_callback() {
-            Err(e) => break e,
-            Ok(_) if std::time::Instant::now() > deadline => panic!("no deferred error"),
-            Ok(_) => std::thread::sleep(Duration::from_millis(1)),
-        }
-    };
+        .unwrap_err();
     assert_eq!(e, RtiError::ObjectInstanceNotKnown { object: ObjectInstanceHandle(77) });
-    // Reported once; the connection stays usable.
+    // Reported once, by that call; the connection stays usable.
     assert_eq!(a.rti.query_logical_time().unwrap(), t(0));
+    assert!(a.rti.next_callback().unwrap().is_none());
+}
+
+#[test]
+fn server_numbers_failed_pipelined_requests() {
+    let s = tcp_server();
+    create(&s.endpoint(), "f", FederationOptions::default());
+    let mut r = Raw::welcome(&s.local_addr().to_string());
+    let join = pb::JoinFederationExecution {
+        federate_name: "raw".into(),
+        federate_type: "t".into(),
+        federation: "f".into(),
+        additional_fom_modules: vec![],
+    };
+    r.call(1, pb::client_frame::Body::JoinFederationExecution(join));
+    let update = |object| {
+        pb::client_frame::Body::UpdateAttributeValues(pb::UpdateAttributeValues {
+            object,
+            values: vec![],
+            tag: Default::default(),
+            time: None,
+        })
+    };
+    // The second and third pipelined requests fail: their errors say which they were.
+    let ping = pb::client_frame::Body::PublishInteractionClass(1);
+    r.send(0, ping);
+    r.send(0, update(77));
+    r.send(0, update(78));
+    let mut seqs = Vec::new();
+    while seqs.len() < 2 {
+        if let Some(pb::server_frame::Body::Response(resp)) = r.next().unwrap().body {
+            assert_eq!(resp.id, 0);
+            assert!(matches!(resp.result, Some(pb::response::Result::Error(_))));
+            seqs.push(resp.pipelined_seq);
+        }
+    }
+    assert_eq!(seqs, vec![2, 3]);
 }

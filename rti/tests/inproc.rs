@@ -204,5 +204,7 @@ macro_rules! defects_in_process {
 defects_in_process!(
     nmr_send_respects_relaxed_bound,
     update_and_delete_need_ownership,
-    synchronized_only_to_the_set
+    synchronized_only_to_the_set,
+    errors_reported_by_the_failing_call,
+    join_keeps_type_and_takes_modules,
 );

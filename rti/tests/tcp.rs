@@ -101,4 +101,10 @@ macro_rules! defects_over_tcp {
     )*};
 }
 
-defects_over_tcp!(synchronized_only_to_the_set);
+defects_over_tcp!(
+    nmr_send_respects_relaxed_bound,
+    update_and_delete_need_ownership,
+    synchronized_only_to_the_set,
+    errors_reported_by_the_failing_call,
+    join_keeps_type_and_takes_modules,
+);

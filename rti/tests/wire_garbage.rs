@@ -74,6 +74,7 @@ fn sample_frames() -> Vec<pb::ClientFrame> {
                 federate_name: "a".into(),
                 federate_type: "t".into(),
                 federation: "f".into(),
+                additional_fom_modules: vec![],
             })),
         },
         pb::ClientFrame {

@@ -2,10 +2,13 @@
 //! Object management lives in `objects.rs`, time management in `time.rs`.
 
 use std::collections::{BTreeMap, BTreeSet};
+use std::sync::Arc;
+
+use cb3a_fom::ObjectModel;
 
 use prost::bytes::Bytes;
 
-use super::fom::FomTables;
+use super::fom::{FomTables, extend_model};
 use super::log;
 use super::objects::ObjectInstance;
 use super::outbox::{ConnId, Outbox};
@@ -13,7 +16,7 @@ use super::time::TimeState;
 use crate::callback::Callback;
 use crate::error::RtiError;
 use crate::types::{
-    AttributeHandle, FederateHandle, FederationOptions, InteractionClassHandle, ObjectClassHandle,
+    AttributeHandle, FederateHandle, FederationOptions, FomModule, InteractionClassHandle, ObjectClassHandle,
     ResignAction,
 };
 
@@ -22,6 +25,8 @@ use crate::types::{
 pub(crate) struct Federate {
     pub handle: FederateHandle,
     pub name: String,
+    /// The type given at join (MOM `HLAfederateType`).
+    pub federate_type: String,
     pub conn: ConnId,
     pub resign_directive: ResignAction,
     /// Published attributes per object class (sorted).
@@ -49,6 +54,8 @@ pub(crate) struct SyncPoint {
 #[derive(Debug)]
 pub(crate) struct Federation {
     pub name: String,
+    /// The merged FOM (grows when a federate joins with additional modules).
+    pub model: Arc<ObjectModel>,
     pub tables: FomTables,
     /// Indexed by `FederateHandle.0 - 1`; `None` once resigned.
     pub federates: Vec<Option<Federate>>,
@@ -71,10 +78,11 @@ pub(crate) fn deliver(log: &mut Option<String>, out: &mut Outbox, to: &Federate,
 }
 
 impl Federation {
-    pub fn new(name: String, tables: FomTables, options: FederationOptions) -> Self {
+    pub fn new(name: String, model: Arc<ObjectModel>, options: FederationOptions) -> Self {
         Federation {
             name,
-            tables,
+            tables: FomTables::build(&model),
+            model,
             federates: Vec::new(),
             joined: 0,
             objects: Vec::new(),
@@ -109,14 +117,32 @@ impl Federation {
         }
     }
 
-    pub fn join(&mut self, name: String, conn: ConnId) -> Result<FederateHandle, RtiError> {
+    /// Joins a federate, first merging its additional FOM modules (nothing changes when
+    /// the name is taken or a module is refused).
+    pub fn join(
+        &mut self,
+        name: String,
+        federate_type: String,
+        modules: &[FomModule],
+        conn: ConnId,
+    ) -> Result<FederateHandle, RtiError> {
         if self.federates.iter().flatten().any(|f| f.name == name) {
             return Err(RtiError::FederateNameAlreadyInUse { name, federation: self.name.clone() });
+        }
+        if !modules.is_empty() {
+            let merged = extend_model(&self.model, modules)?;
+            let tables = FomTables::build_keeping(&merged, &self.tables).map_err(|message| {
+                let module = modules.iter().map(|m| m.name.as_str()).collect::<Vec<_>>().join(", ");
+                RtiError::InconsistentFDD { module, message }
+            })?;
+            self.model = Arc::new(merged);
+            self.tables = tables;
         }
         let handle = FederateHandle(self.federates.len() as u32 + 1);
         self.federates.push(Some(Federate {
             handle,
             name,
+            federate_type,
             conn,
             resign_directive: ResignAction::DeleteObjects,
             published: BTreeMap::new(),

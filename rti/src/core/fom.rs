@@ -55,38 +55,114 @@ pub(crate) fn load_modules(modules: &[FomModule]) -> Result<ObjectModel, RtiErro
     cb3a_fom::merge(&parsed).map_err(|e| RtiError::ErrorReadingFDD { module, message: e.to_string() })
 }
 
+/// `base` with `modules` (XML) merged in, as a join with additional modules does.
+pub(crate) fn extend_model(base: &ObjectModel, modules: &[FomModule]) -> Result<ObjectModel, RtiError> {
+    let mut parsed = vec![base.clone()];
+    for m in modules {
+        let model = cb3a_fom::parse_str(&m.content, &m.name)
+            .map_err(|e| RtiError::ErrorReadingFDD { module: m.name.clone(), message: e.to_string() })?;
+        parsed.push(model);
+    }
+    let module = modules.iter().map(|m| m.name.as_str()).collect::<Vec<_>>().join(", ");
+    cb3a_fom::merge(&parsed).map_err(|e| RtiError::InconsistentFDD { module, message: e.to_string() })
+}
+
 impl FomTables {
     pub fn build(model: &ObjectModel) -> FomTables {
-        let mut attributes = Vec::new();
+        let empty = FomTables {
+            classes: Vec::new(),
+            attributes: Vec::new(),
+            interactions: Vec::new(),
+            parameters: Vec::new(),
+            privilege: None,
+        };
+        // Nothing to keep: cannot fail.
+        FomTables::build_keeping(model, &empty).unwrap_or(empty)
+    }
+
+    /// Tables of `model` in which every class, attribute, interaction and parameter of
+    /// `old` keeps its handle (a merge at join only appends): new attributes and
+    /// parameters get the next free handles. Fails if a class moved.
+    pub fn build_keeping(model: &ObjectModel, old: &FomTables) -> Result<FomTables, String> {
+        let old_attr = |class: &str, name: &str| {
+            let c = old.classes.iter().find(|c| c.qualified_name == class)?;
+            c.attributes
+                .iter()
+                .copied()
+                .find(|a| old.attributes.get(a.0 as usize).is_some_and(|i| i.name == name))
+        };
+        let old_param = |class: &str, name: &str| {
+            let c = old.interactions.iter().find(|c| c.qualified_name == class)?;
+            c.parameters
+                .iter()
+                .copied()
+                .find(|p| old.parameters.get(p.0 as usize).is_some_and(|i| i.name == name))
+        };
+        let mut attributes: Vec<Option<AttributeInfo>> = Vec::new();
+        let mut next_attr = old.attributes.len() as u32;
         let mut classes: Vec<ClassInfo> = Vec::with_capacity(model.object_classes.len());
-        for c in &model.object_classes {
+        for (i, c) in model.object_classes.iter().enumerate() {
+            if let Some(was) = old.classes.get(i).filter(|o| o.qualified_name != c.qualified_name) {
+                return Err(format!(
+                    "object class {} would take the handle of {}",
+                    c.qualified_name, was.qualified_name
+                ));
+            }
             // Parents precede children in the model, so the parent's list is complete here.
             let parent = c.parent.filter(|&p| p < classes.len());
             let mut attrs =
                 parent.and_then(|p| classes.get(p)).map(|p| p.attributes.clone()).unwrap_or_default();
             for a in &c.attributes {
-                attrs.push(AttributeHandle(attributes.len() as u32));
-                attributes.push(AttributeInfo {
-                    name: a.name.clone(),
-                    timestamp_order: a.order == Order::TimeStamp,
+                let info =
+                    AttributeInfo { name: a.name.clone(), timestamp_order: a.order == Order::TimeStamp };
+                let handle = old_attr(&c.qualified_name, &a.name).unwrap_or_else(|| {
+                    next_attr += 1;
+                    AttributeHandle(next_attr - 1)
                 });
+                let slot = handle.0 as usize;
+                if attributes.len() <= slot {
+                    attributes.resize_with(slot + 1, || None);
+                }
+                if let Some(s) = attributes.get_mut(slot) {
+                    *s = Some(info);
+                }
+                attrs.push(handle);
             }
+            attrs.sort_unstable();
             classes.push(ClassInfo {
                 qualified_name: c.qualified_name.clone(),
                 parent: parent.map(|p| p as u32),
                 attributes: attrs,
             });
         }
-        let mut parameters = Vec::new();
+        let mut parameters: Vec<Option<ParameterInfo>> = Vec::new();
+        let mut next_param = old.parameters.len() as u32;
         let mut interactions: Vec<InteractionInfo> = Vec::with_capacity(model.interaction_classes.len());
-        for c in &model.interaction_classes {
+        for (i, c) in model.interaction_classes.iter().enumerate() {
+            if let Some(was) = old.interactions.get(i).filter(|o| o.qualified_name != c.qualified_name) {
+                return Err(format!(
+                    "interaction class {} would take the handle of {}",
+                    c.qualified_name, was.qualified_name
+                ));
+            }
             let parent = c.parent.filter(|&p| p < interactions.len());
             let mut params =
                 parent.and_then(|p| interactions.get(p)).map(|p| p.parameters.clone()).unwrap_or_default();
             for p in &c.parameters {
-                params.push(ParameterHandle(parameters.len() as u32));
-                parameters.push(ParameterInfo { name: p.name.clone() });
+                let handle = old_param(&c.qualified_name, &p.name).unwrap_or_else(|| {
+                    next_param += 1;
+                    ParameterHandle(next_param - 1)
+                });
+                let slot = handle.0 as usize;
+                if parameters.len() <= slot {
+                    parameters.resize_with(slot + 1, || None);
+                }
+                if let Some(s) = parameters.get_mut(slot) {
+                    *s = Some(ParameterInfo { name: p.name.clone() });
+                }
+                params.push(handle);
             }
+            params.sort_unstable();
             interactions.push(InteractionInfo {
                 qualified_name: c.qualified_name.clone(),
                 parent: parent.map(|p| p as u32),
@@ -94,11 +170,18 @@ impl FomTables {
                 timestamp_order: c.order == Order::TimeStamp,
             });
         }
+        // Every handle slot is filled: old ones by the same names, new ones densely.
+        let attributes: Vec<AttributeInfo> = attributes
+            .into_iter()
+            .map(|a| a.unwrap_or(AttributeInfo { name: String::new(), timestamp_order: false }))
+            .collect();
+        let parameters: Vec<ParameterInfo> =
+            parameters.into_iter().map(|p| p.unwrap_or(ParameterInfo { name: String::new() })).collect();
         let privilege =
             classes.iter().filter(|c| c.parent.is_none()).flat_map(|c| c.attributes.iter().copied()).find(
                 |a| attributes.get(a.0 as usize).is_some_and(|i| i.name == "HLAprivilegeToDeleteObject"),
             );
-        FomTables { classes, attributes, interactions, parameters, privilege }
+        Ok(FomTables { classes, attributes, interactions, parameters, privilege })
     }
 
     pub fn class(&self, class: ObjectClassHandle) -> Result<&ClassInfo, RtiError> {

@@ -23,7 +23,6 @@ use crate::callback::Callback;
 use crate::error::RtiError;
 use crate::types::{FederateHandle, FederationExecutionInformation, ResignAction};
 use federation::Federation;
-use fom::FomTables;
 use outbox::Outbox;
 
 /// Parses and merges FOM modules (with the standard MIM) as creation does.
@@ -113,6 +112,13 @@ impl Core {
         self.conns.get(conn.0 as usize).and_then(|c| c.joined).map(|(_, h)| h)
     }
 
+    /// The federate type `federate` gave when it joined `federation` (the MOM reports it
+    /// as `HLAfederateType`); `None` when no such member exists.
+    pub fn federate_type(&self, federation: &str, federate: FederateHandle) -> Option<&str> {
+        let fed = self.names.get(federation).and_then(|&fi| self.fed_ref(fi))?;
+        fed.fed(federate).ok().map(|f| f.federate_type.as_str())
+    }
+
     /// Performs one service for `conn`.
     pub fn handle(&mut self, conn: ConnId, req: Request) -> Result<Reply, RtiError> {
         let service = req.service();
@@ -129,7 +135,7 @@ impl Core {
                     FomSource::Model(m) => m,
                     FomSource::Modules(mods) => Arc::new(fom::load_modules(&mods)?),
                 };
-                let fed = Federation::new(name.clone(), FomTables::build(&model), options);
+                let fed = Federation::new(name.clone(), model, options);
                 self.federations.push(Some(fed));
                 self.names.insert(name, self.federations.len() - 1);
                 Ok(Reply::Done)
@@ -169,7 +175,12 @@ impl Core {
                     .ok_or(RtiError::FederationExecutionDoesNotExist { name: federation })?;
                 Ok(Reply::Log(fed.log.clone().unwrap_or_default()))
             }
-            Request::JoinFederationExecution { federate_name, federation, .. } => {
+            Request::JoinFederationExecution {
+                federate_name,
+                federate_type,
+                federation,
+                additional_fom_modules,
+            } => {
                 if let Some((fi, _)) = joined {
                     let federation = self.fed_ref(fi).map(|f| f.name.clone()).unwrap_or_default();
                     return Err(RtiError::FederateAlreadyExecutionMember { federation });
@@ -180,7 +191,7 @@ impl Core {
                 let Some(Some(fed)) = self.federations.get_mut(fi) else {
                     return Err(RtiError::FederationExecutionDoesNotExist { name: federation });
                 };
-                let h = fed.join(federate_name, conn)?;
+                let h = fed.join(federate_name, federate_type, &additional_fom_modules, conn)?;
                 if let Some(c) = self.conns.get_mut(conn.0 as usize) {
                     c.joined = Some((fi, h));
                 }

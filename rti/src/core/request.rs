@@ -52,8 +52,12 @@ pub enum Request {
     ListFederationExecutions,
     JoinFederationExecution {
         federate_name: String,
+        /// Kept by the RTI and reported by the MOM (`HLAfederateType`).
         federate_type: String,
         federation: String,
+        /// Modules merged into the federation's FOM as this federate joins; classes they
+        /// add get fresh handles, existing handles never change.
+        additional_fom_modules: Vec<FomModule>,
     },
     ResignFederationExecution {
         action: ResignAction,

@@ -72,13 +72,20 @@ pub(crate) fn request_to_pb(req: Request) -> Result<B, RtiError> {
             B::DestroyFederationExecution(pb::DestroyFederationExecution { name })
         }
         Request::ListFederationExecutions => B::ListFederationExecutions(pb::Empty {}),
-        Request::JoinFederationExecution { federate_name, federate_type, federation } => {
-            B::JoinFederationExecution(pb::JoinFederationExecution {
-                federate_name,
-                federate_type,
-                federation,
-            })
-        }
+        Request::JoinFederationExecution {
+            federate_name,
+            federate_type,
+            federation,
+            additional_fom_modules,
+        } => B::JoinFederationExecution(pb::JoinFederationExecution {
+            federate_name,
+            federate_type,
+            federation,
+            additional_fom_modules: additional_fom_modules
+                .into_iter()
+                .map(|m| pb::FomModule { name: m.name, content: m.content })
+                .collect(),
+        }),
         Request::ResignFederationExecution { action } => {
             B::ResignFederationExecution(pb::ResignFederationExecution { action: resign_to(action) })
         }
@@ -223,6 +230,11 @@ pub fn request_from_pb(body: B) -> Result<Request, String> {
             federate_name: m.federate_name,
             federate_type: m.federate_type,
             federation: m.federation,
+            additional_fom_modules: m
+                .additional_fom_modules
+                .into_iter()
+                .map(|x| FomModule::new(x.name, x.content))
+                .collect(),
         },
         B::ResignFederationExecution(m) => {
             Request::ResignFederationExecution { action: resign_from(m.action)? }

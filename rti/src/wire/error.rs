@@ -55,7 +55,9 @@ pub(crate) fn error_to_pb(e: &RtiError) -> pb::Error {
         }
         InvalidLookahead { lookahead } => (String::new(), String::new(), lookahead.0 as u64, 0),
         SynchronizationPointLabelNotAnnounced { label } => (label.clone(), String::new(), 0, 0),
-        ErrorReadingFDD { module, message } => (module.clone(), message.clone(), 0, 0),
+        ErrorReadingFDD { module, message } | InconsistentFDD { module, message } => {
+            (module.clone(), message.clone(), 0, 0)
+        }
         CouldNotDecode { class, message } => (class.clone(), message.clone(), 0, 0),
         ConnectionFailed { reason } => (reason.clone(), String::new(), 0, 0),
         InvalidLocalSettingsDesignator { designator, reason } => {
@@ -152,6 +154,7 @@ pub(crate) fn error_from_pb(e: pb::Error, service: &'static str) -> RtiError {
         "RequestForTimeConstrainedPending" => RequestForTimeConstrainedPending,
         "SynchronizationPointLabelNotAnnounced" => SynchronizationPointLabelNotAnnounced { label: e.text1 },
         "ErrorReadingFDD" => ErrorReadingFDD { module: e.text1, message: e.text2 },
+        "InconsistentFDD" => InconsistentFDD { module: e.text1, message: e.text2 },
         "CouldNotDecode" => CouldNotDecode { class: e.text1, message: e.text2 },
         "ConnectionFailed" => ConnectionFailed { reason: e.text1 },
         "AlreadyConnected" => AlreadyConnected,

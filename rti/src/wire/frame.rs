@@ -154,6 +154,7 @@ mod documented_bytes {
                 federate_name: "a".into(),
                 federate_type: "t".into(),
                 federation: "f".into(),
+                additional_fom_modules: vec![],
             })),
         };
         let update = pb::ClientFrame {
@@ -169,6 +170,7 @@ mod documented_bytes {
             body: Some(pb::server_frame::Body::Response(pb::Response {
                 id: 1,
                 result: Some(pb::response::Result::Federate(1)),
+                pipelined_seq: 0,
             })),
         };
         let welcome = pb::ServerFrame {

@@ -116,3 +116,127 @@ pub fn synchronized_only_to_the_set(ep: &Endpoint) {
     outsider.poll();
     assert!(outsider.got.is_empty(), "the outsider saw the point: {:?}", outsider.got);
 }
+
+/// A failed update or send fails itself, on both transports, even after a run of
+/// pipelined successes; the call after it is executed as usual.
+pub fn errors_reported_by_the_failing_call(ep: &Endpoint) {
+    let mut feds = tm_federates(ep, "own-calls", &[10, 10]);
+    let h = handles(&mut feds[0].rti);
+    let (p, rest) = feds.split_first_mut().unwrap();
+    let s = &mut rest[0];
+    p.rti.publish_object_class_attributes(h.vehicle, &[h.position]).unwrap();
+    p.rti.publish_interaction_class(h.ping).unwrap();
+    s.rti.subscribe_object_class_attributes(h.vehicle, &[h.position]).unwrap();
+    s.rti.subscribe_interaction_class(h.ping).unwrap();
+    let o = p.rti.register_object_instance(h.vehicle).unwrap();
+    for i in 0..50u8 {
+        p.rti.update_attribute_values(o, vec![(h.position, bytes(&[i]))], b"", None).unwrap();
+    }
+    let e = p.rti.update_attribute_values(o, vec![(h.name, bytes(b"n"))], b"", None).unwrap_err();
+    assert_eq!(e.hla_name(), "AttributeNotOwned");
+    // The next, unrelated call runs and reports its own outcome.
+    p.rti.send_interaction(h.ping, vec![(h.seq, bytes(b"after"))], b"", None).unwrap();
+    let e = p.rti.send_interaction(h.event, vec![(h.data, bytes(b"x"))], b"", None).unwrap_err();
+    assert_eq!(e.hla_name(), "InteractionClassNotPublished");
+    assert_eq!(p.rti.query_logical_time().unwrap(), t(0));
+    // A timestamp below the lookahead promise of a pending TAR fails on its call too.
+    p.rti.time_advance_request(t(100)).unwrap();
+    let e = p.rti.update_attribute_values(o, vec![(h.position, bytes(b"t"))], b"", Some(t(105))).unwrap_err();
+    assert_eq!(e.hla_name(), "InvalidLogicalTime");
+    p.rti.update_attribute_values(o, vec![(h.position, bytes(b"t"))], b"", Some(t(110))).unwrap();
+    // Rights given up are refused at once, where a moment ago the same update was pipelined.
+    p.rti.unpublish_object_class_attributes(h.vehicle, &[]).unwrap();
+    let e = p.rti.update_attribute_values(o, vec![(h.position, bytes(b"z"))], b"", None).unwrap_err();
+    assert_eq!(e.hla_name(), "AttributeNotOwned");
+    p.rti.flush().unwrap();
+    s.rti.time_advance_request(t(100)).unwrap();
+    s.wait_grant(100);
+    p.wait_grant(100);
+    p.rti.time_advance_request(t(200)).unwrap();
+    s.rti.time_advance_request(t(200)).unwrap();
+    s.wait_grant(200);
+    let reflected = s.got.iter().filter(|c| matches!(c, Callback::ReflectAttributeValues { .. })).count();
+    let received = s.got.iter().filter(|c| matches!(c, Callback::ReceiveInteraction { .. })).count();
+    assert_eq!((reflected, received), (51, 1), "every accepted message arrives, no refused one: {:?}", s.got);
+}
+
+/// A module that adds a ship and a hail to the test FOM.
+const SHIPS_XML: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
+<objectModel xmlns="http://standards.ieee.org/IEEE1516-2010">
+  <modelIdentification><name>ships</name><type>FOM</type><version>1</version></modelIdentification>
+  <objects>
+    <objectClass><name>HLAobjectRoot</name>
+      <objectClass><name>Ship</name><sharing>PublishSubscribe</sharing>
+        <attribute><name>hull</name><dataType>HLAopaqueData</dataType><updateType>Conditional</updateType><updateCondition>NA</updateCondition><ownership>NoTransfer</ownership><sharing>PublishSubscribe</sharing><transportation>HLAreliable</transportation><order>Receive</order></attribute>
+      </objectClass>
+    </objectClass>
+  </objects>
+  <interactions>
+    <interactionClass><name>HLAinteractionRoot</name>
+      <interactionClass><name>Hail</name><sharing>PublishSubscribe</sharing><transportation>HLAreliable</transportation><order>Receive</order>
+        <parameter><name>words</name><dataType>HLAopaqueData</dataType></parameter>
+      </interactionClass>
+    </interactionClass>
+  </interactions>
+</objectModel>
+"#;
+
+/// Join keeps the federate type and merges additional FOM modules; a contradicting or
+/// broken module is refused and the join does not happen.
+pub fn join_keeps_type_and_takes_modules(ep: &Endpoint) {
+    let mut a = Fed::connect(ep);
+    a.rti.create_federation_execution("join-fom", &[FomModule::new("rti-test.xml", FOM_XML)]).unwrap();
+    a.rti.join_federation_execution("a", "watcher", "join-fom").unwrap();
+    let vehicle = a.rti.get_object_class_handle("Vehicle").unwrap();
+    let position = a.rti.get_attribute_handle(vehicle, "position").unwrap();
+    assert_eq!(a.rti.get_object_class_handle("Ship").unwrap_err().hla_name(), "NameNotFound");
+
+    let mut b = Fed::connect(ep);
+    let clash = FOM_XML.replace("<order>TimeStamp</order>", "<order>Receive</order>");
+    let e = b
+        .rti
+        .join_federation_execution_with_modules(
+            "b",
+            "shipyard",
+            "join-fom",
+            &[FomModule::new("clash.xml", clash)],
+        )
+        .unwrap_err();
+    assert_eq!(e.hla_name(), "InconsistentFDD", "{e}");
+    let broken = FomModule::new("broken.xml", "<objectModel><objects>");
+    let e = b.rti.join_federation_execution_with_modules("b", "shipyard", "join-fom", &[broken]).unwrap_err();
+    assert_eq!(e.hla_name(), "ErrorReadingFDD", "{e}");
+    let hb = b
+        .rti
+        .join_federation_execution_with_modules(
+            "b",
+            "shipyard",
+            "join-fom",
+            &[FomModule::new("ships.xml", SHIPS_XML)],
+        )
+        .unwrap();
+
+    // What the module adds is there for every member; what existed keeps its handles.
+    let ship = a.rti.get_object_class_handle("Ship").unwrap();
+    assert_eq!(b.rti.get_object_class_handle("Ship").unwrap(), ship);
+    assert_eq!(a.rti.get_object_class_handle("Vehicle").unwrap(), vehicle);
+    assert_eq!(b.rti.get_attribute_handle(vehicle, "position").unwrap(), position);
+    let hull = b.rti.get_attribute_handle(ship, "hull").unwrap();
+    let hail = b.rti.get_interaction_class_handle("Hail").unwrap();
+    let words = b.rti.get_parameter_handle(hail, "words").unwrap();
+    b.rti.publish_object_class_attributes(ship, &[hull]).unwrap();
+    b.rti.publish_interaction_class(hail).unwrap();
+    a.rti.subscribe_object_class_attributes(ship, &[hull]).unwrap();
+    a.rti.subscribe_interaction_class(hail).unwrap();
+    let o = b.rti.register_object_instance(ship).unwrap();
+    b.rti.update_attribute_values(o, vec![(hull, bytes(b"steel"))], b"", None).unwrap();
+    b.rti.send_interaction(hail, vec![(words, bytes(b"ahoy"))], b"", None).unwrap();
+    b.rti.flush().unwrap();
+    a.wait(|c| matches!(c, Callback::ReflectAttributeValues { object, .. } if *object == o));
+    a.wait(|c| matches!(c, Callback::ReceiveInteraction { class, .. } if *class == hail));
+
+    // The type given at join is kept.
+    let rti = backing(ep).expect("an RTI the test can look into");
+    let kept = rti.with_core(|core| core.federate_type("join-fom", hb).map(str::to_string)).unwrap();
+    assert_eq!(kept.as_deref(), Some("shipyard"));
+}

@@ -8,25 +8,6 @@ use crate::util::*;
 
 pub mod defects;
 
-/// The error name of `r`, or of the next call when `r` was pipelined (TCP update/send).
-pub fn err_name(f: &mut Fed, r: Result<(), RtiError>) -> &'static str {
-    match r {
-        Err(e) => e.hla_name(),
-        Ok(()) => {
-            f.rti.flush().unwrap();
-            // The deferred error surfaces on the next call of this ambassador.
-            let deadline = std::time::Instant::now() + std::time::Duration::from_secs(10);
-            loop {
-                match f.rti.query_logical_time() {
-                    Err(e) => return e.hla_name(),
-                    Ok(_) if std::time::Instant::now() > deadline => return "no error",
-                    Ok(_) => std::thread::sleep(std::time::Duration::from_millis(2)),
-                }
-            }
-        }
-    }
-}
-
 pub fn federation_management(ep: &Endpoint) {
     let mut a = RtiAmbassador::connect(ep).unwrap();
     let e = a.join_federation_execution("x", "t", "fm-missing").unwrap_err();
@@ -137,12 +118,12 @@ pub fn objects_and_interactions(ep: &Endpoint) {
 
     // The subscriber does not own the object; a stranger handle is not known.
     let r = s.rti.update_attribute_values(obj, vec![(h.position, bytes(b"x"))], b"", None);
-    assert_eq!(err_name(&mut s, r), "AttributeNotOwned");
+    assert_eq!(r.unwrap_err().hla_name(), "AttributeNotOwned");
     let r =
         p.rti.update_attribute_values(ObjectInstanceHandle(9999), vec![(h.position, bytes(b"x"))], b"", None);
-    assert_eq!(err_name(&mut p, r), "ObjectInstanceNotKnown");
+    assert_eq!(r.unwrap_err().hla_name(), "ObjectInstanceNotKnown");
     let r = p.rti.update_attribute_values(obj, vec![(AttributeHandle(500), bytes(b"x"))], b"", None);
-    assert_eq!(err_name(&mut p, r), "AttributeNotDefined");
+    assert_eq!(r.unwrap_err().hla_name(), "AttributeNotDefined");
 
     // Request update goes to the owner.
     s.rti.request_attribute_value_update(obj, &[h.position], b"please").unwrap();
@@ -172,7 +153,7 @@ pub fn objects_and_interactions(ep: &Endpoint) {
 
     // Interactions.
     let r = p.rti.send_interaction(h.ping, vec![(h.seq, bytes(b"1"))], b"", None);
-    assert_eq!(err_name(&mut p, r), "InteractionClassNotPublished");
+    assert_eq!(r.unwrap_err().hla_name(), "InteractionClassNotPublished");
     assert_eq!(
         p.rti.publish_interaction_class(InteractionClassHandle(99)).unwrap_err().hla_name(),
         "InteractionClassNotDefined"
@@ -180,7 +161,7 @@ pub fn objects_and_interactions(ep: &Endpoint) {
     p.rti.publish_interaction_class(h.ping).unwrap();
     s.rti.subscribe_interaction_class(h.ping).unwrap();
     let r = p.rti.send_interaction(h.ping, vec![(h.data, bytes(b"1"))], b"", None);
-    assert_eq!(err_name(&mut p, r), "InteractionParameterNotDefined");
+    assert_eq!(r.unwrap_err().hla_name(), "InteractionParameterNotDefined");
     p.rti.send_interaction(h.ping, vec![(h.seq, bytes(b"7"))], b"hi", None).unwrap();
     p.rti.flush().unwrap();
     let rx = s.wait(|c| matches!(c, Callback::ReceiveInteraction { .. }));
@@ -190,7 +171,7 @@ pub fn objects_and_interactions(ep: &Endpoint) {
     p.rti.send_interaction(h.ping, vec![(h.seq, bytes(b"8"))], b"", None).unwrap();
     p.rti.unpublish_interaction_class(h.ping).unwrap();
     let r = p.rti.send_interaction(h.ping, vec![(h.seq, bytes(b"9"))], b"", None);
-    assert_eq!(err_name(&mut p, r), "InteractionClassNotPublished");
+    assert_eq!(r.unwrap_err().hla_name(), "InteractionClassNotPublished");
 
     // Delete: only the owner may; everyone who knew it gets a remove.
     assert_eq!(
@@ -380,7 +361,7 @@ pub fn time_errors(ep: &Endpoint) {
     let h = handles(&mut b.rti);
     b.rti.publish_interaction_class(h.event).unwrap();
     let r = b.rti.send_interaction(h.event, vec![(h.data, bytes(b"x"))], b"", Some(t(10_500)));
-    assert_eq!(err_name(b, r), "InvalidLogicalTime");
+    assert_eq!(r.unwrap_err().hla_name(), "InvalidLogicalTime");
     b.rti.time_advance_request(t(20_000)).unwrap();
     a.wait_grant(20_000);
     b.wait_grant(20_000);

@@ -233,16 +233,20 @@ pub fn tcp_server() -> ServerHandle {
     s
 }
 
+/// The in-process RTI behind `ep`: itself, or the one a [`tcp_server`] serves.
+pub fn backing(ep: &Endpoint) -> Option<InProcessRti> {
+    match ep {
+        Endpoint::InProcess(rti) => Some(rti.clone()),
+        Endpoint::Tcp(addr) => {
+            BACKING.lock().unwrap().iter().find(|(a, _)| a == addr).map(|(_, rti)| rti.clone())
+        }
+    }
+}
+
 /// Creates `name` on `ep` from the hand-built model: directly in-process, or through the
 /// in-process RTI behind a [`tcp_server`]; otherwise as XML over TCP.
 pub fn create(ep: &Endpoint, name: &str, options: FederationOptions) {
-    let backing = match ep {
-        Endpoint::InProcess(_) => Some(ep.clone()),
-        Endpoint::Tcp(addr) => {
-            BACKING.lock().unwrap().iter().find(|(a, _)| a == addr).map(|(_, rti)| Endpoint::in_process(rti))
-        }
-    };
-    match backing {
+    match backing(ep).map(|rti| Endpoint::in_process(&rti)) {
         Some(local) => {
             let mut a = RtiAmbassador::connect(&local).unwrap();
             a.create_federation_execution_with_model(name, model(), options).unwrap();
