@@ -90,3 +90,21 @@ fn fom_modules_travel_as_xml_and_are_parsed_by_the_rti() {
         }
     );
 }
+
+macro_rules! defects_over_tcp {
+    ($($name:ident),* $(,)?) => {$(
+        #[test]
+        fn $name() {
+            let s = server();
+            scenarios::defects::$name(&s.endpoint());
+        }
+    )*};
+}
+
+defects_over_tcp!(
+    nmr_send_respects_relaxed_bound,
+    update_and_delete_need_ownership,
+    synchronized_only_to_the_set,
+    errors_reported_by_the_failing_call,
+    join_keeps_type_and_takes_modules,
+);

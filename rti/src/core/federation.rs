@@ -2,10 +2,13 @@
 //! Object management lives in `objects.rs`, time management in `time.rs`.
 
 use std::collections::{BTreeMap, BTreeSet};
+use std::sync::Arc;
+
+use cb3a_fom::ObjectModel;
 
 use prost::bytes::Bytes;
 
-use super::fom::FomTables;
+use super::fom::{FomTables, extend_model};
 use super::log;
 use super::objects::ObjectInstance;
 use super::outbox::{ConnId, Outbox};
@@ -13,7 +16,7 @@ use super::time::TimeState;
 use crate::callback::Callback;
 use crate::error::RtiError;
 use crate::types::{
-    AttributeHandle, FederateHandle, FederationOptions, InteractionClassHandle, ObjectClassHandle,
+    AttributeHandle, FederateHandle, FederationOptions, FomModule, InteractionClassHandle, ObjectClassHandle,
     ResignAction,
 };
 
@@ -22,6 +25,8 @@ use crate::types::{
 pub(crate) struct Federate {
     pub handle: FederateHandle,
     pub name: String,
+    /// The type given at join (MOM `HLAfederateType`).
+    pub federate_type: String,
     pub conn: ConnId,
     pub resign_directive: ResignAction,
     /// Published attributes per object class (sorted).
@@ -40,6 +45,8 @@ pub(crate) struct Federate {
 
 #[derive(Debug)]
 pub(crate) struct SyncPoint {
+    /// The synchronization set: who is announced the point and told it is reached.
+    pub members: BTreeSet<FederateHandle>,
     pub waiting: BTreeSet<FederateHandle>,
     pub failed: Vec<FederateHandle>,
 }
@@ -47,6 +54,8 @@ pub(crate) struct SyncPoint {
 #[derive(Debug)]
 pub(crate) struct Federation {
     pub name: String,
+    /// The merged FOM (grows when a federate joins with additional modules).
+    pub model: Arc<ObjectModel>,
     pub tables: FomTables,
     /// Indexed by `FederateHandle.0 - 1`; `None` once resigned.
     pub federates: Vec<Option<Federate>>,
@@ -69,10 +78,11 @@ pub(crate) fn deliver(log: &mut Option<String>, out: &mut Outbox, to: &Federate,
 }
 
 impl Federation {
-    pub fn new(name: String, tables: FomTables, options: FederationOptions) -> Self {
+    pub fn new(name: String, model: Arc<ObjectModel>, options: FederationOptions) -> Self {
         Federation {
             name,
-            tables,
+            tables: FomTables::build(&model),
+            model,
             federates: Vec::new(),
             joined: 0,
             objects: Vec::new(),
@@ -107,14 +117,32 @@ impl Federation {
         }
     }
 
-    pub fn join(&mut self, name: String, conn: ConnId) -> Result<FederateHandle, RtiError> {
+    /// Joins a federate, first merging its additional FOM modules (nothing changes when
+    /// the name is taken or a module is refused).
+    pub fn join(
+        &mut self,
+        name: String,
+        federate_type: String,
+        modules: &[FomModule],
+        conn: ConnId,
+    ) -> Result<FederateHandle, RtiError> {
         if self.federates.iter().flatten().any(|f| f.name == name) {
             return Err(RtiError::FederateNameAlreadyInUse { name, federation: self.name.clone() });
+        }
+        if !modules.is_empty() {
+            let merged = extend_model(&self.model, modules)?;
+            let tables = FomTables::build_keeping(&merged, &self.tables).map_err(|message| {
+                let module = modules.iter().map(|m| m.name.as_str()).collect::<Vec<_>>().join(", ");
+                RtiError::InconsistentFDD { module, message }
+            })?;
+            self.model = Arc::new(merged);
+            self.tables = tables;
         }
         let handle = FederateHandle(self.federates.len() as u32 + 1);
         self.federates.push(Some(Federate {
             handle,
             name,
+            federate_type,
             conn,
             resign_directive: ResignAction::DeleteObjects,
             published: BTreeMap::new(),
@@ -138,19 +166,32 @@ impl Federation {
         h: FederateHandle,
         action: ResignAction,
     ) -> Result<(), RtiError> {
-        let owned: Vec<u64> =
-            self.objects.iter().flatten().filter(|o| o.owner == Some(h)).map(|o| o.handle.0).collect();
-        if action == ResignAction::NoAction && !owned.is_empty() {
-            return Err(RtiError::FederateOwnsAttributes { federate: h, objects: owned.len() as u32 });
-        }
-        for obj in owned {
-            if action.deletes() {
-                self.remove_object(out, h, obj, Bytes::new(), None);
-            } else if action.divests()
-                && let Some(Some(o)) = obj.checked_sub(1).and_then(|i| self.objects.get_mut(i as usize))
-            {
-                o.owner = None;
+        let privilege = self.tables.privilege;
+        let deletable: Vec<u64> = self
+            .objects
+            .iter()
+            .flatten()
+            .filter(|o| action.deletes() && o.delete_holder(privilege) == Some(h))
+            .map(|o| o.handle.0)
+            .collect();
+        // What the action leaves owned must be nothing: the standard refuses the resign
+        // (FederateOwnsAttributes) rather than strand attributes with a gone federate.
+        if !action.divests() {
+            let left = self
+                .objects
+                .iter()
+                .flatten()
+                .filter(|o| o.owns_any(h) && !deletable.contains(&o.handle.0))
+                .count();
+            if left > 0 {
+                return Err(RtiError::FederateOwnsAttributes { federate: h, objects: left as u32 });
             }
+        }
+        for obj in deletable {
+            self.remove_object(out, h, obj, Bytes::new(), None);
+        }
+        for o in self.objects.iter_mut().flatten() {
+            o.divest_all(h);
         }
         if let Some(slot) = (h.0 as usize).checked_sub(1).and_then(|i| self.federates.get_mut(i)) {
             *slot = None;
@@ -179,8 +220,37 @@ impl Federation {
         on: bool,
     ) -> Result<(), RtiError> {
         self.tables.check_attributes(class, attrs)?;
+        let privilege = self.tables.privilege;
         let f = self.fed_mut(h)?;
-        edit_set(&mut f.published, class.0, attrs, on);
+        if on {
+            // The delete privilege is published implicitly with the class.
+            let mut attrs = attrs.to_vec();
+            attrs.extend(privilege);
+            edit_set(&mut f.published, class.0, &attrs, true);
+            return Ok(());
+        }
+        edit_set(&mut f.published, class.0, attrs, false);
+        let left = f.published.get(&class.0).cloned().unwrap_or_default();
+        if privilege.is_some_and(|p| left == [p]) {
+            f.published.remove(&class.0);
+        }
+        // What is no longer published cannot stay owned: instances this federate knows at
+        // `class` lose those attributes (unowned, as an unconditional divestiture).
+        let still = f.published.get(&class.0).cloned().unwrap_or_default();
+        for o in self.objects.iter_mut().flatten() {
+            let known_as = o.known_by.iter().find(|(f, _)| *f == h).map_or(o.class, |(_, c)| *c);
+            if known_as != class.0 {
+                continue;
+            }
+            for (a, owner) in &mut o.owners {
+                if *owner == Some(h) && still.binary_search(a).is_err() {
+                    *owner = None;
+                }
+            }
+            if o.deleter == Some(h) && still.is_empty() {
+                o.deleter = None;
+            }
+        }
         Ok(())
     }
 
@@ -257,7 +327,8 @@ impl Federation {
                 deliver(&mut self.log, out, f, cb);
             }
         }
-        self.sync_points.insert(label, SyncPoint { waiting: members, failed: Vec::new() });
+        let point = SyncPoint { waiting: members.clone(), members, failed: Vec::new() };
+        self.sync_points.insert(label, point);
         Ok(())
     }
 
@@ -288,11 +359,12 @@ impl Federation {
             return;
         }
         let Some(point) = self.sync_points.remove(label) else { return };
-        // Everyone who was announced the point and is still joined has achieved it.
-        for f in self.federates.iter().flatten() {
+        // Every member still joined has achieved it; federates outside the set never
+        // heard of the point and hear nothing now.
+        for m in &point.members {
             let cb =
                 Callback::FederationSynchronized { label: label.to_string(), failed: point.failed.clone() };
-            deliver(&mut self.log, out, f, cb);
+            self.send_to(out, *m, cb);
         }
     }
 
