@@ -53,8 +53,15 @@ pub use endpoint::Endpoint;
 pub use error::RtiError;
 pub use inproc::InProcessRti;
 pub use server::{
-    ServerConfig, ServerHandle, run_server, serve, serve_rti, spawn_server, spawn_server_for,
+    ServerConfig, ServerHandle, ServerLimits, run_server, serve, serve_rti, spawn_server, spawn_server_for,
     spawn_server_with,
 };
+/// The accounting tools behind [`ServerLimits`], for other TCP drivers of the RTI.
+pub mod limits {
+    pub use crate::server::{
+        AcceptBackoff, AcceptFailure, BudgetExceeded, ConnectionSlots, FrameBudget, FrameCharge,
+        ReadDeadlines, ReadTimeout, ServerLimits, Slot,
+    };
+}
 pub use typed::{InteractionClassBinding, ObjectClassBinding};
 pub use types::*;

@@ -4,95 +4,15 @@
 
 mod util;
 
-use std::io::{Read, Write};
-use std::net::TcpStream;
+use std::io::Write;
 use std::time::Duration;
 
-use cb3a_rti::wire::{encode_frame, pb};
+use cb3a_rti::wire::pb;
 use cb3a_rti::*;
-use prost::Message;
+use util::raw::Raw;
 use util::*;
 
-struct Raw {
-    s: TcpStream,
-    buf: Vec<u8>,
-}
-
-impl Raw {
-    fn open(addr: &str) -> Raw {
-        let s = TcpStream::connect(addr).unwrap();
-        s.set_read_timeout(Some(Duration::from_secs(10))).unwrap();
-        Raw { s, buf: Vec::new() }
-    }
-
-    fn send(&mut self, id: u64, body: pb::client_frame::Body) {
-        let mut out = Vec::new();
-        encode_frame(&pb::ClientFrame { id, body: Some(body) }, &mut out);
-        self.s.write_all(&out).unwrap();
-    }
-
-    fn hello(&mut self, version: u32) {
-        self.send(
-            0,
-            pb::client_frame::Body::Hello(pb::Hello { protocol_version: version, client_name: "raw".into() }),
-        );
-    }
-
-    /// The next frame, or None at end of stream.
-    fn next(&mut self) -> Option<pb::ServerFrame> {
-        loop {
-            let mut slice = &self.buf[..];
-            if let Ok(f) = pb::ServerFrame::decode_length_delimited(&mut slice) {
-                let used = self.buf.len() - slice.len();
-                self.buf.drain(..used);
-                return Some(f);
-            }
-            let mut chunk = [0u8; 4096];
-            match self.s.read(&mut chunk) {
-                Ok(0) => return None,
-                Ok(n) => self.buf.extend_from_slice(&chunk[..n]),
-                Err(e) if e.kind() == std::io::ErrorKind::ConnectionReset => return None,
-                Err(e) => panic!("read: {e} (a closed connection was expected)"),
-            }
-        }
-    }
-
-    fn welcome(addr: &str) -> Raw {
-        let mut r = Raw::open(addr);
-        r.hello(PROTOCOL_VERSION_FOR_TESTS);
-        assert!(matches!(r.next().unwrap().body, Some(pb::server_frame::Body::Welcome(_))));
-        r
-    }
-
-    /// Sends a request and returns the matching response result.
-    fn call(&mut self, id: u64, body: pb::client_frame::Body) -> pb::response::Result {
-        self.send(id, body);
-        loop {
-            if let Some(pb::server_frame::Body::Response(r)) = self.next().unwrap().body
-                && r.id == id
-            {
-                return r.result.unwrap();
-            }
-        }
-    }
-
-    /// Everything until the server closes the stream (panics on timeout).
-    fn until_closed(&mut self) -> Vec<pb::ServerFrame> {
-        let mut v = Vec::new();
-        while let Some(f) = self.next() {
-            v.push(f);
-        }
-        v
-    }
-}
-
 const PROTOCOL_VERSION_FOR_TESTS: u32 = cb3a_rti::wire::PROTOCOL_VERSION;
-
-/// A healthy federate keeps being served.
-fn still_served(good: &mut Fed, label: &str) {
-    good.rti.register_federation_synchronization_point(label, b"", None).unwrap();
-    good.wait(|c| matches!(c, Callback::AnnounceSynchronizationPoint { label: l, .. } if l == label));
-}
 
 #[test]
 fn malformed_frame_closes_only_that_connection() {
@@ -109,7 +29,10 @@ fn malformed_frame_closes_only_that_connection() {
 #[test]
 fn oversized_frame_closes_only_that_connection() {
     let rti = InProcessRti::new();
-    let config = ServerConfig { max_frame: 1024, ..ServerConfig::default() };
+    let config = ServerConfig {
+        limits: ServerLimits { max_frame: 1024, ..ServerLimits::default() },
+        ..ServerConfig::default()
+    };
     let s = spawn_server_for("127.0.0.1:0", config, rti.clone()).unwrap();
     let local = Endpoint::in_process(&rti);
     let mut a = RtiAmbassador::connect(&local).unwrap();

@@ -193,7 +193,8 @@ fn until_closed(s: &mut TcpStream) {
 
 #[test]
 fn a_server_fed_garbage_keeps_serving_a_good_federate() {
-    let config = ServerConfig { handshake_timeout: Duration::from_secs(2), ..ServerConfig::default() };
+    let limits = ServerLimits { handshake_timeout: Duration::from_secs(2), ..ServerLimits::default() };
+    let config = ServerConfig { limits, ..ServerConfig::default() };
     // A prebuilt model cannot cross TCP: the federation is created on the in-process side.
     let rti = InProcessRti::new();
     let mut local = RtiAmbassador::connect(&Endpoint::in_process(&rti)).unwrap();

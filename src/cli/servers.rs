@@ -14,8 +14,34 @@ pub struct RtiArgs {
     #[arg(long, default_value = "127.0.0.1:8989")]
     pub listen: String,
     /// Largest protocol frame accepted, in bytes; a larger one closes that connection.
-    #[arg(long, default_value_t = 16 * 1024 * 1024)]
+    #[arg(long, default_value_t = cb3a_rti::ServerLimits::default().max_frame)]
     pub max_frame: usize,
+    /// Bytes held for a federate that is not reading before it is dropped and resigned.
+    #[arg(long, default_value_t = cb3a_rti::ServerLimits::default().send_queue_bytes)]
+    pub send_queue_bytes: usize,
+    /// Connections served at once; more are refused. Keep below `ulimit -n`.
+    #[arg(long, default_value_t = cb3a_rti::ServerLimits::default().max_connections)]
+    pub max_connections: usize,
+    /// Federates joined to one federation at once.
+    #[arg(long, default_value_t = cb3a_rti::ServerLimits::default().max_federates_per_federation)]
+    pub max_federates: u32,
+    /// Seconds a connection may stay silent before joining a federation.
+    #[arg(long, default_value_t = cb3a_rti::ServerLimits::default().idle_timeout.as_secs_f64())]
+    pub idle_timeout: f64,
+    /// Seconds a joined federate may stay silent (off unless given: a federate waiting for
+    /// a time grant sends nothing).
+    #[arg(long)]
+    pub joined_idle_timeout: Option<f64>,
+    /// Seconds for the rest of a frame to arrive once it has begun.
+    #[arg(long, default_value_t = cb3a_rti::ServerLimits::default().frame_timeout.as_secs_f64())]
+    pub frame_timeout: f64,
+    /// Bytes of incomplete frames held across all connections.
+    #[arg(long, default_value_t = cb3a_rti::ServerLimits::default().partial_frame_bytes)]
+    pub partial_frame_bytes: usize,
+}
+
+fn seconds(flag: &str, s: f64) -> Result<std::time::Duration, CliError> {
+    std::time::Duration::try_from_secs_f64(s).map_err(|e| CliError::Other(format!("--{flag} {s}: {e}")))
 }
 
 #[derive(Debug, Subcommand)]
@@ -32,16 +58,30 @@ pub enum IpcCommand {
 }
 
 pub fn run_rti(args: RtiArgs) -> Result<ExitCode, CliError> {
-    let config = cb3a_rti::ServerConfig { max_frame: args.max_frame, ..Default::default() };
+    let limits = cb3a_rti::ServerLimits {
+        max_frame: args.max_frame,
+        send_queue_bytes: args.send_queue_bytes,
+        max_connections: args.max_connections,
+        max_federates_per_federation: args.max_federates,
+        idle_timeout: seconds("idle-timeout", args.idle_timeout)?,
+        joined_idle_timeout: args
+            .joined_idle_timeout
+            .map(|s| seconds("joined-idle-timeout", s))
+            .transpose()?,
+        frame_timeout: seconds("frame-timeout", args.frame_timeout)?,
+        partial_frame_bytes: args.partial_frame_bytes,
+        ..Default::default()
+    };
+    let config = cb3a_rti::ServerConfig { limits, ..Default::default() };
     let server = cb3a_rti::spawn_server_with(&args.listen, config)?;
     // The first stdout line is the bound address, so scripts can listen on port 0.
     println!("cb3a RTI listening on tcp://{}", server.local_addr());
     use std::io::Write;
     let _ = std::io::stdout().flush();
-    loop {
-        // The server runs on its own thread until the process is stopped.
-        std::thread::park();
-    }
+    // The server runs on its own thread until the process is stopped, or until it can no
+    // longer serve: then the process exits non-zero.
+    server.wait()?;
+    Err(CliError::Other("the RTI server stopped".into()))
 }
 
 pub fn run_ipc(cmd: IpcCommand) -> Result<ExitCode, CliError> {

@@ -39,17 +39,36 @@ pub struct FrameReader {
     max: usize,
 }
 
+/// Room reserved when the buffer must grow: frames announced as large still get memory
+/// only as their bytes arrive.
+const GROW_BY: usize = 64 * 1024;
+
 impl FrameReader {
+    /// A reader refusing frames over `max` bytes. It holds no buffer until bytes arrive.
     pub fn new(max: usize) -> Self {
-        FrameReader { buf: BytesMut::with_capacity(64 * 1024), max }
+        FrameReader { buf: BytesMut::new(), max }
     }
 
     /// Appends bytes read from the stream.
     pub fn push(&mut self, bytes: &[u8]) {
         if self.buf.capacity() - self.buf.len() < bytes.len() {
-            self.buf.reserve(bytes.len().max(64 * 1024));
+            self.buf.reserve(bytes.len().max(GROW_BY));
         }
         self.buf.extend_from_slice(bytes);
+    }
+
+    /// Bytes received and not yet returned as messages (a partial frame, after `next`
+    /// returned `None`).
+    pub fn buffered(&self) -> usize {
+        self.buf.len()
+    }
+
+    /// Gives the buffer back when nothing is pending, so that a burst or one large frame
+    /// does not stay allocated for the rest of the connection.
+    pub fn release_if_empty(&mut self) {
+        if self.buf.is_empty() && self.buf.capacity() > 0 {
+            self.buf = BytesMut::new();
+        }
     }
 
     /// The next complete message, if buffered.

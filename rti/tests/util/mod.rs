@@ -1,6 +1,8 @@
 //! Shared test harness: a hand-built FOM and a federate wrapper that records callbacks.
 #![allow(dead_code, clippy::unwrap_used)]
 
+pub mod raw;
+
 use std::sync::Arc;
 use std::time::Duration;
 
@@ -227,10 +229,21 @@ static BACKING: std::sync::Mutex<Vec<(String, InProcessRti)>> = std::sync::Mutex
 
 /// A TCP server on 127.0.0.1:0 over its own in-process RTI (registered for [`create`]).
 pub fn tcp_server() -> ServerHandle {
+    tcp_server_with(ServerConfig::default())
+}
+
+/// As [`tcp_server`] with explicit settings.
+pub fn tcp_server_with(config: ServerConfig) -> ServerHandle {
     let rti = InProcessRti::new();
-    let s = spawn_server_for("127.0.0.1:0", ServerConfig::default(), rti.clone()).unwrap();
+    let s = spawn_server_for("127.0.0.1:0", config, rti.clone()).unwrap();
     BACKING.lock().unwrap().push((s.local_addr().to_string(), rti));
     s
+}
+
+/// A healthy federate keeps being served: a synchronization point it registers is announced.
+pub fn still_served(good: &mut Fed, label: &str) {
+    good.rti.register_federation_synchronization_point(label, b"", None).unwrap();
+    good.wait(|c| matches!(c, Callback::AnnounceSynchronizationPoint { label: l, .. } if l == label));
 }
 
 /// Creates `name` on `ep` from the hand-built model: directly in-process, or through the

@@ -1,0 +1,349 @@
+//! The TCP server: per-connection tasks on one thread read frames and apply them to the
+//! core at once (one at a time, in arrival order); bytes go straight into the sockets, with
+//! a writer task per connection only for what a full socket could not take. Every
+//! resource a peer can make the server hold is bounded by [`ServerLimits`].
+
+mod handshake;
+mod hub;
+mod io;
+mod limits;
+
+use std::net::SocketAddr;
+use std::sync::Arc;
+use std::thread::JoinHandle;
+use std::time::Instant;
+
+use tokio::net::{TcpListener, TcpStream};
+use tokio::sync::oneshot;
+
+pub use limits::{
+    AcceptBackoff, AcceptFailure, BudgetExceeded, ConnectionSlots, FrameBudget, FrameCharge, ReadDeadlines,
+    ReadTimeout, ServerLimits, Slot,
+};
+
+use crate::endpoint::Endpoint;
+use crate::error::RtiError;
+use crate::inproc::InProcessRti;
+use crate::wire::{FrameReader, pb};
+use hub::{Event, Hub, Inbound, inbound};
+use io::{Lag, Outlet, Pressure, read_some};
+
+/// Server settings.
+#[derive(Debug, Clone)]
+pub struct ServerConfig {
+    /// Name sent in `Welcome`.
+    pub name: String,
+    /// Resource bounds.
+    pub limits: ServerLimits,
+}
+
+impl Default for ServerConfig {
+    fn default() -> Self {
+        ServerConfig {
+            name: format!("cb3a-rti {}", env!("CARGO_PKG_VERSION")),
+            limits: ServerLimits::default(),
+        }
+    }
+}
+
+/// What every connection task shares.
+struct Shared {
+    config: ServerConfig,
+    hub: Hub,
+    budget: FrameBudget,
+    pressure: Pressure,
+}
+
+/// Serves a fresh RTI on `listener` until the task is dropped.
+pub async fn serve(listener: TcpListener, config: ServerConfig) -> Result<(), RtiError> {
+    serve_rti(listener, config, InProcessRti::new()).await
+}
+
+/// Serves `rti` on `listener`: TCP federates join the same federations as the
+/// in-process federates of `rti`. One server per RTI. Returns only when the listening
+/// socket itself fails; running out of file descriptors is waited out.
+pub async fn serve_rti(
+    listener: TcpListener,
+    config: ServerConfig,
+    rti: InProcessRti,
+) -> Result<(), RtiError> {
+    let wake = rti
+        .attach_server()
+        .ok_or_else(|| RtiError::RTIinternalError("this in-process RTI is already served over TCP".into()))?;
+    let limits = config.limits.clone();
+    let hub = Hub::new(rti, &limits);
+    let woken = hub.clone();
+    tokio::spawn(async move {
+        loop {
+            // In-process federates queued callbacks for remote ones.
+            wake.notified().await;
+            woken.process(None);
+        }
+    });
+    let shared = Arc::new(Shared {
+        hub,
+        budget: FrameBudget::new(limits.partial_frame_bytes),
+        pressure: Pressure::new(),
+        config,
+    });
+    let slots = ConnectionSlots::new(limits.max_connections);
+    let mut backoff = AcceptBackoff::new(&limits);
+    // Held so that, out of descriptors, one can be freed to accept and refuse the
+    // waiting connection instead of leaving it hanging in the backlog.
+    let mut spare = std::fs::File::open("/dev/null").ok();
+    loop {
+        match listener.accept().await {
+            Ok((stream, peer)) => {
+                backoff.succeeded();
+                let Some(slot) = slots.try_take() else {
+                    let reason = format!("server full: {} connections open", limits.max_connections);
+                    tracing::warn!(%peer, %reason, "refusing RTI connection");
+                    refuse_now(&stream, &reason);
+                    continue;
+                };
+                let shared = shared.clone();
+                tokio::spawn(async move {
+                    if let Err(reason) = connection(stream, &shared).await {
+                        tracing::warn!(%peer, %reason, "closing RTI connection");
+                    }
+                    drop(slot);
+                });
+            }
+            Err(e) => match AcceptFailure::of(&e) {
+                AcceptFailure::Fatal => {
+                    return Err(RtiError::ConnectionFailed { reason: format!("accept: {e}") });
+                }
+                AcceptFailure::Transient => tracing::debug!(error = %e, "accept failed; retrying"),
+                AcceptFailure::Exhausted => {
+                    let pause = backoff.failed();
+                    tracing::warn!(error = %e, open = slots.open(), ?pause, "accept failed: out of resources; refusing new connections");
+                    if spare.take().is_some() {
+                        let waiting = tokio::time::timeout(pause, listener.accept()).await;
+                        if let Ok(Ok((stream, peer))) = waiting {
+                            tracing::warn!(%peer, "refusing RTI connection: out of file descriptors");
+                            refuse_now(&stream, "the RTI is out of file descriptors");
+                        }
+                        spare = std::fs::File::open("/dev/null").ok();
+                    } else {
+                        tokio::time::sleep(pause).await;
+                    }
+                }
+            },
+        }
+    }
+}
+
+/// Sends `Refused` if the socket takes it at once (a fresh socket does) and closes.
+fn refuse_now(stream: &TcpStream, reason: &str) {
+    let _ = stream.try_write(&handshake::refused_frame(reason));
+}
+
+async fn connection(stream: TcpStream, shared: &Shared) -> Result<(), String> {
+    let limits = &shared.config.limits;
+    stream.set_nodelay(true).map_err(|e| format!("TCP_NODELAY: {e}"))?;
+    let (rd, mut wr) = stream.into_split();
+    let mut reader = FrameReader::new(limits.max_frame);
+    handshake::handshake(&rd, &mut wr, &mut reader, &shared.config).await?;
+    let (outlet, lag, writer) =
+        Outlet::new(wr, limits.send_queue_bytes, limits.write_stall_timeout, &shared.pressure);
+    let (kill_tx, kill_rx) = oneshot::channel();
+    let conn = shared.hub.open(outlet, kill_tx)?;
+    tokio::spawn(writer);
+    let result = read_frames(&rd, reader, conn, shared, &lag, kill_rx).await;
+    let reason = match &result {
+        Ok(()) => "connection closed".to_string(),
+        Err(r) => r.clone(),
+    };
+    shared.hub.send(Event::Close(conn, reason));
+    result
+}
+
+async fn read_frames(
+    rd: &tokio::net::tcp::OwnedReadHalf,
+    mut reader: FrameReader,
+    conn: crate::core::ConnId,
+    shared: &Shared,
+    lag: &Lag,
+    mut kill: oneshot::Receiver<String>,
+) -> Result<(), String> {
+    let hub = &shared.hub;
+    let mut pressure = shared.pressure.watch();
+    let mut charge = shared.budget.charge();
+    let mut deadlines = ReadDeadlines::new(&shared.config.limits, Instant::now());
+    let timer = tokio::time::sleep_until(deadlines.next_check(Instant::now()).into());
+    tokio::pin!(timer);
+    loop {
+        let mut frames = Vec::new();
+        loop {
+            match reader.next::<pb::ClientFrame>() {
+                Ok(Some(f)) => {
+                    let item = inbound(f).await;
+                    let bad = matches!(item, Inbound::Malformed(_));
+                    frames.push(item);
+                    if bad {
+                        // The hub closes the connection when it reaches this item.
+                        hub.send(Event::Frames(conn, frames));
+                        return Ok(());
+                    }
+                }
+                Ok(None) => break,
+                Err(e) => {
+                    if !frames.is_empty() {
+                        hub.send(Event::Frames(conn, frames));
+                    }
+                    return Err(e.to_string());
+                }
+            }
+        }
+        if !frames.is_empty() {
+            hub.send(Event::Frames(conn, frames));
+        }
+        let pending = reader.buffered();
+        charge.set(pending).map_err(|e| e.to_string())?;
+        reader.release_if_empty();
+        if deadlines.partial(pending > 0, Instant::now()) {
+            let at = deadlines.next_check(Instant::now());
+            if at < timer.deadline().into_std() {
+                timer.as_mut().reset(at.into());
+            }
+        }
+        // While another connection lags, its producers wait (this one, if lagging
+        // itself, is still read so that it never blocks on a write it cannot finish).
+        let paused = *pressure.borrow_and_update() > 0 && !lag.is_lagging();
+        tokio::select! {
+            r = read_some(rd, &mut reader), if !paused => match r {
+                Ok(0) => return Ok(()),
+                Ok(_) => deadlines.received(Instant::now()),
+                Err(e) => return Err(e.to_string()),
+            },
+            r = pressure.changed(), if paused => {
+                if r.is_err() {
+                    return Err("the RTI stopped".to_string());
+                }
+            }
+            reason = &mut kill => {
+                return Err(reason.unwrap_or_else(|_| "closed by the RTI".to_string()));
+            }
+            () = &mut timer => {
+                let now = Instant::now();
+                deadlines.expired(hub.is_joined(conn), now).map_err(|e| e.to_string())?;
+                timer.as_mut().reset(deadlines.next_check(now).into());
+            }
+        }
+    }
+}
+
+/// A server running on its own thread; dropping it (or [`ServerHandle::shutdown`]) stops it.
+#[derive(Debug)]
+pub struct ServerHandle {
+    addr: SocketAddr,
+    stop: Option<oneshot::Sender<()>>,
+    thread: Option<JoinHandle<Result<(), RtiError>>>,
+}
+
+impl ServerHandle {
+    /// The bound address (useful after binding port 0).
+    pub fn local_addr(&self) -> SocketAddr {
+        self.addr
+    }
+
+    /// The endpoint federates connect to.
+    pub fn endpoint(&self) -> Endpoint {
+        Endpoint::Tcp(self.addr.to_string())
+    }
+
+    /// Stops the server and waits for its thread.
+    pub fn shutdown(mut self) {
+        if let Some(s) = self.stop.take() {
+            let _ = s.send(());
+        }
+        let _ = self.join();
+    }
+
+    /// Blocks until the server stops by itself, which happens only when it can no longer
+    /// serve (its listening socket failed): the error says why.
+    pub fn wait(mut self) -> Result<(), RtiError> {
+        self.join()
+    }
+
+    fn join(&mut self) -> Result<(), RtiError> {
+        match self.thread.take().map(JoinHandle::join) {
+            None => Ok(()),
+            Some(Ok(r)) => r,
+            Some(Err(_)) => Err(RtiError::RTIinternalError("the RTI server thread panicked".into())),
+        }
+    }
+}
+
+impl Drop for ServerHandle {
+    fn drop(&mut self) {
+        if let Some(s) = self.stop.take() {
+            let _ = s.send(());
+        }
+        let _ = self.join();
+    }
+}
+
+/// Binds `addr` (e.g. `127.0.0.1:0`) and serves on a background thread.
+pub fn spawn_server(addr: &str) -> Result<ServerHandle, RtiError> {
+    spawn_server_with(addr, ServerConfig::default())
+}
+
+/// As [`spawn_server`] with explicit settings.
+pub fn spawn_server_with(addr: &str, config: ServerConfig) -> Result<ServerHandle, RtiError> {
+    spawn_server_for(addr, config, InProcessRti::new())
+}
+
+/// Serves an existing in-process RTI over TCP too (mixed local and remote federates).
+pub fn spawn_server_for(
+    addr: &str,
+    config: ServerConfig,
+    rti: InProcessRti,
+) -> Result<ServerHandle, RtiError> {
+    let std_listener = std::net::TcpListener::bind(addr)
+        .map_err(|e| RtiError::ConnectionFailed { reason: format!("bind {addr}: {e}") })?;
+    std_listener.set_nonblocking(true).map_err(|e| RtiError::ConnectionFailed { reason: e.to_string() })?;
+    let local =
+        std_listener.local_addr().map_err(|e| RtiError::ConnectionFailed { reason: e.to_string() })?;
+    let rt = tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .build()
+        .map_err(|e| RtiError::RTIinternalError(format!("tokio runtime: {e}")))?;
+    let (stop_tx, stop_rx) = oneshot::channel::<()>();
+    let thread = std::thread::Builder::new()
+        .name("cb3a-rti-server".into())
+        .spawn(move || {
+            rt.block_on(async move {
+                let listener = TcpListener::from_std(std_listener)
+                    .map_err(|e| RtiError::ConnectionFailed { reason: format!("listener: {e}") })?;
+                tokio::select! {
+                    r = serve_rti(listener, config, rti) => {
+                        if let Err(e) = &r {
+                            tracing::error!(error = %e, "RTI server stopped");
+                        }
+                        r
+                    }
+                    _ = stop_rx => Ok(()),
+                }
+            })
+        })
+        .map_err(|e| RtiError::RTIinternalError(format!("spawning the server thread: {e}")))?;
+    Ok(ServerHandle { addr: local, stop: Some(stop_tx), thread: Some(thread) })
+}
+
+/// Serves on `addr` on the calling thread until the server can no longer serve.
+pub fn run_server(addr: &str, config: ServerConfig) -> Result<(), RtiError> {
+    let rt = tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .build()
+        .map_err(|e| RtiError::RTIinternalError(format!("tokio runtime: {e}")))?;
+    rt.block_on(async move {
+        let listener = TcpListener::bind(addr)
+            .await
+            .map_err(|e| RtiError::ConnectionFailed { reason: format!("bind {addr}: {e}") })?;
+        if let Ok(a) = listener.local_addr() {
+            tracing::info!(addr = %a, "RTI listening");
+        }
+        serve(listener, config).await
+    })
+}
