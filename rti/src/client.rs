@@ -85,6 +85,7 @@ impl TcpLink {
             body: Some(pb::client_frame::Body::Hello(pb::Hello {
                 protocol_version: PROTOCOL_VERSION,
                 client_name: format!("cb3a-rti {}", env!("CARGO_PKG_VERSION")),
+                secret: crate::secret::client_secret(),
             })),
         };
         encode_frame(&hello, &mut link.out);

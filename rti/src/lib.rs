@@ -42,6 +42,7 @@ mod endpoint;
 mod error;
 mod inproc;
 mod pacing;
+mod secret;
 mod server;
 mod typed;
 mod types;
@@ -52,6 +53,7 @@ pub use callback::Callback;
 pub use endpoint::Endpoint;
 pub use error::RtiError;
 pub use inproc::InProcessRti;
+pub use secret::{SECRET_ENV, set_client_secret};
 pub use server::{
     ServerConfig, ServerHandle, ServerLimits, run_server, serve, serve_rti, spawn_server, spawn_server_for,
     spawn_server_with,

@@ -19,7 +19,8 @@ fn server(limits: ServerLimits) -> ServerHandle {
 
 fn hello_bytes() -> Vec<u8> {
     let mut out = Vec::new();
-    let hello = pb::Hello { protocol_version: PROTOCOL_VERSION, client_name: "slow".into() };
+    let hello =
+        pb::Hello { protocol_version: PROTOCOL_VERSION, client_name: "slow".into(), secret: String::new() };
     encode_frame(&pb::ClientFrame { id: 0, body: Some(pb::client_frame::Body::Hello(hello)) }, &mut out);
     out
 }

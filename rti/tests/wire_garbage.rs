@@ -66,6 +66,7 @@ fn sample_frames() -> Vec<pb::ClientFrame> {
             body: Some(Body::Hello(pb::Hello {
                 protocol_version: PROTOCOL_VERSION,
                 client_name: "g".into(),
+                secret: String::new(),
             })),
         },
         pb::ClientFrame {

@@ -183,6 +183,9 @@ pub struct FederateArgs {
     pub scenario: PathBuf,
     #[command(flatten)]
     pub overrides: Overrides,
+    /// Shared secret of an RTI that listens beyond loopback (`cb3a rti --secret`).
+    #[arg(long, env = cb3a_rti::SECRET_ENV, hide_env_values = true)]
+    pub secret: Option<String>,
 }
 
 /// Runs one component as its own process: start `cb3a rti --listen ADDR` (or `cb3a ipc
@@ -193,6 +196,9 @@ pub fn federate(args: FederateArgs) -> Result<ExitCode, CliError> {
     // idle to run.max_time, then exit as if it had done its job.
     if !cb3a_federates::components::NAMES.contains(&args.name.as_str()) {
         return Err(cb3a_federates::components::BuildError::Unknown { name: args.name }.into());
+    }
+    if let Some(secret) = &args.secret {
+        cb3a_rti::set_client_secret(secret.clone());
     }
     let scenario = load(&args.scenario, &args.overrides)?;
     let all = cb3a_federates::components::build(&scenario)?;
@@ -235,6 +241,7 @@ mod tests {
             name: "autopliot".into(),
             scenario: PathBuf::from("no/such/scenario.toml"),
             overrides: Overrides { middleware: None, rti: None, ipc: None, seed: None },
+            secret: None,
         };
         let err = federate(args).err().map(|e| e.to_string()).unwrap_or_default();
         assert!(err.contains("\"autopliot\"") && err.contains("autopilot"), "{err}");

@@ -10,9 +10,14 @@ use super::CliError;
 /// `cb3a rti`: serve the RTI over TCP.
 #[derive(Debug, Args)]
 pub struct RtiArgs {
-    /// Address to listen on. Loopback by default; use 0.0.0.0:PORT to serve other machines.
+    /// Address to listen on. Loopback by default; use 0.0.0.0:PORT to serve other machines
+    /// (then --secret is required).
     #[arg(long, default_value = "127.0.0.1:8989")]
     pub listen: String,
+    /// Shared secret every federate must present (`cb3a federate --secret`, or the same
+    /// environment variable). Required to listen beyond loopback.
+    #[arg(long, env = cb3a_rti::SECRET_ENV, hide_env_values = true)]
+    pub secret: Option<String>,
     /// Largest protocol frame accepted, in bytes; a larger one closes that connection.
     #[arg(long, default_value_t = cb3a_rti::ServerLimits::default().max_frame)]
     pub max_frame: usize,
@@ -72,7 +77,7 @@ pub fn run_rti(args: RtiArgs) -> Result<ExitCode, CliError> {
         partial_frame_bytes: args.partial_frame_bytes,
         ..Default::default()
     };
-    let config = cb3a_rti::ServerConfig { limits, ..Default::default() };
+    let config = cb3a_rti::ServerConfig { limits, secret: args.secret, ..Default::default() };
     let server = cb3a_rti::spawn_server_with(&args.listen, config)?;
     // The first stdout line is the bound address, so scripts can listen on port 0.
     println!("cb3a RTI listening on tcp://{}", server.local_addr());

@@ -5,6 +5,7 @@ use tokio::net::tcp::{OwnedReadHalf, OwnedWriteHalf};
 
 use super::ServerConfig;
 use super::io::read_some;
+use crate::secret::same_secret;
 use crate::wire::{FrameReader, PROTOCOL_VERSION, encode_frame, pb};
 
 /// Reads `Hello` within the handshake timeout and answers it. On refusal the reason has
@@ -33,7 +34,16 @@ pub(super) async fn handshake(
     .await
     .map_err(|_| format!("no Hello within the handshake timeout of {timeout:?}"))??;
     let refusal = match hello.body {
-        Some(pb::client_frame::Body::Hello(h)) if h.protocol_version == PROTOCOL_VERSION => None,
+        Some(pb::client_frame::Body::Hello(h)) if h.protocol_version == PROTOCOL_VERSION => {
+            match config.secret.as_deref() {
+                Some(want) if !same_secret(&h.secret, want) => Some(if h.secret.is_empty() {
+                    "this RTI requires a shared secret in Hello (CB3A_RTI_SECRET)".to_string()
+                } else {
+                    "wrong shared secret".to_string()
+                }),
+                _ => None,
+            }
+        }
         Some(pb::client_frame::Body::Hello(h)) => Some(format!(
             "protocol version {} not supported (server speaks {PROTOCOL_VERSION})",
             h.protocol_version

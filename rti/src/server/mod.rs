@@ -35,6 +35,9 @@ pub struct ServerConfig {
     pub name: String,
     /// Resource bounds.
     pub limits: ServerLimits,
+    /// The shared secret federates must present in `Hello`. Required to listen on any
+    /// address but loopback.
+    pub secret: Option<String>,
 }
 
 impl Default for ServerConfig {
@@ -42,6 +45,7 @@ impl Default for ServerConfig {
         ServerConfig {
             name: format!("cb3a-rti {}", env!("CARGO_PKG_VERSION")),
             limits: ServerLimits::default(),
+            secret: None,
         }
     }
 }
@@ -61,12 +65,15 @@ pub async fn serve(listener: TcpListener, config: ServerConfig) -> Result<(), Rt
 
 /// Serves `rti` on `listener`: TCP federates join the same federations as the
 /// in-process federates of `rti`. One server per RTI. Returns only when the listening
-/// socket itself fails; running out of file descriptors is waited out.
+/// socket itself fails; running out of file descriptors is waited out. Refuses a
+/// listener beyond loopback without [`ServerConfig::secret`].
 pub async fn serve_rti(
     listener: TcpListener,
     config: ServerConfig,
     rti: InProcessRti,
 ) -> Result<(), RtiError> {
+    let local = listener.local_addr().map_err(|e| RtiError::ConnectionFailed { reason: e.to_string() })?;
+    crate::secret::check_listen(local, config.secret.as_deref())?;
     let wake = rti
         .attach_server()
         .ok_or_else(|| RtiError::RTIinternalError("this in-process RTI is already served over TCP".into()))?;
@@ -305,6 +312,7 @@ pub fn spawn_server_for(
     std_listener.set_nonblocking(true).map_err(|e| RtiError::ConnectionFailed { reason: e.to_string() })?;
     let local =
         std_listener.local_addr().map_err(|e| RtiError::ConnectionFailed { reason: e.to_string() })?;
+    crate::secret::check_listen(local, config.secret.as_deref())?;
     let rt = tokio::runtime::Builder::new_current_thread()
         .enable_all()
         .build()

@@ -113,7 +113,11 @@ mod tests {
     fn frames_split_anywhere_reassemble() {
         let mut bytes = Vec::new();
         for i in 0..5u32 {
-            let hello = pb::Hello { protocol_version: i, client_name: "x".repeat(i as usize * 50) };
+            let hello = pb::Hello {
+                protocol_version: i,
+                client_name: "x".repeat(i as usize * 50),
+                secret: String::new(),
+            };
             encode_frame(&hello, &mut bytes);
         }
         for cut in [1, 2, 3, 7, 100] {
@@ -165,7 +169,11 @@ mod documented_bytes {
         use pb::client_frame::Body;
         let hello = pb::ClientFrame {
             id: 0,
-            body: Some(Body::Hello(pb::Hello { protocol_version: 1, client_name: "py".into() })),
+            body: Some(Body::Hello(pb::Hello {
+                protocol_version: 1,
+                client_name: "py".into(),
+                secret: String::new(),
+            })),
         };
         let join = pb::ClientFrame {
             id: 1,

@@ -252,7 +252,14 @@ pub fn create(ep: &Endpoint, name: &str, options: FederationOptions) {
     let backing = match ep {
         Endpoint::InProcess(_) => Some(ep.clone()),
         Endpoint::Tcp(addr) => {
-            BACKING.lock().unwrap().iter().find(|(a, _)| a == addr).map(|(_, rti)| Endpoint::in_process(rti))
+            // The newest entry: a port can be reused by a later server once one has stopped.
+            BACKING
+                .lock()
+                .unwrap()
+                .iter()
+                .rev()
+                .find(|(a, _)| a == addr)
+                .map(|(_, rti)| Endpoint::in_process(rti))
         }
     };
     match backing {

@@ -26,9 +26,17 @@ impl Raw {
     }
 
     pub fn hello(&mut self, version: u32) {
+        self.hello_with_secret(version, "");
+    }
+
+    pub fn hello_with_secret(&mut self, version: u32, secret: &str) {
         self.send(
             0,
-            pb::client_frame::Body::Hello(pb::Hello { protocol_version: version, client_name: "raw".into() }),
+            pb::client_frame::Body::Hello(pb::Hello {
+                protocol_version: version,
+                client_name: "raw".into(),
+                secret: secret.into(),
+            }),
         );
     }
 

@@ -1,0 +1,109 @@
+//! The shared secret from the command line: `cb3a rti` will not listen beyond loopback
+//! without one, and `cb3a federate` presents the one given by `--secret` or
+//! `CB3A_RTI_SECRET`.
+#![allow(clippy::unwrap_used)]
+
+use std::io::{BufRead, BufReader};
+use std::process::{Child, Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+const BIN: &str = env!("CARGO_BIN_EXE_cb3a");
+const MISSION: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/federations/geosurv2/mission.toml");
+const SECRET: &str = "s3cret-for-tests";
+
+/// Kills the child when the test ends, passed or not.
+struct Guard(Child);
+
+impl Drop for Guard {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+fn cb3a(args: &[&str]) -> Command {
+    let mut c = Command::new(BIN);
+    c.args(args).env_remove(cb3a_rti::SECRET_ENV);
+    c
+}
+
+/// Runs to the end, within `limit`.
+fn finish(mut c: Command, limit: Duration) -> Output {
+    let child = c.stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+    let pid = child.id();
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let _ = tx.send(child.wait_with_output());
+    });
+    match rx.recv_timeout(limit) {
+        Ok(out) => out.unwrap(),
+        Err(_) => {
+            let _ = Command::new("kill").arg(pid.to_string()).status();
+            panic!("`cb3a` did not finish within {limit:?}");
+        }
+    }
+}
+
+fn start_rti(secret: &str) -> (Guard, String) {
+    let mut rti = Guard(
+        cb3a(&["rti", "--listen", "127.0.0.1:0", "--secret", secret])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap(),
+    );
+    let mut first = String::new();
+    BufReader::new(rti.0.stdout.take().unwrap()).read_line(&mut first).unwrap();
+    let addr = first.trim().rsplit(' ').next().unwrap().to_string();
+    assert!(addr.starts_with("tcp://127.0.0.1:"), "unexpected first line {first:?}");
+    (rti, addr)
+}
+
+#[test]
+fn the_rti_refuses_to_listen_beyond_loopback_without_a_secret() {
+    let out = finish(cb3a(&["rti", "--listen", "0.0.0.0:0"]), Duration::from_secs(30));
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("without a shared secret"), "{err}");
+}
+
+#[test]
+fn a_federate_without_the_secret_is_refused_and_one_with_it_joins() {
+    let (_rti, addr) = start_rti(SECRET);
+    let federate = |secret: Option<(&str, bool)>| {
+        let mut c = cb3a(&["federate", "gps", "--scenario", MISSION, "--rti", &addr]);
+        match secret {
+            Some((s, true)) => {
+                c.args(["--secret", s]);
+            }
+            Some((s, false)) => {
+                c.env(cb3a_rti::SECRET_ENV, s);
+            }
+            None => {}
+        }
+        c
+    };
+    for (secret, want) in [
+        (None, "requires a shared secret"),
+        (Some(("wrong", true)), "wrong shared secret"),
+        (Some(("wrong", false)), "wrong shared secret"),
+    ] {
+        let out = finish(federate(secret), Duration::from_secs(30));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success() && err.contains(want), "{secret:?}: {err}");
+    }
+    // With the secret (from the environment) the federate joins and waits for the others.
+    let _gps =
+        Guard(federate(Some((SECRET, false))).stdout(Stdio::null()).stderr(Stdio::null()).spawn().unwrap());
+    cb3a_rti::set_client_secret(SECRET);
+    let mut amb = cb3a_rti::RtiAmbassador::connect_str(&addr).unwrap();
+    let deadline = Instant::now() + Duration::from_secs(30);
+    loop {
+        let joined = amb.list_federation_executions().unwrap().iter().map(|f| f.federate_count).sum::<u32>();
+        if joined >= 1 {
+            break;
+        }
+        assert!(Instant::now() < deadline, "the federate with the secret never joined");
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
