@@ -90,6 +90,8 @@ pub enum ProtocolError {
     },
     #[error("acknowledgement for dispatch {dispatch} which is not outstanding on this connection")]
     BadAck { dispatch: i32 },
+    #[error("reply (class 11) to dispatch {dispatch}, which is no query this connection was asked")]
+    BadReply { dispatch: i32 },
 }
 
 /// Errors seen by a client module.
@@ -115,6 +117,10 @@ pub enum IpcError {
     UndefinedMessage(String),
     #[error("message {name:?} is already defined with format {existing:?}, not {requested:?}")]
     Redefined { name: String, existing: String, requested: String },
+    #[error("message {name:?} is fixed-length {expected} bytes, not {found}")]
+    FixedLength { name: String, expected: usize, found: usize },
+    #[error("no answer to query {name:?} within {after:?}")]
+    QueryTimeout { name: String, after: std::time::Duration },
     #[error("central does not know message {0:?}")]
     UnknownToCentral(String),
     #[error("central sent something this client cannot interpret: {0}")]

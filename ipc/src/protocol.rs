@@ -23,6 +23,10 @@ pub mod names {
     /// The variable the watch message reports; limitPending names it without the prefix.
     pub const BROADCAST_VAR: &str = "X_IPC_BROADCAST_MSG_VAR";
     pub const CLOSE: &str = "x_ipc_CloseMsg";
+    /// Who handles a message (`IPC_numHandlers`, and direct mode's peer list).
+    pub const DIRECT_MSG_QUERY: &str = "x_ipc_directMsgQuery";
+    /// `IPC_setCapacity`: `{int capacity, string module}`.
+    pub const REGISTER_RESOURCE: &str = "x_ipc_registerResourceMsg";
 }
 
 /// Message classes as carried in registerMessage and msgInfo replies.
@@ -128,7 +132,25 @@ pub const BUILTINS: &[Builtin] = &[
         res_format: None,
     },
     Builtin { name: names::CLOSE, id: 153, class: CLASS_INFORM, msg_format: None, res_format: None },
+    Builtin {
+        name: names::DIRECT_MSG_QUERY,
+        id: 147,
+        class: CLASS_QUERY,
+        msg_format: Some("string"),
+        res_format: Some(DIRECT_INFO_FORMAT),
+    },
+    Builtin {
+        name: names::REGISTER_RESOURCE,
+        id: 199,
+        class: CLASS_INFORM,
+        msg_format: Some("{int, string}"),
+        res_format: None,
+    },
 ];
+
+/// directMsgQuery's answer: `{count, <{handler id, read fd, write fd, port, host, module}:1>}`.
+/// Routed mode reports fds 0 and port -1; a message without handlers gets an empty body.
+pub const DIRECT_INFO_FORMAT: &str = "{int, <{int, int, int, int, string, string}:1>}";
 
 /// First id central hands to user messages. Above every built-in id, so the two never collide.
 pub const FIRST_USER_MSG_ID: i32 = 200;

@@ -1,12 +1,12 @@
 //! Central's state machine. Bytes in, bytes out: no sockets and no clock, so every test
 //! (including the replay of the real capture) drives it directly in memory.
 
-use std::collections::{HashMap, HashSet};
+use std::collections::{HashMap, HashSet, VecDeque};
 use std::sync::Arc;
 
 use tracing::{debug, warn};
 
-use super::dispatch::{DispatchPool, ModuleQueue, Pending};
+use super::dispatch::{DispatchPool, InFlight, ModuleQueue, Pending};
 use crate::error::{MarshalError, ProtocolError};
 use crate::format::{Format, serialize_formatter};
 use crate::protocol::{self, BUILTINS, CLASS_BROADCAST, CLASS_INFO, names};
@@ -41,6 +41,8 @@ struct MsgDef {
 struct Conn {
     decoder: FrameDecoder,
     module: Option<String>,
+    /// Host name the module reported in newModuleConnect (directMsgQuery reports it).
+    host: String,
     /// message name -> handler id the module asked deliveries to carry as intent
     handlers: HashMap<Arc<str>, i32>,
     /// messages whose name was already sent to this module as class data
@@ -58,6 +60,10 @@ pub struct CentralCore {
     conns: HashMap<ConnId, Conn>,
     next_conn: ConnId,
     pool: DispatchPool,
+    /// Queries delivered to a responder and not yet answered, by dispatch id.
+    in_flight: HashMap<i32, InFlight>,
+    /// Queries for messages nobody handles yet: delivered when a handler registers.
+    unanswered: HashMap<Arc<str>, VecDeque<Pending>>,
     /// `X_IPC_BROADCAST_MSG_VAR`: broadcast messages that have at least one handler.
     broadcast_names: Vec<String>,
     broadcast_capacity: usize,
@@ -69,6 +75,8 @@ pub struct CentralCore {
     fmt_limit: Format,
     fmt_register: Format,
     fmt_int: Format,
+    fmt_string: Format,
+    fmt_resource: Format,
 }
 
 impl Default for CentralCore {
@@ -92,6 +100,8 @@ impl CentralCore {
             conns: HashMap::new(),
             next_conn: 1,
             pool: DispatchPool::default(),
+            in_flight: HashMap::new(),
+            unanswered: HashMap::new(),
             broadcast_names: Vec::new(),
             broadcast_capacity: 0,
             max_section,
@@ -102,6 +112,8 @@ impl CentralCore {
             fmt_limit: bf("{string, string, int}"),
             fmt_register: bf("{string, int, string, string}"),
             fmt_int: bf("int"),
+            fmt_string: bf("string"),
+            fmt_resource: bf("{int, string}"),
         };
         for b in BUILTINS {
             let name: Arc<str> = b.name.into();
@@ -129,6 +141,7 @@ impl CentralCore {
             Conn {
                 decoder: FrameDecoder::new(self.max_section),
                 module: None,
+                host: String::new(),
                 handlers: HashMap::new(),
                 named: HashSet::new(),
                 limits: HashMap::new(),
@@ -186,12 +199,25 @@ impl CentralCore {
 
     fn remove_conn(&mut self, conn: ConnId, out: &mut Vec<Output>) {
         let Some(c) = self.conns.remove(&conn) else { return };
-        if let Some(d) = c.queue.outstanding {
+        for d in c.queue.outstanding {
+            self.in_flight.remove(&d);
             self.pool.release(d);
         }
         for p in c.queue.waiting {
             self.pool.release(p.dispatch);
         }
+        // Queries this module asked that nobody took yet can never be answered to it.
+        let pool = &mut self.pool;
+        for q in self.unanswered.values_mut() {
+            q.retain(|p| {
+                let keep = p.reply_to.is_none_or(|(asker, _)| asker != conn);
+                if !keep {
+                    pool.release(p.dispatch);
+                }
+                keep
+            });
+        }
+        self.unanswered.retain(|_, q| !q.is_empty());
         self.refresh_broadcast_var(out);
     }
 
@@ -201,22 +227,32 @@ impl CentralCore {
         if cls == class::SUCCESS {
             return self.ack(conn, h.dispatch_ref, out);
         }
+        if cls == class::REPLY {
+            return self.forward_reply(conn, f, out);
+        }
         let Some(name) = self.by_id.get(&h.intent).cloned() else {
             return Err(ProtocolError::UnknownMessageId { intent: h.intent, class: cls });
         };
         let order = prim_body_order(f);
         let d = self.pool.alloc();
         let r = match (cls, &*name) {
-            (class::QUERY, _) => self.query(conn, &name, f, order, out),
+            (class::QUERY, _) if Self::is_builtin(&name) => self.query(conn, &name, f, order, out),
+            (class::QUERY, _) => {
+                self.pool.release(d);
+                return self.route_query(conn, &name, f, out);
+            }
             (class::INFORM, names::REGISTER_HANDLER) => self.register_handler(conn, &f.msg_data, order, out),
             (class::INFORM, names::LIMIT_PENDING) => self.limit_pending(conn, &f.msg_data, order),
             (class::INFORM, names::REGISTER_MESSAGE) => self.register_message(&f.msg_data, order),
+            (class::INFORM, names::REGISTER_RESOURCE) => {
+                self.register_resource(conn, &f.msg_data, order, out)
+            }
             (class::INFORM, names::CLOSE) => {
                 self.remove_conn(conn, out);
                 out.push(Output::Close { conn, error: None });
                 Ok(())
             }
-            (class::BROADCAST, _) if !protocol::BUILTINS.iter().any(|b| *b.name == *name) => {
+            (class::BROADCAST, _) if !Self::is_builtin(&name) => {
                 // Deliveries take their own dispatch ids; this one only stands for the
                 // handling of the publish itself.
                 self.pool.release(d);
@@ -298,6 +334,9 @@ impl CentralCore {
                     if let Some(Value::String(m)) = fs.first() {
                         c.module = Some(m.clone());
                     }
+                    if let Some(Value::String(h)) = fs.get(1) {
+                        c.host = h.clone();
+                    }
                     debug!(conn, module = ?c.module, host = ?fs.get(1), "module connected");
                 }
                 let (major, minor) = protocol::VERSION;
@@ -315,6 +354,13 @@ impl CentralCore {
             }
             // Routed pub/sub needs no module count: every module may go as soon as it asks.
             names::WAIT => Some(Value::Int(1)),
+            names::DIRECT_MSG_QUERY => {
+                let Value::String(asked) = self.decode(name, &self.fmt_string, f, order)? else {
+                    return Err(self.mismatch(name, f, "string"));
+                };
+                // No handlers: the real central answers with an empty body.
+                self.handlers_of(&asked)
+            }
             _ => return Err(ProtocolError::UnsupportedClass { class: class::QUERY, name: name.to_string() }),
         };
         if let Some(v) = value {
@@ -384,7 +430,12 @@ impl CentralCore {
             self.publish_broadcast_var(out);
         }
         if let Some(c) = self.conns.get_mut(&conn) {
-            c.handlers.insert(msg, hid);
+            c.handlers.insert(msg.clone(), hid);
+        }
+        // Queries that waited for a handler of this message go to the new one.
+        for mut p in self.unanswered.remove(&msg).unwrap_or_default() {
+            p.handler_id = hid;
+            self.deliver(conn, p, out);
         }
         Ok(())
     }
@@ -492,7 +543,11 @@ impl CentralCore {
             self.pool.release(p.dispatch);
             return;
         };
-        if c.queue.outstanding.is_some() {
+        // A module's first delivery of a message carries the name and goes alone: the C
+        // library resolves the handler while handling it, and a second delivery handled
+        // meanwhile (capacity > 1) fails its "Sanity Check". The real central waits too.
+        let named = c.named.contains(&p.name);
+        if !c.queue.waiting.is_empty() || !c.queue.can_send(named) {
             let limit = c
                 .limits
                 .get(&*p.name)
@@ -503,8 +558,21 @@ impl CentralCore {
             }
             return;
         }
-        c.queue.outstanding = Some(p.dispatch);
+        self.send_now(conn, p, out);
+    }
+
+    /// Sends `p` to `conn` (room was checked) and marks it outstanding.
+    fn send_now(&mut self, conn: ConnId, p: Pending, out: &mut Vec<Output>) {
+        let Some(c) = self.conns.get_mut(&conn) else {
+            self.pool.release(p.dispatch);
+            return;
+        };
+        c.queue.outstanding.push(p.dispatch);
+        if let Some((asker, asker_ref)) = p.reply_to {
+            self.in_flight.insert(p.dispatch, InFlight { asker, asker_ref, responder: conn });
+        }
         let first = c.named.insert(p.name.clone());
+        c.queue.alone = first;
         let mut class_data = Vec::new();
         if first {
             // Class data is the message name, sent the first time a module gets it.
@@ -525,15 +593,11 @@ impl CentralCore {
 
     fn ack(&mut self, conn: ConnId, dispatch: i32, out: &mut Vec<Output>) -> Result<(), ProtocolError> {
         let Some(c) = self.conns.get_mut(&conn) else { return Ok(()) };
-        if c.queue.outstanding != Some(dispatch) {
+        if self.in_flight.contains_key(&dispatch) || !c.queue.complete(dispatch) {
             return Err(ProtocolError::BadAck { dispatch });
         }
-        c.queue.outstanding = None;
-        let next = c.queue.waiting.pop_front();
         self.pool.release(dispatch);
-        if let Some(p) = next {
-            self.deliver(conn, p, out);
-        }
+        self.pump(conn, out);
         Ok(())
     }
 
@@ -574,11 +638,15 @@ impl CentralCore {
                 handler_id: hid,
                 class_id,
                 body: body.clone(),
+                reply_to: None,
             };
             self.deliver(conn, p, out);
         }
     }
 }
+
+#[path = "queries.rs"]
+mod queries;
 
 #[cfg(test)]
 #[path = "core_tests.rs"]

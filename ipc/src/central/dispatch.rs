@@ -35,17 +35,61 @@ pub struct Pending {
     pub handler_id: i32,
     pub class_id: ClassId,
     pub body: std::sync::Arc<[u8]>,
+    /// For a query: the asking connection and the msgRef its reply must carry.
+    pub reply_to: Option<(u64, i32)>,
 }
 
-/// One module's queue: central sends a module one message at a time and waits for its
-/// SuccessClass acknowledgement before sending the next (`IPC_setCapacity` default 1).
-#[derive(Debug, Default)]
+/// A query delivered to a responder, waiting for its class-11 reply.
+#[derive(Debug, Clone, Copy)]
+pub struct InFlight {
+    pub asker: u64,
+    pub asker_ref: i32,
+    pub responder: u64,
+}
+
+/// One module's queue: central sends a module at most `capacity` messages at a time and
+/// waits for a SuccessClass acknowledgement (or, for a query, the reply) of one before
+/// sending the next. The capacity is 1 unless the module called `IPC_setCapacity`.
+#[derive(Debug)]
 pub struct ModuleQueue {
-    pub outstanding: Option<i32>,
+    pub outstanding: Vec<i32>,
     pub waiting: VecDeque<Pending>,
+    pub capacity: usize,
+    /// The outstanding message is a first delivery (it names its message): nothing else
+    /// goes to the module until it is handled.
+    pub alone: bool,
+}
+
+impl Default for ModuleQueue {
+    fn default() -> Self {
+        ModuleQueue { outstanding: Vec::new(), waiting: VecDeque::new(), capacity: 1, alone: false }
+    }
 }
 
 impl ModuleQueue {
+    /// True when a message may go to the module now; `named` = the module already knows
+    /// the message's name (otherwise the delivery must be the only one outstanding).
+    pub fn can_send(&self, named: bool) -> bool {
+        if self.alone {
+            return false;
+        }
+        if named { self.outstanding.len() < self.capacity } else { self.outstanding.is_empty() }
+    }
+
+    /// Marks `dispatch` handled; false if it was not outstanding.
+    pub fn complete(&mut self, dispatch: i32) -> bool {
+        match self.outstanding.iter().position(|d| *d == dispatch) {
+            Some(i) => {
+                self.outstanding.swap_remove(i);
+                if self.outstanding.is_empty() {
+                    self.alone = false;
+                }
+                true
+            }
+            None => false,
+        }
+    }
+
     /// Queues `p`; if `limit` is set and more than `limit` messages of that name would be
     /// waiting, the oldest one is dropped (`IPC_setMsgQueueLength`/limitPending) and its
     /// dispatch id returned for release.
@@ -85,6 +129,7 @@ mod tests {
             handler_id: 1,
             class_id: ClassId::little(15),
             body: Vec::new().into(),
+            reply_to: None,
         };
         let mut q = ModuleQueue::default();
         assert_eq!(q.enqueue(mk(1, "A"), Some(1)), None);

@@ -27,8 +27,17 @@ impl Module {
     }
 
     pub(super) fn write_frame(&mut self, h: &Header, body: &[u8]) -> Result<(), IpcError> {
+        self.write_frame_with_class(h, &[], body)
+    }
+
+    pub(super) fn write_frame_with_class(
+        &mut self,
+        h: &Header,
+        class_data: &[u8],
+        body: &[u8],
+    ) -> Result<(), IpcError> {
         self.write_buf.clear();
-        encode_parts(h, &[], body, &mut self.write_buf);
+        encode_parts(h, class_data, body, &mut self.write_buf);
         let mut at = 0;
         while at < self.write_buf.len() {
             match self.stream.write(self.write_buf.get(at..).unwrap_or_default()) {

@@ -4,6 +4,7 @@
 //! in the private `io` module.
 
 mod io;
+mod queries;
 
 use std::collections::{HashMap, VecDeque};
 use std::net::{Shutdown, TcpStream, ToSocketAddrs};
@@ -56,6 +57,8 @@ pub struct Message {
     pub data: Vec<u8>,
     pub byte_order: ByteOrder,
     format: Option<std::sync::Arc<Format>>,
+    /// A query's dispatch id: answer it with [`Module::respond`].
+    query: Option<i32>,
 }
 
 impl Message {
@@ -63,6 +66,11 @@ impl Message {
     pub fn value(&self) -> Result<Value, IpcError> {
         let f = self.format.as_ref().ok_or_else(|| IpcError::UndefinedMessage(self.name.clone()))?;
         Ok(unmarshal(f, &self.data, self.byte_order)?)
+    }
+
+    /// True if the sender waits for an answer ([`Module::respond`]).
+    pub fn is_query(&self) -> bool {
+        self.query.is_some()
     }
 }
 
@@ -98,6 +106,9 @@ pub struct Module {
     msg_ref: i32,
     ids: HashMap<String, i32>,
     defined: HashMap<String, (String, std::sync::Arc<Format>)>,
+    /// Messages whose transport is not the VARCONTENT envelope (fixed-length ones), with
+    /// their byte length: their data travels as raw bytes.
+    fixed: HashMap<String, usize>,
     formats: FormatRegistry,
     subs: HashMap<i32, Subscription>,
     next_handler: i32,
@@ -151,6 +162,7 @@ impl Module {
             msg_ref: 0,
             ids: HashMap::new(),
             defined: HashMap::new(),
+            fixed: HashMap::new(),
             formats: FormatRegistry::new(),
             subs: HashMap::new(),
             next_handler: 0,
@@ -327,6 +339,13 @@ impl Module {
     /// `IPC_publish(name, len, bytes)`: `data` is already marshalled (little-endian, as
     /// the header will say); it is wrapped in the VARCONTENT envelope.
     pub fn publish_raw(&mut self, name: &str, data: &[u8]) -> Result<(), IpcError> {
+        if let Some(&len) = self.fixed.get(name) {
+            if data.len() != len {
+                return Err(IpcError::FixedLength { name: name.into(), expected: len, found: data.len() });
+            }
+            let id = self.msg_id(name, "")?;
+            return self.send(id, class::BROADCAST, data);
+        }
         let mut body = vec![0u8; 8];
         body.extend_from_slice(data);
         self.publish_envelope(name, body)
@@ -400,7 +419,8 @@ impl Module {
     }
 
     fn handle_delivery(&mut self, f: Frame) -> Result<bool, IpcError> {
-        if f.header.class_id.class != class::BROADCAST {
+        let cls = f.header.class_id.class;
+        if cls != class::BROADCAST && cls != class::QUERY {
             return Err(IpcError::Unexpected(format!(
                 "frame of class {} intent {} outside a query",
                 f.header.class_id.class, f.header.intent
@@ -421,13 +441,18 @@ impl Module {
             }
         }
         let order = f.header.class_id.data_order;
-        let data =
-            if msg == names::WATCH_BROADCAST { f.msg_data } else { unwrap_varcontent(f.msg_data, order)? };
+        let data = if msg == names::WATCH_BROADCAST || self.fixed.contains_key(&msg) {
+            f.msg_data
+        } else {
+            unwrap_varcontent(f.msg_data, order)?
+        };
+        let query = (cls == class::QUERY).then_some(dispatch);
         let message = Message {
             format: self.defined.get(&msg).map(|(_, f)| f.clone()),
             name: msg,
             data,
             byte_order: order,
+            query,
         };
         // The watch message is central's bookkeeping, handled but not counted as one of
         // the user's messages.
@@ -446,7 +471,10 @@ impl Module {
             }
             None => false,
         };
-        self.ack(dispatch)?;
+        // A query is acknowledged by its reply (Module::respond).
+        if query.is_none() {
+            self.ack(dispatch)?;
+        }
         Ok(user)
     }
 
@@ -479,7 +507,9 @@ impl Module {
         let head = protocol::builtin_format("{int, string, int}");
         match reply.msg_data.first() {
             Some(b'Z') => {
-                let (v, _) = unmarshal_prefix(&head, reply.msg_data.get(1..).unwrap_or_default(), order)?;
+                let rest = reply.msg_data.get(1..).unwrap_or_default();
+                let (v, used) = unmarshal_prefix(&head, rest, order)?;
+                self.learn_transport(name, rest.get(used..).unwrap_or_default(), order);
                 match v {
                     Value::Struct(fs) => match fs.first() {
                         Some(Value::Int(id)) => {

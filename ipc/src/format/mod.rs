@@ -13,7 +13,7 @@ use std::collections::HashMap;
 use std::fmt;
 
 pub use parse::parse_format;
-pub use serial::serialize_formatter;
+pub use serial::{deserialize_formatter, serialize_formatter};
 
 use crate::error::FormatError;
 

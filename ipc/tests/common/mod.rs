@@ -103,3 +103,4 @@ impl RawClient {
         }
     }
 }
+pub mod cmu;

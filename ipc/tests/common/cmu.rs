@@ -1,0 +1,204 @@
+//! The real CMU IPC 3.9.1 in tests: C modules from `ipc/tests/c/modules.c` compiled with
+//! `cc` against `$CB3A_SHARED/cmu-ipc` (libipc.a, ipc.h), and the real `central` binary.
+//! Without `CB3A_SHARED` or `cc` a test prints a notice and passes, except under
+//! `CI=true`, where a missing fixture or tool is a failure.
+#![allow(dead_code, clippy::unwrap_used, clippy::expect_used)]
+
+use std::io::{BufRead, BufReader, Read};
+use std::path::{Path, PathBuf};
+use std::process::{Child, ChildStdout, Command, Stdio};
+use std::sync::OnceLock;
+use std::time::{Duration, Instant};
+
+/// `$CB3A_SHARED/cmu-ipc`, or `None` (after a notice; a failure under CI).
+pub fn cmu_dir(test: &str) -> Option<PathBuf> {
+    let Ok(shared) = std::env::var("CB3A_SHARED") else {
+        missing(test, "CB3A_SHARED is not set (scripts/test.sh sets it to ../shared)");
+        return None;
+    };
+    let p = PathBuf::from(shared);
+    let p = if p.is_absolute() { p } else { Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(p) };
+    let dir = p.join("cmu-ipc");
+    if !dir.join("lib/libipc.a").is_file() || !dir.join("bin/central").is_file() {
+        missing(test, &format!("{} has no lib/libipc.a or bin/central", dir.display()));
+        return None;
+    }
+    Some(dir)
+}
+
+fn missing(test: &str, what: &str) {
+    if std::env::var("CI").is_ok_and(|v| v == "true") {
+        panic!("{test}: {what}; under CI=true the real CMU IPC tests must run");
+    }
+    println!("{test}: {what}; skipping");
+}
+
+/// The compiled C test modules (built once per test binary).
+pub fn c_modules(test: &str) -> Option<PathBuf> {
+    let dir = cmu_dir(test)?;
+    static BUILT: OnceLock<Result<PathBuf, String>> = OnceLock::new();
+    let built = BUILT.get_or_init(|| {
+        let out =
+            PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("cmu-modules-{}", std::process::id()));
+        let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/c/modules.c");
+        let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
+        let r = Command::new(&cc)
+            .arg("-Wall")
+            .arg("-I")
+            .arg(dir.join("include"))
+            .arg(&src)
+            .arg(dir.join("lib/libipc.a"))
+            .arg("-o")
+            .arg(&out)
+            .output();
+        match r {
+            Ok(o) if o.status.success() => Ok(out),
+            Ok(o) => Err(format!("{cc} failed on {}: {}", src.display(), String::from_utf8_lossy(&o.stderr))),
+            Err(e) => Err(format!("cannot run {cc}: {e}")),
+        }
+    });
+    match built {
+        Ok(p) => Some(p.clone()),
+        Err(e) if e.starts_with("cannot run") => {
+            missing(test, e);
+            None
+        }
+        Err(e) => panic!("{test}: {e}"),
+    }
+}
+
+/// A free loopback port (bound and released; good enough for a test's own central).
+pub fn free_port() -> u16 {
+    std::net::TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port()
+}
+
+/// True once some socket listens on loopback or any address at `port` (/proc/net/tcp).
+fn listening(port: u16) -> bool {
+    let Ok(table) = std::fs::read_to_string("/proc/net/tcp") else { return false };
+    let want = format!(":{port:04X}");
+    table.lines().skip(1).any(|l| {
+        let f: Vec<&str> = l.split_whitespace().collect();
+        f.len() > 3 && f[1].ends_with(&want) && f[3] == "0A"
+    })
+}
+
+/// The real `central`, killed on drop.
+pub struct RealCentral {
+    child: Child,
+    pub addr: String,
+}
+
+impl RealCentral {
+    pub fn start(dir: &Path) -> RealCentral {
+        Self::start_with(dir, &[])
+    }
+
+    /// Extra flags, e.g. `-c` for direct mode.
+    pub fn start_with(dir: &Path, flags: &[&str]) -> RealCentral {
+        let port = free_port();
+        let child = Command::new(dir.join("bin/central"))
+            .arg(format!("-p{port}"))
+            .args(["-u", "-s", "-lx"])
+            .args(flags)
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("start the real central");
+        let addr = format!("127.0.0.1:{port}");
+        let t = Instant::now();
+        // Watch for the listening socket instead of connecting: a probe connection that
+        // closes at once makes the real central drop the next module's connection.
+        while !listening(port) {
+            assert!(t.elapsed() < Duration::from_secs(10), "real central did not listen on {addr}");
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        RealCentral { child, addr }
+    }
+
+    /// The central's process id (for CPU accounting).
+    pub fn pid(&self) -> u32 {
+        self.child.id()
+    }
+}
+
+impl Drop for RealCentral {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// One running C module role; its stdout is read line by line.
+pub struct Role {
+    name: String,
+    child: Child,
+    out: BufReader<ChildStdout>,
+    seen: String,
+}
+
+/// Starts a C module role against `central` (`host:port`).
+pub fn spawn_role(modules: &Path, central: &str, args: &[&str]) -> Role {
+    let mut child = Command::new(modules)
+        .args(args)
+        .env("CENTRALHOST", central)
+        .env("MODULES_TIMEOUT", "20")
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run the C test modules");
+    let out = BufReader::new(child.stdout.take().unwrap());
+    Role { name: args.join(" "), child, out, seen: String::new() }
+}
+
+impl Role {
+    /// Reads stdout until the line `line` (e.g. "subscribed"): the module is then ready.
+    pub fn wait_line(&mut self, line: &str) {
+        loop {
+            let mut l = String::new();
+            if self.out.read_line(&mut l).unwrap() == 0 {
+                let err = self.stderr();
+                panic!(
+                    "C module {} ended before printing {line:?}; printed:\n{}\nstderr:\n{err}",
+                    self.name, self.seen
+                );
+            }
+            self.seen.push_str(&l);
+            if l.trim_end() == line {
+                return;
+            }
+        }
+    }
+
+    fn stderr(&mut self) -> String {
+        let mut e = String::new();
+        if let Some(mut s) = self.child.stderr.take() {
+            let _ = s.read_to_string(&mut e);
+        }
+        e
+    }
+
+    /// Waits for the role to end; returns all it printed. Panics unless it exited 0.
+    pub fn finish(mut self) -> String {
+        let mut rest = String::new();
+        self.out.read_to_string(&mut rest).unwrap();
+        self.seen.push_str(&rest);
+        let status = self.child.wait().unwrap();
+        let err = self.stderr();
+        assert!(
+            status.success(),
+            "C module {} exited {status}\nstdout:\n{}\nstderr:\n{err}",
+            self.name,
+            self.seen
+        );
+        std::mem::take(&mut self.seen)
+    }
+}
+
+impl Drop for Role {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}

@@ -1,0 +1,201 @@
+//! Our Rust client beside real C modules (tests/c/modules.c), through the REAL CMU IPC
+//! 3.9.1 `central` binary and through ours, scenario by scenario: publish/subscribe,
+//! `IPC_numHandlers`, query/response both ways, fixed-length messages and enums.
+#![allow(clippy::unwrap_used)]
+
+mod common;
+
+use std::time::{Duration, Instant};
+
+use cb3a_ipc::{Module, Value};
+use common::cmu::{RealCentral, c_modules, spawn_role};
+
+/// Where a scenario runs: a central's address and the C modules.
+struct Central {
+    addr: String,
+    modules: std::path::PathBuf,
+}
+
+/// Runs `scenario` through the real central (`real`) or a private one of ours.
+fn through(real: bool, test: &str, scenario: fn(&Central)) {
+    let Some(modules) = c_modules(test) else { return };
+    let Some(dir) = common::cmu::cmu_dir(test) else { return };
+    if real {
+        let c = RealCentral::start(&dir);
+        scenario(&Central { addr: c.addr.clone(), modules });
+    } else {
+        let c = common::private_central();
+        scenario(&Central { addr: c.addr().to_string(), modules });
+    }
+}
+
+fn listen_for(m: &mut Module, what: &str) -> cb3a_ipc::Message {
+    let t = Instant::now();
+    loop {
+        if let Some(msg) = m.take_message() {
+            return msg;
+        }
+        assert!(t.elapsed() < Duration::from_secs(10), "no {what} within 10 s");
+        let _ = m.listen(Duration::from_millis(100)).unwrap();
+    }
+}
+
+fn rust_modules_publish_and_subscribe(central: &Central) {
+    let fmt = "{int, [double:3], string, <int:1>}";
+    let mut sink = Module::connect("rust_sink", &central.addr).unwrap();
+    sink.define_msg("cb3aTestTrack", fmt).unwrap();
+    sink.subscribe_queued("cb3aTestTrack").unwrap();
+    let mut source = Module::connect("rust_source", &central.addr).unwrap();
+    source.define_msg("cb3aTestTrack", fmt).unwrap();
+    let t = Instant::now();
+    while source.num_handlers("cb3aTestTrack").unwrap() == 0 {
+        assert!(t.elapsed() < Duration::from_secs(10), "real central never reported the handler");
+        source.listen(Duration::from_millis(20)).unwrap();
+    }
+    let v = Value::Struct(vec![
+        Value::Int(2),
+        Value::Array(vec![Value::Double(1.5), Value::Double(-2.0), Value::Double(3.25)]),
+        Value::String("leg 2".into()),
+        Value::Array(vec![Value::Int(7), Value::Int(8)]),
+    ]);
+    source.publish("cb3aTestTrack", &v).unwrap();
+    let got = listen_for(&mut sink, "track");
+    assert_eq!(got.value().unwrap(), v);
+    source.disconnect().unwrap();
+    sink.disconnect().unwrap();
+}
+
+fn num_handlers_counts_subscribers(central: &Central) {
+    let modules = &central.modules;
+    let mut m = Module::connect("rust_counter", &central.addr).unwrap();
+    assert_eq!(m.num_handlers("cb3aTestInt").unwrap(), 0);
+    let mut sink = spawn_role(modules, &central.addr, &["sub-int"]);
+    sink.wait_line("subscribed");
+    assert_eq!(m.num_handlers("cb3aTestInt").unwrap(), 1);
+    m.define_msg("cb3aTestInt", "int").unwrap();
+    m.publish("cb3aTestInt", &Value::Int(42)).unwrap();
+    assert!(sink.finish().contains("int 42\n"));
+}
+
+fn rust_asks_a_c_responder_and_answers_a_c_asker(central: &Central) {
+    let modules = &central.modules;
+    let (ask, answer, fmt) = ("cb3aTestAsk", "cb3aTestAnswer", "{int, string}");
+
+    let mut responder = spawn_role(modules, &central.addr, &["responder", "1"]);
+    responder.wait_line("subscribed");
+    let mut asker = Module::connect("rust_asker", &central.addr).unwrap();
+    asker.define_msg(ask, fmt).unwrap();
+    asker.define_msg(answer, fmt).unwrap();
+    let reply =
+        asker.query_response(ask, &Value::Struct(vec![Value::Int(9), Value::String("q".into())])).unwrap();
+    assert_eq!(reply.name, answer);
+    assert_eq!(reply.value().unwrap(), Value::Struct(vec![Value::Int(18), Value::String("answer".into())]));
+    assert!(responder.finish().contains("asked 9 q\n"));
+
+    let mut me = Module::connect("rust_responder", &central.addr).unwrap();
+    me.define_msg(ask, fmt).unwrap();
+    me.define_msg(answer, fmt).unwrap();
+    me.subscribe_queued(ask).unwrap();
+    let c_asker = spawn_role(modules, &central.addr, &["asker", "30"]);
+    let q = listen_for(&mut me, "query");
+    assert!(q.is_query());
+    let Value::Struct(fs) = q.value().unwrap() else { panic!("query not a struct") };
+    assert_eq!(fs[0], Value::Int(30));
+    me.respond(&q, answer, &Value::Struct(vec![Value::Int(31), Value::String("from rust".into())])).unwrap();
+    assert!(c_asker.finish().contains("reply 31 from rust\n"));
+}
+
+fn fixed_length_messages_between_rust_and_c(central: &Central) {
+    let modules = &central.modules;
+    // C publishes, Rust receives the raw bytes (learning from central that it is fixed).
+    let mut sink = Module::connect("rust_fixed_sink", &central.addr).unwrap();
+    sink.subscribe_queued("cb3aTestFixed").unwrap();
+    spawn_role(modules, &central.addr, &["fixed-pub"]).finish();
+    let got = listen_for(&mut sink, "fixed message");
+    assert_eq!(got.data, (0xa0..0xac).collect::<Vec<u8>>());
+    sink.disconnect().unwrap();
+    // Rust publishes, C receives.
+    let mut c_sink = spawn_role(modules, &central.addr, &["fixed-sub"]);
+    c_sink.wait_line("subscribed");
+    let mut source = Module::connect("rust_fixed_source", &central.addr).unwrap();
+    source.define_fixed_msg("cb3aTestFixed", 12).unwrap();
+    assert!(source.publish_raw("cb3aTestFixed", &[1; 5]).is_err(), "wrong length refused");
+    source
+        .publish_raw(
+            "cb3aTestFixed",
+            &[0x10, 0x11, 0x12, 0x13, 0x14, 0x15, 0x16, 0x17, 0x18, 0x19, 0x1a, 0x1b],
+        )
+        .unwrap();
+    assert!(c_sink.finish().contains("fixed 12 10 11 12 13 14 15 16 17 18 19 1a 1b\n"));
+}
+
+fn enums_from_a_c_module(central: &Central) {
+    let modules = &central.modules;
+    let mut sink = Module::connect("rust_enum_sink", &central.addr).unwrap();
+    sink.define_msg("cb3aTestEnum", "{int, {enum RED, GREEN, BLUE}, {enum : 7}, double}").unwrap();
+    sink.subscribe_queued("cb3aTestEnum").unwrap();
+    spawn_role(modules, &central.addr, &["enum-pub"]).finish();
+    let got = listen_for(&mut sink, "enum message");
+    assert_eq!(
+        got.value().unwrap(),
+        Value::Struct(vec![Value::Int(7), Value::Enum(2), Value::Enum(5), Value::Double(2.5)])
+    );
+}
+
+#[test]
+fn rust_modules_publish_and_subscribe_real() {
+    through(true, "rust_modules_publish_and_subscribe_real", rust_modules_publish_and_subscribe);
+}
+
+#[test]
+fn rust_modules_publish_and_subscribe_ours() {
+    through(false, "rust_modules_publish_and_subscribe_ours", rust_modules_publish_and_subscribe);
+}
+
+#[test]
+fn num_handlers_counts_subscribers_real() {
+    through(true, "num_handlers_counts_subscribers_real", num_handlers_counts_subscribers);
+}
+
+#[test]
+fn num_handlers_counts_subscribers_ours() {
+    through(false, "num_handlers_counts_subscribers_ours", num_handlers_counts_subscribers);
+}
+
+#[test]
+fn rust_asks_a_c_responder_and_answers_a_c_asker_real() {
+    through(
+        true,
+        "rust_asks_a_c_responder_and_answers_a_c_asker_real",
+        rust_asks_a_c_responder_and_answers_a_c_asker,
+    );
+}
+
+#[test]
+fn rust_asks_a_c_responder_and_answers_a_c_asker_ours() {
+    through(
+        false,
+        "rust_asks_a_c_responder_and_answers_a_c_asker_ours",
+        rust_asks_a_c_responder_and_answers_a_c_asker,
+    );
+}
+
+#[test]
+fn fixed_length_messages_between_rust_and_c_real() {
+    through(true, "fixed_length_messages_between_rust_and_c_real", fixed_length_messages_between_rust_and_c);
+}
+
+#[test]
+fn fixed_length_messages_between_rust_and_c_ours() {
+    through(false, "fixed_length_messages_between_rust_and_c_ours", fixed_length_messages_between_rust_and_c);
+}
+
+#[test]
+fn enums_from_a_c_module_real() {
+    through(true, "enums_from_a_c_module_real", enums_from_a_c_module);
+}
+
+#[test]
+fn enums_from_a_c_module_ours() {
+    through(false, "enums_from_a_c_module_ours", enums_from_a_c_module);
+}
