@@ -86,6 +86,7 @@ mod config;
 mod emit;
 mod error;
 mod ident;
+pub mod ipc;
 mod names;
 mod shape;
 

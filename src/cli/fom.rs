@@ -26,6 +26,10 @@ pub enum FomCommand {
         /// Leave FOM semantics out of the generated docs.
         #[arg(long)]
         no_docs: bool,
+        /// Instead of Rust, print the CMU IPC message of every class: a C header with
+        /// each message's name and format string and a struct matching it.
+        #[arg(long)]
+        ipc: bool,
     },
 }
 
@@ -36,7 +40,26 @@ pub fn run(cmd: FomCommand) -> Result<ExitCode, CliError> {
             print!("{}", summary(&model));
             Ok(ExitCode::SUCCESS)
         }
-        FomCommand::Gen { files, output, no_docs } => {
+        FomCommand::Gen { files, output, ipc: true, .. } => {
+            let model = cb3a_fom::load_modules(&files)?;
+            let schema = cb3a_codegen::ipc::schema(&model);
+            for (class, why) in &schema.skipped {
+                eprintln!("note: {class} has no IPC message: {why}");
+            }
+            let guard = files
+                .first()
+                .and_then(|f| f.file_stem())
+                .map(|s| cb3a_codegen::ipc::c_ident(&s.to_string_lossy()).to_ascii_uppercase())
+                .unwrap_or_else(|| "FOM".into());
+            let header = cb3a_codegen::ipc::c_header(&schema, &format!("{guard}_IPC_H"));
+            match output {
+                Some(path) => std::fs::write(&path, header)
+                    .map_err(|e| CliError::Other(format!("{}: cannot write: {e}", path.display())))?,
+                None => print!("{header}"),
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        FomCommand::Gen { files, output, no_docs, ipc: false } => {
             let model = cb3a_fom::load_modules(&files)?;
             let opts = cb3a_codegen::Options { docs: !no_docs };
             let generated = cb3a_codegen::generate(&model, &opts)?;
