@@ -9,7 +9,9 @@ use std::sync::atomic::{AtomicU32, Ordering};
 use std::time::{Duration, Instant};
 
 use crate::component::{Component, LogLine, Outcome, SimTime};
+use crate::components::{AircraftComponent, AutopilotComponent, SbedComponent};
 use crate::messages::Message;
+use crate::models::{AircraftState, Mode};
 use crate::scenario::{Middleware, Scenario};
 use crate::wrapper::{
     Declaration, EndReason, FederationInfo, IpcWrapper, RtiWrapper, Tick, Wrapper, WrapperError,
@@ -84,6 +86,63 @@ pub struct RunOptions<'a> {
     /// published in that step by the named component, as if it had sent them. This is
     /// how an operator typing at the console acts through the ground station.
     pub inject: Option<&'a mut dyn FnMut(SimTime) -> Vec<(String, Message)>>,
+    /// Sees every step's state and every message (reports, recorders, batch statistics).
+    /// Without one the runner does no extra work.
+    pub observer: Option<&'a mut dyn Observer>,
+}
+
+/// Watches a run from the inside: the runner calls it for every message published and
+/// delivered, and once per step after every component has done its work. It only reads:
+/// nothing it does changes the run, so an observed run logs exactly what an unobserved one
+/// does. Every method has an empty default; implement the ones you need.
+pub trait Observer {
+    /// `sender` published `msg` in the step at `time`; subscribers get it at the next step.
+    fn on_publish(&mut self, _time: SimTime, _sender: &str, _msg: &Message) {}
+
+    /// `msg` was delivered to `receiver` at the start of the step at `time`, in delivery order.
+    fn on_deliver(&mut self, _time: SimTime, _receiver: &str, _msg: &Message) {}
+
+    /// The step at `view.time` is done: every local component has handled its inbox and
+    /// stepped.
+    fn on_step(&mut self, _view: &StepView<'_>) {}
+}
+
+/// The components of a run as they stand at the end of one step: what an [`Observer`] reads.
+/// Borrowed, never copied; a run over separate processes only sees its local component, so
+/// every accessor may answer `None`.
+pub struct StepView<'a> {
+    /// Logical time of the step (its start).
+    pub time: SimTime,
+    /// Length of a step: the states read here hold at `time + step`.
+    pub step: SimTime,
+    members: &'a [Member],
+}
+
+impl<'a> StepView<'a> {
+    /// Every component run in this process, in build order.
+    pub fn components(&self) -> impl Iterator<Item = &'a dyn Component> + 'a {
+        self.members.iter().map(|m| m.component.as_ref())
+    }
+
+    /// The first component of type `T`, e.g. `view.component::<PlannerComponent>()`.
+    pub fn component<T: 'static>(&self) -> Option<&'a T> {
+        self.members.iter().find_map(|m| m.component.as_any().downcast_ref::<T>())
+    }
+
+    /// The true aircraft state (the testbed's airframe model).
+    pub fn aircraft(&self) -> Option<&'a AircraftState> {
+        self.component::<AircraftComponent>().map(|a| a.aircraft().state())
+    }
+
+    /// The sequencer's active leaf state (empty before the chart starts).
+    pub fn sbed_state(&self) -> Option<&'a str> {
+        self.component::<SbedComponent>().map(SbedComponent::active_state)
+    }
+
+    /// The guidance mode the autopilot has engaged.
+    pub fn autopilot_mode(&self) -> Option<&'a Mode> {
+        self.component::<AutopilotComponent>().map(|a| a.autopilot().mode())
+    }
 }
 
 struct Member {
@@ -189,7 +248,8 @@ fn run_with(
     while k <= max_steps {
         let now = SimTime(step.micros() * k as i64);
         let mut last_step = false;
-        match deliver_all(&mut members, now, options.record_deliveries.then_some(&mut deliveries))? {
+        let record = options.record_deliveries.then_some(&mut deliveries);
+        match deliver_all(&mut members, now, record, options.observer.as_deref_mut())? {
             Tick::Ended(EndReason::MemberLeft) => {
                 tracing::warn!(at = %now, "a member left the federation before the mission was over; stopping");
                 end = RunEnd::MemberLeft;
@@ -210,6 +270,11 @@ fn run_with(
                 m.component.handle(&msg, now, &mut m.outbox);
             }
             m.component.step(now, &mut m.outbox);
+            if let Some(obs) = options.observer.as_deref_mut() {
+                for msg in &m.outbox {
+                    obs.on_publish(now, m.component.name(), msg);
+                }
+            }
             m.wrapper.publish_all(now, &m.outbox)?;
             m.outbox.clear();
             for line in m.component.drain_log() {
@@ -218,6 +283,9 @@ fn run_with(
                 }
                 log.push(line);
             }
+        }
+        if let Some(obs) = options.observer.as_deref_mut() {
+            obs.on_step(&StepView { time: now, step, members: &members });
         }
         if let Some(o) = members.iter().find_map(|m| m.component.outcome()) {
             outcome = Some(o);
@@ -256,10 +324,11 @@ fn run_with(
 
 /// Ticks every wrapper until each has delivered everything due at `now`; `Ended` when a
 /// wrapper saw the federation lose a member.
-fn deliver_all(
+fn deliver_all<'o>(
     members: &mut [Member],
     now: SimTime,
     mut record: Option<&mut Vec<(SimTime, String, &'static str)>>,
+    mut observer: Option<&mut (dyn Observer + 'o)>,
 ) -> Result<Tick, RunError> {
     for m in members.iter_mut() {
         m.ready = false;
@@ -274,6 +343,11 @@ fn deliver_all(
             if let Some(rec) = record.as_deref_mut() {
                 for msg in &inbox[before..] {
                     rec.push((now, m.component.name().to_string(), msg.kind().name()));
+                }
+            }
+            if let Some(obs) = observer.as_deref_mut() {
+                for msg in &inbox[before..] {
+                    obs.on_deliver(now, m.component.name(), msg);
                 }
             }
             if inbox.len() > before {
