@@ -10,13 +10,20 @@ use std::process::ExitCode;
 use clap::Parser;
 
 fn main() -> ExitCode {
-    let args = cli::Cli::parse();
+    let args = match cli::Cli::try_parse() {
+        Ok(args) => args,
+        Err(e) => {
+            let _ = e.print();
+            // --help and --version are not usage errors.
+            return if e.use_stderr() { ExitCode::from(cli::exit::USAGE) } else { ExitCode::SUCCESS };
+        }
+    };
     cli::init_tracing(args.verbose);
     match cli::run(args) {
         Ok(code) => code,
         Err(err) => {
             eprintln!("error: {err}");
-            ExitCode::FAILURE
+            ExitCode::from(cli::exit::BAD_INPUT)
         }
     }
 }

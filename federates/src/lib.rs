@@ -6,6 +6,7 @@ pub mod components;
 pub mod flight_plan;
 pub mod messages;
 pub mod models;
+pub mod report;
 pub mod runner;
 pub mod scenario;
 pub mod wrapper;

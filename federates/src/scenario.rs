@@ -5,6 +5,8 @@
 //! default. Every error names the file; syntax and type errors give the line and column,
 //! consistency errors the field (`plan[2].start`).
 
+pub mod checks;
+
 use std::path::{Path, PathBuf};
 
 use serde::Deserialize;

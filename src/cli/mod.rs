@@ -2,6 +2,7 @@
 
 mod bench;
 mod fom;
+mod progress;
 mod run;
 mod sbed;
 mod servers;
@@ -9,6 +10,8 @@ mod servers;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+
+pub use run::exit;
 
 /// CB3A: component-based three-layer autonomy for UAVs, as an HLA-style federation.
 #[derive(Debug, Parser)]

@@ -46,22 +46,64 @@ pub struct Overrides {
     pub seed: Option<u64>,
 }
 
+/// Exit codes of `cb3a run` and `cb3a federate` (also in `cb3a run --help` and the README).
+pub mod exit {
+    /// The mission completed (recovered under the parachute); `federate`: its part is done.
+    pub const COMPLETED: u8 = 0;
+    /// Bad input: a scenario, chart or FOM that does not load, an output that cannot be
+    /// written, a federation that stalled.
+    pub const BAD_INPUT: u8 = 1;
+    /// Usage: unknown option or missing argument (clap's own code).
+    pub const USAGE: u8 = 2;
+    /// No outcome by the time limit (`run.max_time` or `--max-time`).
+    pub const NO_OUTCOME: u8 = 3;
+    /// `federate`: another member left the federation before the mission was over.
+    pub const MEMBER_LEFT: u8 = 4;
+    /// The aircraft crashed (terrain or an obstacle).
+    pub const CRASHED: u8 = 5;
+    /// The mission was aborted: emergency recovery after an operator abort or a failure.
+    pub const ABORTED: u8 = 6;
+}
+
+const EXIT_CODES_HELP: &str = "Exit codes: 0 completed, 1 bad input (scenario, chart, FOM or output \
+that cannot be used), 2 usage, 3 no outcome by the time limit, 5 crashed, 6 aborted (emergency \
+recovery). `cb3a federate` also exits 4 when another member left early.";
+
 #[derive(Debug, Args)]
+#[command(after_help = EXIT_CODES_HELP)]
 pub struct RunArgs {
-    /// Scenario file (every field is documented in federations/reference.toml).
+    /// Scenario file (every field is documented in federations/reference.toml). Paths
+    /// inside it (chart, FOM) are relative to the scenario file's folder.
     pub scenario: PathBuf,
     #[command(flatten)]
     pub overrides: Overrides,
     /// Also write the mission log as JSON lines to this file.
     #[arg(long)]
     pub log_json: Option<PathBuf>,
-    /// Print only the outcome, not every state transition.
+    /// Print only the outcome and the summary, not every state transition.
     #[arg(long, short)]
     pub quiet: bool,
     /// Fly in real time and take operator commands typed on standard input through the
     /// ground station: `launch`, `home` (return home), `abort`, `fail <reason>`.
     #[arg(long)]
     pub live: bool,
+    /// Write the run's files into DIR: summary, state log (text and JSON lines), trajectory
+    /// (CSV and JSON lines), message trace, overview picture (SVG), KML and GeoJSON.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Seconds between two trajectory samples written by `--out` (default: every 0.1 s;
+    /// never finer than the step).
+    #[arg(long, value_name = "SECONDS", default_value_t = 0.1)]
+    pub rate: f64,
+    /// Pace the run to the wall clock: 1 is real time, 10 ten times faster (default 1).
+    #[arg(long, value_name = "FACTOR", num_args = 0..=1, default_missing_value = "1")]
+    pub realtime: Option<f64>,
+    /// Stop at this simulated time (s) whatever the state (overrides `run.max_time`).
+    #[arg(long, value_name = "SECONDS")]
+    pub max_time: Option<f64>,
+    /// No progress bar (there is one on standard error only when it is a terminal).
+    #[arg(long)]
+    pub no_progress: bool,
 }
 
 fn load(path: &PathBuf, o: &Overrides) -> Result<Scenario, CliError> {
@@ -82,15 +124,59 @@ fn load(path: &PathBuf, o: &Overrides) -> Result<Scenario, CliError> {
     Ok(scenario)
 }
 
+/// The exit code of a finished in-process run.
+fn exit_code(outcome: Option<&Outcome>) -> u8 {
+    match outcome {
+        Some(Outcome::Completed { .. }) => exit::COMPLETED,
+        Some(Outcome::Crashed { .. }) => exit::CRASHED,
+        Some(Outcome::Aborted { .. }) => exit::ABORTED,
+        None => exit::NO_OUTCOME,
+    }
+}
+
 pub fn run(args: RunArgs) -> Result<ExitCode, CliError> {
     let mut scenario = load(&args.scenario, &args.overrides)?;
+    if let Some(t) = args.max_time {
+        if !(t.is_finite() && t > 0.0) {
+            return Err(CliError::Other(format!("--max-time {t}: must be a positive number of seconds")));
+        }
+        scenario.run.max_time = t;
+    }
+    if let Some(f) = args.realtime {
+        if !(f.is_finite() && f > 0.0) {
+            return Err(CliError::Other(format!(
+                "--realtime {f}: must be a positive factor (1 = real time)"
+            )));
+        }
+        scenario.run.pacing = f;
+    }
+    if !(args.rate.is_finite() && args.rate >= 0.0) {
+        return Err(CliError::Other(format!("--rate {}: must be a number of seconds >= 0", args.rate)));
+    }
     if args.live && scenario.run.pacing == 0.0 {
         scenario.run.pacing = 1.0;
     }
+    let checks = cb3a_federates::scenario::checks::check(&scenario);
+    for c in &checks {
+        eprintln!("{c}");
+    }
+    if checks.iter().any(|c| c.is_error()) {
+        return Err(CliError::Other(format!(
+            "{}: the mission cannot work as planned (errors above)",
+            scenario.path.display()
+        )));
+    }
     let commands = if args.live { Some(console_commands()) } else { None };
-    let mut inject = |_now: SimTime| -> Vec<(String, Message)> {
+    let mut inject = |now: SimTime| -> Vec<(String, Message)> {
         let Some(rx) = &commands else { return Vec::new() };
-        rx.try_iter().map(|m| ("gcs".to_string(), m)).collect()
+        rx.try_iter()
+            .map(|(typed, m)| {
+                // Typed commands go to the log like scripted ones, so a live run's record says
+                // what the operator did and when.
+                println!("{:>10}  {:<10} operator: {typed}", now.to_string(), "console");
+                ("gcs".to_string(), m)
+            })
+            .collect()
     };
     let components = cb3a_federates::components::build(&scenario)?;
     let mut json = match &args.log_json {
@@ -99,21 +185,31 @@ pub fn run(args: RunArgs) -> Result<ExitCode, CliError> {
         )),
         None => None,
     };
+    let progress = super::progress::Progress::new(!args.no_progress, scenario.run.max_time);
     let quiet = args.quiet;
     // The log callback cannot fail the run; the first write error is kept and reported after
     // it, so a full disk never passes for a complete log.
     let mut json_error: Option<std::io::Error> = None;
     let mut print = |line: &LogLine| {
         if !quiet {
-            println!("{:>10}  {:<10} {}", line.time.to_string(), line.source, line.text);
+            progress.println(&format!("{:>10}  {:<10} {}", line.time.to_string(), line.source, line.text));
         }
         if let (Some(w), Some(j), None) = (json.as_mut(), &line.json, &json_error) {
             json_error = writeln!(w, "{j}").err();
         }
     };
     println!("scenario {} ({}), seed {}", scenario.name, scenario.path.display(), scenario.seed);
-    let options = RunOptions { on_log: Some(&mut print), inject: Some(&mut inject), ..Default::default() };
+    let mut recorder = cb3a_federates::report::Recorder::new(&scenario, args.out.is_some())
+        .map_err(|e| CliError::Other(e.to_string()))?;
+    let mut observer = super::progress::Watch { recorder: &mut recorder, progress: &progress };
+    let options = RunOptions {
+        on_log: Some(&mut print),
+        inject: Some(&mut inject),
+        observer: Some(&mut observer),
+        ..Default::default()
+    };
     let report = runner::run(&scenario, components, options)?;
+    progress.finish();
     if let (Some(path), Some(w)) = (&args.log_json, json.as_mut()) {
         if let Some(e) = json_error.take().or_else(|| w.flush().err()) {
             return Err(CliError::Other(format!("{}: cannot write the JSON log: {e}", path.display())));
@@ -124,25 +220,23 @@ pub fn run(args: RunArgs) -> Result<ExitCode, CliError> {
         "ran {} steps ({} simulated) in {:.2?}: {:.0}x real time",
         report.steps, report.end_time, report.wall_time, speed
     );
-    match &report.outcome {
-        Some(o @ Outcome::Completed { .. }) => {
-            println!("outcome: {o}");
-            Ok(ExitCode::SUCCESS)
-        }
-        Some(o) => {
-            println!("outcome: {o}");
-            Ok(ExitCode::from(2))
-        }
-        None => {
-            println!("outcome: none by run.max_time = {} s", scenario.run.max_time);
-            Ok(ExitCode::from(3))
-        }
+    let finished = recorder.finish(report.outcome.clone(), report.end_time, &report.log);
+    println!("\nsummary\n{}", finished.summary.table());
+    if let Some(dir) = &args.out {
+        let period = args.rate.max(scenario.run.step);
+        finished.write_all(dir, period).map_err(|e| CliError::Other(e.to_string()))?;
+        println!("wrote {} files to {}", cb3a_federates::report::FILES.len(), dir.display());
     }
+    match &report.outcome {
+        Some(o) => println!("outcome: {o}"),
+        None => println!("outcome: none by run.max_time = {} s", scenario.run.max_time),
+    }
+    Ok(ExitCode::from(exit_code(report.outcome.as_ref())))
 }
 
 /// Reads operator commands from standard input on a thread of their own (the simulation
 /// never waits for the console) and turns each line into the ground station's message.
-fn console_commands() -> std::sync::mpsc::Receiver<Message> {
+fn console_commands() -> std::sync::mpsc::Receiver<(String, Message)> {
     let (tx, rx) = std::sync::mpsc::channel();
     std::thread::spawn(move || {
         eprintln!("operator: type launch, home, abort or fail <reason>");
@@ -157,16 +251,20 @@ fn console_commands() -> std::sync::mpsc::Receiver<Message> {
                 "abort" => Message::OperatorOverride(interactions::OperatorOverride {
                     command: types::OverrideCommandEnum::Abort,
                 }),
-                "fail" => {
-                    Message::CriticalFailure(interactions::CriticalFailure { reason: rest.to_string() })
+                "fail" if rest.trim().is_empty() => {
+                    eprintln!("operator: fail needs a reason, e.g. `fail engine out`");
+                    continue;
                 }
+                "fail" => Message::CriticalFailure(interactions::CriticalFailure {
+                    reason: rest.trim().to_string(),
+                }),
                 "" => continue,
                 other => {
                     eprintln!("operator: unknown command {other:?} (launch, home, abort, fail <reason>)");
                     continue;
                 }
             };
-            if tx.send(msg).is_err() {
+            if tx.send((line.trim().to_string(), msg)).is_err() {
                 break;
             }
         }
@@ -175,6 +273,7 @@ fn console_commands() -> std::sync::mpsc::Receiver<Message> {
 }
 
 #[derive(Debug, Args)]
+#[command(after_help = EXIT_CODES_HELP)]
 pub struct FederateArgs {
     /// Component to run: gcs, sbed, planner, autopilot, recovery, gps, detector, aircraft.
     pub name: String,
@@ -212,14 +311,14 @@ pub fn federate(args: FederateArgs) -> Result<ExitCode, CliError> {
     match report.end {
         runner::RunEnd::MemberLeft => {
             eprintln!("{name}: a member left the federation before the mission was over");
-            Ok(ExitCode::from(4))
+            Ok(ExitCode::from(exit::MEMBER_LEFT))
         }
         runner::RunEnd::MaxTime => {
             eprintln!(
                 "{name}: stopped at run.max_time = {} s before the mission was over",
                 scenario.run.max_time
             );
-            Ok(ExitCode::from(3))
+            Ok(ExitCode::from(exit::NO_OUTCOME))
         }
         runner::RunEnd::Outcome | runner::RunEnd::MissionOver => Ok(ExitCode::SUCCESS),
     }

@@ -18,7 +18,7 @@ mod recovery;
 mod sbed;
 mod sbed_host;
 
-pub use aircraft::{AircraftComponent, TrajectoryPoint};
+pub use aircraft::{AircraftComponent, RAIL_HEIGHT_M, TrajectoryPoint};
 pub use autopilot::AutopilotComponent;
 pub use detector::DetectorComponent;
 pub use gcs::GcsComponent;

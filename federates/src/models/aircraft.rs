@@ -58,6 +58,9 @@ pub struct AircraftParams {
     pub chute_tau: f64,
     /// Radius of the sphere used for collision detection (m).
     pub collision_radius: f64,
+    /// Highest altitude the aircraft can climb to (m above home): the climb rate falls to
+    /// zero there.
+    pub ceiling: f64,
 }
 
 impl Default for AircraftParams {
@@ -80,6 +83,7 @@ impl Default for AircraftParams {
             chute_descent_rate: 5.0,
             chute_tau: 1.5,
             collision_radius: 1.5,
+            ceiling: 3000.0,
         }
     }
 }
@@ -244,6 +248,7 @@ impl Aircraft {
             ("rail_length", p.rail_length),
             ("chute_descent_rate", p.chute_descent_rate),
             ("collision_radius", p.collision_radius),
+            ("ceiling", p.ceiling),
         ] {
             check(name, v, v > 0.0, "must be > 0")?;
         }
@@ -436,7 +441,8 @@ impl Aircraft {
                 Vertical::Altitude(h) => (h - s.position.z) / p.altitude_tau.max(dt),
                 Vertical::ClimbRate(c) => c,
             };
-            wanted.clamp(-p.max_sink_rate, p.max_climb_rate)
+            let ceiling_rate = ((p.ceiling - s.position.z) / p.altitude_tau.max(dt)).max(0.0);
+            wanted.clamp(-p.max_sink_rate, p.max_climb_rate.min(ceiling_rate))
         } else {
             -p.glide_sink_rate
         };
