@@ -3,6 +3,7 @@
 
 pub mod component;
 pub mod components;
+pub mod fields;
 pub mod flight_plan;
 pub mod messages;
 pub mod models;

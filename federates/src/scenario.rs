@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
+use crate::fields::{FieldConfig, FieldContext};
 use crate::flight_plan::{FlightPlan, LegKind, PlanError, PlanWaypoint};
 use crate::models::{AircraftParams, AutopilotParams, DetectorConfig, GpsConfig, PlannerParams, WorldConfig};
 
@@ -193,6 +194,13 @@ pub struct Scenario {
     /// Scripted operator actions; a mission starts with a `launch`.
     #[serde(default)]
     pub gcs: Vec<GcsAction>,
+    /// Random obstacle fields (`[[obstacle_field]]`), drawn into `world.obstacles` at load
+    /// and again by [`Scenario::reseed`].
+    #[serde(default, rename = "obstacle_field")]
+    pub obstacle_fields: Vec<FieldConfig>,
+    /// How many of `world.obstacles` the file lists itself; the rest were drawn from the fields.
+    #[serde(skip)]
+    pub listed_obstacles: usize,
     /// Directory of the scenario file; relative paths inside it resolve against this.
     #[serde(skip)]
     pub base_dir: PathBuf,
@@ -231,7 +239,49 @@ impl Scenario {
         scenario.path = path.to_path_buf();
         scenario.base_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
         scenario.validate()?;
+        scenario.listed_obstacles = scenario.world.obstacles.len();
+        scenario.draw_fields()?;
         Ok(scenario)
+    }
+
+    /// Sets the seed of every random source and draws the obstacle fields again with it.
+    pub fn reseed(&mut self, seed: u64) -> Result<(), ScenarioError> {
+        self.seed = seed;
+        self.draw_fields()
+    }
+
+    /// Replaces the drawn obstacles with a fresh draw of every `[[obstacle_field]]`.
+    fn draw_fields(&mut self) -> Result<(), ScenarioError> {
+        self.world.obstacles.truncate(self.listed_obstacles);
+        let launch = [self.launch.east, self.launch.north];
+        let mut previous = launch;
+        let mut tracks = Vec::with_capacity(self.plan.len());
+        for w in &self.plan {
+            let end = [w.east, w.north];
+            let start = w.start.filter(|_| w.leg == LegKind::Survey).unwrap_or(previous);
+            tracks.push((w.id, (start, end)));
+            previous = end;
+        }
+        for (i, field) in self.obstacle_fields.iter().enumerate() {
+            let ctx = FieldContext {
+                launch,
+                tracks: tracks.clone(),
+                max_id: self.world.obstacles.iter().map(|o| o.id).max(),
+            };
+            let seed = crate::components::component_seed(self.seed, &format!("obstacle_field{i}"));
+            let drawn = field
+                .generate(seed, &ctx)
+                .map_err(|e| self.invalid(&format!("obstacle_field[{i}].{}", e.field), e.message.clone()))?;
+            let used: std::collections::HashSet<u32> = self.world.obstacles.iter().map(|o| o.id).collect();
+            if let Some(o) = drawn.iter().find(|o| used.contains(&o.id)) {
+                return Err(self.invalid(
+                    &format!("obstacle_field[{i}].first_id"),
+                    format!("obstacle id {} is already used", o.id),
+                ));
+            }
+            self.world.obstacles.extend(drawn);
+        }
+        Ok(())
     }
 
     fn invalid(&self, field: &str, message: impl Into<String>) -> ScenarioError {

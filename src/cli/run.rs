@@ -77,7 +77,7 @@ fn load(path: &PathBuf, o: &Overrides) -> Result<Scenario, CliError> {
         scenario.run.ipc = ipc.clone();
     }
     if let Some(seed) = o.seed {
-        scenario.seed = seed;
+        scenario.reseed(seed)?;
     }
     Ok(scenario)
 }

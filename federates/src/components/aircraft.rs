@@ -15,7 +15,8 @@ use super::{BuildError, component_seed, fom_phase, geo_frame, to_lat_lon};
 use crate::component::{Component, Layer, LogLine, SimTime};
 use crate::messages::{Message, MessageKind, interactions, objects, types};
 use crate::models::{
-    Aircraft, AircraftCommand, AircraftEvent, GeoFrame, Hit, HitTarget, Phase, Vertical, World,
+    Aircraft, AircraftCommand, AircraftEvent, ClearanceTracker, GeoFrame, Hit, HitTarget, Phase, Vertical,
+    World,
 };
 use crate::scenario::Scenario;
 
@@ -53,7 +54,7 @@ pub struct AircraftComponent {
     step: f64,
     setpoint: Option<Setpoint>,
     trajectory: Vec<TrajectoryPoint>,
-    clearance: BTreeMap<u32, f64>,
+    clearance: ClearanceTracker,
     reported_end: bool,
     log: Vec<LogLine>,
 }
@@ -74,7 +75,7 @@ impl AircraftComponent {
             site.heading.to_radians(),
         )
         .map_err(|e| BuildError::invalid(NAME, e))?;
-        let clearance = world.obstacles().iter().map(|o| (o.id(), f64::INFINITY)).collect();
+        let clearance = ClearanceTracker::new(&world);
         Ok(AircraftComponent {
             aircraft,
             world,
@@ -93,10 +94,10 @@ impl AircraftComponent {
         &self.trajectory
     }
 
-    /// Closest approach (m, to the surface) to each obstacle id while flying; infinite if the
-    /// aircraft never flew.
+    /// Closest approach (m, to the surface) to each obstacle id while flying, to within
+    /// [`crate::models::CLEARANCE_TOLERANCE`]; infinite if the aircraft never flew.
     pub fn min_clearance(&self) -> &BTreeMap<u32, f64> {
-        &self.clearance
+        self.clearance.by_id()
     }
 
     /// The airframe model (state, parameters).
@@ -160,10 +161,7 @@ impl AircraftComponent {
         {
             return;
         }
-        for c in self.world.clearances_from_point(&self.aircraft.state().position) {
-            let entry = self.clearance.entry(c.id).or_insert(f64::INFINITY);
-            *entry = entry.min(c.distance);
-        }
+        self.clearance.observe(&self.world, &self.aircraft.state().position);
     }
 }
 

@@ -33,6 +33,7 @@
 
 pub(crate) mod aircraft;
 pub(crate) mod autopilot;
+pub(crate) mod clearance;
 pub(crate) mod detector;
 pub(crate) mod geo;
 pub(crate) mod gps;
@@ -51,6 +52,7 @@ pub use aircraft::{
 pub use autopilot::{
     Autopilot, AutopilotError, AutopilotOutput, AutopilotParams, Mode, OrbitDirection, Waypoint,
 };
+pub use clearance::{CLEARANCE_TOLERANCE, ClearanceTracker};
 pub use detector::{Detection, Detector, DetectorConfig, DetectorError};
 pub use geo::{GeoError, GeoFrame, Geodetic};
 pub use gps::{Gps, GpsConfig, GpsError, GpsNoise, GpsSample};

@@ -3,10 +3,16 @@
 //! Collisions are found on the swept path of a small sphere between two
 //! positions (a shape cast), never by testing end points only, so a fast
 //! aircraft cannot tunnel through a thin mast between two steps.
+//!
+//! Every obstacle query goes through a bounding-volume hierarchy over the obstacles'
+//! boxes, so a query costs about the logarithm of the obstacle count plus the obstacles
+//! actually near it: a field of thousands costs little more than a handful.
 
 use std::collections::HashSet;
 
 use nalgebra::{Isometry3, Point3, Vector3};
+use parry3d_f64::bounding_volume::Aabb;
+use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy, TraversalAction};
 use parry3d_f64::query::{self, Ray, ShapeCastOptions};
 use parry3d_f64::shape::{Ball, Segment};
 use serde::Deserialize;
@@ -98,6 +104,8 @@ pub struct World {
     terrain: Terrain,
     wind: Wind,
     obstacles: Vec<Obstacle>,
+    /// Leaf `i` is the box of `obstacles[i]`.
+    index: Bvh,
 }
 
 impl World {
@@ -113,7 +121,8 @@ impl World {
             }
             obstacles.push(Obstacle::new(o, &terrain)?);
         }
-        Ok(Self { terrain, wind, obstacles })
+        let index = Bvh::from_iter(BvhBuildStrategy::Binned, obstacles.iter().map(|o| *o.aabb()).enumerate());
+        Ok(Self { terrain, wind, obstacles, index })
     }
 
     /// The terrain.
@@ -143,10 +152,11 @@ impl World {
             .first_contact([from.x, from.y, from.z], [to.x, to.y, to.z], radius)
             .map(|t| (t, HitTarget::Ground));
         let swept = swept_aabb(from, to, radius);
-        for ob in &self.obstacles {
-            if !intersects(ob.aabb(), &swept) {
-                continue;
-            }
+        // Candidates in index order, so equal times of impact resolve to the first obstacle
+        // configured, whatever shape the tree has.
+        let mut candidates: Vec<usize> = self.index.intersect_aabb(&swept).map(|i| i as usize).collect();
+        candidates.sort_unstable();
+        for ob in candidates.into_iter().filter_map(|i| self.obstacles.get(i)) {
             // Every shape built here is a convex support map, which parry always
             // supports; an `Err` cannot happen and would mean "no contact found".
             let hit =
@@ -171,13 +181,23 @@ impl World {
         }
         let ray = Ray::new(*origin, dir / n);
         let mut best: Option<RayHit> = None;
-        for (index, ob) in self.obstacles.iter().enumerate() {
+        self.index.traverse(|node| {
+            let reach = best.as_ref().map_or(max_distance, |b| b.distance);
+            if node.cast_ray(&ray, reach) > reach {
+                return TraversalAction::Prune;
+            }
+            let Some(index) = node.leaf_data().map(|i| i as usize) else {
+                return TraversalAction::Continue;
+            };
+            let Some(ob) = self.obstacles.get(index) else { return TraversalAction::Continue };
+            // Nearest wins; at equal distance the first configured, as a plain scan would.
             if let Some(d) = ob.shape().cast_ray(ob.pose(), &ray, max_distance, true)
-                && best.as_ref().is_none_or(|b| d < b.distance)
+                && best.as_ref().is_none_or(|b| d < b.distance || (d == b.distance && index < b.index))
             {
                 best = Some(RayHit { index, distance: d });
             }
-        }
+            TraversalAction::Continue
+        });
         best
     }
 
@@ -202,11 +222,7 @@ impl World {
     }
 }
 
-fn swept_aabb(a: &Point3<f64>, b: &Point3<f64>, r: f64) -> parry3d_f64::bounding_volume::Aabb {
+fn swept_aabb(a: &Point3<f64>, b: &Point3<f64>, r: f64) -> Aabb {
     let m = Vector3::repeat(r);
-    parry3d_f64::bounding_volume::Aabb::new(a.inf(b) - m, a.sup(b) + m)
-}
-
-fn intersects(x: &parry3d_f64::bounding_volume::Aabb, y: &parry3d_f64::bounding_volume::Aabb) -> bool {
-    (0..3).all(|i| x.mins[i] <= y.maxs[i] && y.mins[i] <= x.maxs[i])
+    Aabb::new(a.inf(b) - m, a.sup(b) + m)
 }
