@@ -1,6 +1,7 @@
 //! The CB3A / UAVSim federates.
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
+pub mod batch;
 pub mod component;
 pub mod components;
 pub mod fields;

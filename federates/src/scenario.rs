@@ -201,6 +201,9 @@ pub struct Scenario {
     /// How many of `world.obstacles` the file lists itself; the rest were drawn from the fields.
     #[serde(skip)]
     pub listed_obstacles: usize,
+    /// What `cb3a batch` studies by default (`[batch]`); ignored by `cb3a run`.
+    #[serde(default)]
+    pub batch: crate::batch::BatchConfig,
     /// Directory of the scenario file; relative paths inside it resolve against this.
     #[serde(skip)]
     pub base_dir: PathBuf,

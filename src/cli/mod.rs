@@ -1,5 +1,6 @@
 //! Command-line front end: argument structs and dispatch.
 
+mod batch;
 mod bench;
 mod fom;
 mod run;
@@ -32,6 +33,8 @@ pub enum Command {
     /// The CMU-IPC-compatible middleware.
     #[command(subcommand)]
     Ipc(servers::IpcCommand),
+    /// A study: one scenario over a seed range and a parameter grid, in parallel.
+    Batch(batch::BatchArgs),
     /// Benchmarks of the middleware (each prints its baseline from the same run).
     #[command(subcommand)]
     Bench(bench::BenchCommand),
@@ -83,6 +86,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
         Command::Federate(args) => run::federate(args),
         Command::Rti(args) => servers::run_rti(args),
         Command::Ipc(cmd) => servers::run_ipc(cmd),
+        Command::Batch(args) => batch::run(args),
         Command::Bench(cmd) => bench::run(cmd),
         Command::Fom(cmd) => fom::run(cmd),
         Command::Sbed(cmd) => sbed::run(cmd),
