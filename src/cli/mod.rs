@@ -3,6 +3,7 @@
 mod batch;
 mod bench;
 mod fom;
+mod progress;
 mod run;
 mod sbed;
 mod servers;
@@ -10,6 +11,8 @@ mod servers;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+
+pub use run::exit;
 
 /// CB3A: component-based three-layer autonomy for UAVs, as an HLA-style federation.
 #[derive(Debug, Parser)]
