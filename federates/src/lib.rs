@@ -1,8 +1,10 @@
 //! The CB3A / UAVSim federates.
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
+pub mod batch;
 pub mod component;
 pub mod components;
+pub mod fields;
 pub mod flight_plan;
 pub mod messages;
 pub mod models;
