@@ -48,7 +48,8 @@ cleanup() {
   wait 2>/dev/null || true
   for ns in "$rti_ns" "${hosts[@]}"; do ip netns del "$ns" 2>/dev/null || true; done
 }
-trap cleanup EXIT INT TERM
+trap cleanup EXIT
+trap 'exit 1' INT TERM
 
 ip netns add "$rti_ns" || { echo "netns-mission: cannot create network namespaces here" >&2; exit 2; }
 ip -n "$rti_ns" link set lo up
