@@ -162,7 +162,7 @@ struct Writer {
     lag: Lag,
     /// Above this many queued bytes the connection lags.
     high: usize,
-    /// A lagging connection that takes no byte for this long is given up.
+    /// A lagging or closed connection that takes no byte for this long is given up.
     stall: Duration,
 }
 
@@ -185,8 +185,11 @@ impl Writer {
                     r = tokio::time::timeout(self.stall, self.wr.writable()) => match r {
                         Ok(Ok(())) => {}
                         Ok(Err(_)) => return,
-                        // Not lagging: memory is bounded by `high`, so keep waiting.
-                        Err(_) if !self.lag.is_lagging() => continue,
+                        // Not lagging and still open: memory is bounded by `high`, so
+                        // keep waiting. A closed connection's leftovers get `stall` at
+                        // most, so a peer that half-closes and stops reading cannot hold
+                        // a socket after its slot is given back.
+                        Err(_) if !self.lag.is_lagging() && !rx.is_closed() => continue,
                         Err(_) => {
                             tracing::warn!(stall = ?self.stall, "lagging RTI connection took no bytes; giving up on it");
                             return;

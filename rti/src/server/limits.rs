@@ -23,7 +23,8 @@ pub struct ServerLimits {
     /// reaches the bound is disconnected and its federate resigned (with its automatic
     /// resign directive).
     pub send_queue_bytes: usize,
-    /// A lagging connection that takes no byte for this long is disconnected and resigned:
+    /// A lagging connection that takes no byte for this long is disconnected and resigned
+    /// (and a closed one with bytes left is given up, freeing its socket):
     /// a federate that stopped reading holds the others back for at most this long.
     pub write_stall_timeout: Duration,
     /// Open connections served at once (including ones still in the handshake). Further
