@@ -10,7 +10,8 @@
 #                            [--fault latency|bandwidth|partition]
 #
 # --fault routes host 3's federates through scripts/netns-relay.py in the RTI's namespace:
-# 20 ms each way, a 200 kB/s cap, or all of host 3's traffic held for 5 s from 3 s on.
+# 20 ms each way, a 200 kB/s cap, or all of host 3's traffic held for 5 s from 10 s on
+# (after the start: see the note on the start barrier in the report of issue 13).
 # Exit status: 0 equal to the in-process run, 1 different or failed, 2 cannot run here.
 set -euo pipefail
 
@@ -77,7 +78,7 @@ case "$FAULT" in
   "") ;;
   latency) relay=(--latency 20) ;;
   bandwidth) relay=(--bandwidth 200000) ;;
-  partition) relay=(--partition 3:5) ;;
+  partition) relay=(--partition 10:5) ;;
   *) echo "unknown fault $FAULT" >&2; exit 2 ;;
 esac
 if [ -n "$FAULT" ]; then
