@@ -102,12 +102,12 @@ done
 failed=0
 for p in "${fed_pids[@]}"; do wait "$p" || failed=1; done
 end=$(date +%s.%N)
-wall=$(echo "$end - $start" | bc)
+wall=$(awk "BEGIN { print $end - $start }")
 
 "$BIN" run "$SCENARIO" >"$OUT/inprocess.out"
 inproc_start=$(date +%s.%N)
 "$BIN" run "$SCENARIO" -q >/dev/null 2>&1 || true
-inproc_wall=$(echo "$(date +%s.%N) - $inproc_start" | bc)
+inproc_wall=$(awk "BEGIN { print $(date +%s.%N) - $inproc_start }")
 
 status=0
 landing() { grep -h "landed under the parachute" "$@" | head -1 | sed 's/^ *//'; }
