@@ -7,11 +7,13 @@
 # iproute2.
 #
 #   scripts/netns-mission.sh [--cb3a BIN] [--scenario FILE] [--out DIR] [--timeout SECS]
-#                            [--fault latency|bandwidth|partition]
+#                            [--fault relay|latency|bandwidth|partition]
 #
 # --fault routes host 3's federates through scripts/netns-relay.py in the RTI's namespace:
-# 20 ms each way, a 200 kB/s cap, or all of host 3's traffic held for 5 s from 10 s on
-# (after the start: see the note on the start barrier in the report of issue 13).
+# no fault (the relay's own cost), 20 ms each way, a 200 kB/s cap, or all of host 3's
+# traffic held for 5 s from 10 s on. Faults during the start can change the outcome: the
+# separate-process start waits for every member to *join*, not to finish declaring, so a
+# slow host's federates can miss the first interactions (seen with --fault latency).
 # Exit status: 0 equal to the in-process run, 1 different or failed, 2 cannot run here.
 set -euo pipefail
 
@@ -76,13 +78,15 @@ grep -q listening "$OUT/rti.out" || { echo "netns-mission: the RTI did not start
 port3=8989
 case "$FAULT" in
   "") ;;
+  relay) relay=() ;;
   latency) relay=(--latency 20) ;;
   bandwidth) relay=(--bandwidth 200000) ;;
   partition) relay=(--partition 10:5) ;;
   *) echo "unknown fault $FAULT" >&2; exit 2 ;;
 esac
 if [ -n "$FAULT" ]; then
-  ip netns exec "$rti_ns" python3 "$here/netns-relay.py" 10.213.3.1:8990 127.0.0.1:8989 "${relay[@]}" \
+  # ${relay[@]+...}: an empty array under set -u.
+  ip netns exec "$rti_ns" python3 "$here/netns-relay.py" 10.213.3.1:8990 127.0.0.1:8989 ${relay[@]+"${relay[@]}"} \
     >"$OUT/relay.out" 2>&1 &
   pids+=($!)
   for _ in $(seq 100); do grep -q relaying "$OUT/relay.out" 2>/dev/null && break; sleep 0.1; done
