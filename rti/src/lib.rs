@@ -40,6 +40,7 @@ mod client;
 pub mod core;
 mod endpoint;
 mod error;
+pub mod fedpro;
 mod inproc;
 mod pacing;
 mod server;
