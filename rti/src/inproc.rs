@@ -20,6 +20,8 @@ struct Shared {
     /// Set when a TCP server serves this RTI too: wakes it to send callbacks that
     /// in-process federates caused for remote ones.
     server: OnceLock<Arc<tokio::sync::Notify>>,
+    /// Set when a Federate Protocol server serves this RTI too (woken like `server`).
+    fedpro: OnceLock<Arc<tokio::sync::Notify>>,
 }
 
 /// An RTI embedded in this process. Cloning shares the same RTI.
@@ -60,13 +62,37 @@ impl InProcessRti {
         if let Some(n) = self.shared.server.get() {
             n.notify_one();
         }
+        if let Some(n) = self.shared.fedpro.get() {
+            n.notify_one();
+        }
     }
 
-    /// Wakes in-process waiters only (the server calls this after serving remote requests).
+    /// Wakes in-process waiters and the Federate Protocol server (the native server calls
+    /// this after serving remote requests).
     pub(crate) fn notify_local(&self) {
         if self.shared.waiters.load(Ordering::Acquire) > 0 {
             self.shared.wake.notify_all();
         }
+        if let Some(n) = self.shared.fedpro.get() {
+            n.notify_one();
+        }
+    }
+
+    /// Wakes in-process waiters and the native server (the Federate Protocol server calls
+    /// this after serving its sessions).
+    pub(crate) fn notify_from_fedpro(&self) {
+        if self.shared.waiters.load(Ordering::Acquire) > 0 {
+            self.shared.wake.notify_all();
+        }
+        if let Some(n) = self.shared.server.get() {
+            n.notify_one();
+        }
+    }
+
+    /// Attaches a Federate Protocol server; `None` if one already serves this RTI.
+    pub(crate) fn attach_fedpro(&self) -> Option<Arc<tokio::sync::Notify>> {
+        let n = Arc::new(tokio::sync::Notify::new());
+        self.shared.fedpro.set(n.clone()).ok().map(|()| n)
     }
 
     /// Attaches a server; `None` if another server already serves this RTI.

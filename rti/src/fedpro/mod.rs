@@ -19,3 +19,10 @@ pub mod session;
 pub mod pb {
     include!(concat!(env!("OUT_DIR"), "/rti1516_2025.fedpro.rs"));
 }
+
+mod callbacks;
+mod calls;
+mod encoding;
+mod server;
+
+pub use server::{DEFAULT_PORT, FedproConfig, FedproServer, spawn_fedpro_server};

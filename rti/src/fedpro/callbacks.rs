@@ -1,0 +1,169 @@
+//! Core callbacks → `CallbackRequest`s, in the form the Java client reads them.
+
+use super::encoding::{self as enc, TimeImpl};
+use super::pb;
+use super::pb::callback_request::CallbackRequest as C;
+use crate::callback::Callback;
+use crate::types::FederationExecutionInformation;
+
+/// The `CallbackRequest` for `cb`; `time` encodes times of the federate's federation.
+pub fn to_pb(cb: Callback, time: TimeImpl) -> pb::CallbackRequest {
+    let fed = |h| Some(enc::federate_to_pb(h));
+    let c = match cb {
+        Callback::SynchronizationPointRegistrationSucceeded { label } => {
+            C::SynchronizationPointRegistrationSucceeded(pb::SynchronizationPointRegistrationSucceeded {
+                synchronization_point_label: label,
+            })
+        }
+        Callback::SynchronizationPointRegistrationFailed { label, reason } => {
+            // The core refuses a registration only for a label already in use, or a set
+            // naming a federate that is not joined.
+            let reason = if reason.contains("NotJoined") || reason.contains("not joined") {
+                pb::SynchronizationPointFailureReason::SynchronizationSetMemberNotJoined
+            } else {
+                pb::SynchronizationPointFailureReason::SynchronizationPointLabelNotUnique
+            };
+            C::SynchronizationPointRegistrationFailed(pb::SynchronizationPointRegistrationFailed {
+                synchronization_point_label: label,
+                reason: reason as i32,
+            })
+        }
+        Callback::AnnounceSynchronizationPoint { label, tag } => {
+            C::AnnounceSynchronizationPoint(pb::AnnounceSynchronizationPoint {
+                synchronization_point_label: label,
+                user_supplied_tag: tag,
+            })
+        }
+        Callback::FederationSynchronized { label, failed } => {
+            C::FederationSynchronized(pb::FederationSynchronized {
+                synchronization_point_label: label,
+                failed_to_sync_set: Some(pb::FederateHandleSet {
+                    federate_handle: failed.into_iter().map(enc::federate_to_pb).collect(),
+                }),
+            })
+        }
+        Callback::ObjectInstanceNameReservationSucceeded { name } => {
+            C::ObjectInstanceNameReservationSucceeded(pb::ObjectInstanceNameReservationSucceeded {
+                object_instance_name: name,
+            })
+        }
+        Callback::ObjectInstanceNameReservationFailed { name } => {
+            C::ObjectInstanceNameReservationFailed(pb::ObjectInstanceNameReservationFailed {
+                object_instance_name: name,
+            })
+        }
+        Callback::DiscoverObjectInstance { object, class, name, producer } => {
+            C::DiscoverObjectInstance(pb::DiscoverObjectInstance {
+                object_instance: Some(enc::object_to_pb(object)),
+                object_class: Some(enc::object_class_to_pb(class)),
+                object_instance_name: name,
+                producing_federate: fed(producer),
+            })
+        }
+        Callback::ReflectAttributeValues { object, values, tag, order, time: Some(t), producer } => {
+            C::ReflectAttributeValuesWithTime(pb::ReflectAttributeValuesWithTime {
+                object_instance: Some(enc::object_to_pb(object)),
+                attribute_values: Some(enc::attribute_values_to_pb(values)),
+                user_supplied_tag: tag,
+                transportation_type: Some(enc::reliable()),
+                producing_federate: fed(producer),
+                optional_sent_regions: None,
+                time: Some(time.time_to_pb(t)),
+                sent_order_type: enc::order_to_pb(order),
+                received_order_type: enc::order_to_pb(order),
+                optional_retraction: None,
+            })
+        }
+        Callback::ReflectAttributeValues { object, values, tag, time: None, producer, .. } => {
+            C::ReflectAttributeValues(pb::ReflectAttributeValues {
+                object_instance: Some(enc::object_to_pb(object)),
+                attribute_values: Some(enc::attribute_values_to_pb(values)),
+                user_supplied_tag: tag,
+                transportation_type: Some(enc::reliable()),
+                producing_federate: fed(producer),
+                optional_sent_regions: None,
+            })
+        }
+        Callback::ReceiveInteraction { class, parameters, tag, order, time: Some(t), producer } => {
+            C::ReceiveInteractionWithTime(pb::ReceiveInteractionWithTime {
+                interaction_class: Some(enc::interaction_class_to_pb(class)),
+                parameter_values: Some(enc::parameter_values_to_pb(parameters)),
+                user_supplied_tag: tag,
+                transportation_type: Some(enc::reliable()),
+                producing_federate: fed(producer),
+                optional_sent_regions: None,
+                time: Some(time.time_to_pb(t)),
+                sent_order_type: enc::order_to_pb(order),
+                received_order_type: enc::order_to_pb(order),
+                optional_retraction: None,
+            })
+        }
+        Callback::ReceiveInteraction { class, parameters, tag, time: None, producer, .. } => {
+            C::ReceiveInteraction(pb::ReceiveInteraction {
+                interaction_class: Some(enc::interaction_class_to_pb(class)),
+                parameter_values: Some(enc::parameter_values_to_pb(parameters)),
+                user_supplied_tag: tag,
+                transportation_type: Some(enc::reliable()),
+                producing_federate: fed(producer),
+                optional_sent_regions: None,
+            })
+        }
+        Callback::RemoveObjectInstance { object, tag, order, time: Some(t), producer } => {
+            C::RemoveObjectInstanceWithTime(pb::RemoveObjectInstanceWithTime {
+                object_instance: Some(enc::object_to_pb(object)),
+                user_supplied_tag: tag,
+                producing_federate: fed(producer),
+                time: Some(time.time_to_pb(t)),
+                sent_order_type: enc::order_to_pb(order),
+                received_order_type: enc::order_to_pb(order),
+                optional_retraction: None,
+            })
+        }
+        Callback::RemoveObjectInstance { object, tag, time: None, producer, .. } => {
+            C::RemoveObjectInstance(pb::RemoveObjectInstance {
+                object_instance: Some(enc::object_to_pb(object)),
+                user_supplied_tag: tag,
+                producing_federate: fed(producer),
+            })
+        }
+        Callback::ProvideAttributeValueUpdate { object, attributes, tag } => {
+            C::ProvideAttributeValueUpdate(pb::ProvideAttributeValueUpdate {
+                object_instance: Some(enc::object_to_pb(object)),
+                attributes: Some(enc::attribute_set_to_pb(&attributes)),
+                user_supplied_tag: tag,
+            })
+        }
+        Callback::TimeRegulationEnabled { time: t } => {
+            C::TimeRegulationEnabled(pb::TimeRegulationEnabled { time: Some(time.time_to_pb(t)) })
+        }
+        Callback::TimeConstrainedEnabled { time: t } => {
+            C::TimeConstrainedEnabled(pb::TimeConstrainedEnabled { time: Some(time.time_to_pb(t)) })
+        }
+        Callback::TimeAdvanceGrant { time: t } => {
+            C::TimeAdvanceGrant(pb::TimeAdvanceGrant { time: Some(time.time_to_pb(t)) })
+        }
+    };
+    pb::CallbackRequest { callback_request: Some(c) }
+}
+
+/// The `reportFederationExecutions` callback that answers `listFederationExecutions`;
+/// `time_of` names each federation's time implementation.
+pub fn report_federations(
+    list: Vec<FederationExecutionInformation>,
+    time_of: impl Fn(&str) -> TimeImpl,
+) -> pb::CallbackRequest {
+    let report = pb::FederationExecutionInformationSet {
+        federation_execution_information: list
+            .into_iter()
+            .map(|f| pb::FederationExecutionInformation {
+                logical_time_implementation_name: time_of(&f.name).name().to_string(),
+                federation_execution_name: f.name,
+            })
+            .collect(),
+    };
+    pb::CallbackRequest {
+        callback_request: Some(C::ReportFederationExecutions(pb::ReportFederationExecutions {
+            report: Some(report),
+        })),
+    }
+}
