@@ -137,3 +137,155 @@ fn java_chat_federate_and_rust_federate_exchange_messages_in_one_federation() {
     a.resign_federation_execution(ResignAction::DeleteObjects).unwrap();
     a.destroy_federation_execution("ChatRoom").unwrap();
 }
+
+/// What a Rust lock-step federate saw: (time, Seq, producer) of every reflection and interaction.
+#[derive(Debug, Default)]
+struct Seen {
+    reflections: Vec<(i64, i64, FederateHandle)>,
+    interactions: Vec<(i64, i64, FederateHandle)>,
+    grants: Vec<i64>,
+}
+
+fn seq_of(v: &[u8]) -> i64 {
+    i64::from_be_bytes(v.try_into().expect("HLAinteger64BE is 8 bytes"))
+}
+
+/// A Rust federate of the lock-step federation; `publish` makes it regulating and a
+/// publisher, else it only listens (time constrained).
+fn lock_step_peer(
+    rti: InProcessRti,
+    name: &'static str,
+    publish: bool,
+    steps: i64,
+    ready: std::sync::mpsc::Sender<()>,
+    go: std::sync::mpsc::Receiver<()>,
+) -> Seen {
+    let mut a = RtiAmbassador::connect(&Endpoint::in_process(&rti)).unwrap();
+    a.join_federation_execution(name, "rust", "LockStep").unwrap();
+    let probe = a.get_object_class_handle("Probe").unwrap();
+    let seq = a.get_attribute_handle(probe, "Seq").unwrap();
+    let mark = a.get_interaction_class_handle("Mark").unwrap();
+    let mark_seq = a.get_parameter_handle(mark, "Seq").unwrap();
+    let mut log = Vec::new();
+    a.subscribe_object_class_attributes(probe, &[seq]).unwrap();
+    a.subscribe_interaction_class(mark).unwrap();
+    if publish {
+        a.publish_object_class_attributes(probe, &[seq]).unwrap();
+        a.publish_interaction_class(mark).unwrap();
+        a.enable_time_regulation(LogicalTimeInterval(1)).unwrap();
+        wait(&mut a, &mut log, "regulation", |cb| matches!(cb, Callback::TimeRegulationEnabled { .. }));
+    }
+    a.enable_time_constrained().unwrap();
+    wait(&mut a, &mut log, "constrained", |cb| matches!(cb, Callback::TimeConstrainedEnabled { .. }));
+    let object = publish.then(|| a.register_object_instance(probe).unwrap());
+    // Start together: the Java federate is regulating and constrained by now.
+    ready.send(()).unwrap();
+    go.recv().unwrap();
+    let mut seen = Seen::default();
+    let record = |cb: Callback, seen: &mut Seen| match cb {
+        Callback::ReflectAttributeValues {
+            values,
+            time: Some(t),
+            order: OrderType::TimeStamp,
+            producer,
+            ..
+        } => {
+            seen.reflections.push((t.0, seq_of(&values[0].1), producer));
+        }
+        Callback::ReceiveInteraction {
+            parameters,
+            time: Some(t),
+            order: OrderType::TimeStamp,
+            producer,
+            ..
+        } => {
+            assert_eq!(parameters[0].0, mark_seq);
+            seen.interactions.push((t.0, seq_of(&parameters[0].1), producer));
+        }
+        Callback::TimeAdvanceGrant { time } => seen.grants.push(time.0),
+        Callback::DiscoverObjectInstance { .. } => {}
+        other => panic!("{name}: unexpected {other:?}"),
+    };
+    for cb in log.drain(..) {
+        record(cb, &mut seen);
+    }
+    for k in 0..steps {
+        let t = LogicalTime(k + 1);
+        if let Some(o) = object {
+            a.update_attribute_values(o, vec![(seq, k.to_be_bytes().to_vec().into())], b"", Some(t)).unwrap();
+            a.send_interaction(mark, vec![(mark_seq, k.to_be_bytes().to_vec().into())], b"", Some(t))
+                .unwrap();
+        }
+        a.time_advance_request(t).unwrap();
+        loop {
+            let cb = a
+                .wait_for(LONG, |_| true, |_| {})
+                .unwrap()
+                .unwrap_or_else(|| panic!("{name}: no grant to {t}"));
+            let granted = matches!(cb, Callback::TimeAdvanceGrant { time } if time == t);
+            record(cb, &mut seen);
+            if granted {
+                break;
+            }
+        }
+    }
+    a.resign_federation_execution(ResignAction::DeleteObjects).unwrap();
+    seen
+}
+
+#[test]
+fn java_federate_advances_in_lock_step_with_rust_federates_and_gets_tso_in_order() {
+    let Some(java) = Java::compile(&["LockStep.java"]) else { return };
+    let rti = InProcessRti::new();
+    let server = fedpro_server(&rti, FedproConfig::default());
+    let fom_path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/java/LockStep.xml");
+    let fom = FomModule::new("LockStep.xml", std::fs::read_to_string(&fom_path).unwrap());
+    let mut creator = RtiAmbassador::connect(&Endpoint::in_process(&rti)).unwrap();
+    creator.create_federation_execution("LockStep", &[fom]).unwrap();
+    let steps = 40;
+    let (ready_tx, ready) = std::sync::mpsc::channel();
+    let mut gates = Vec::new();
+    let mut peers = Vec::new();
+    for (name, publish) in [("rust-pub", true), ("rust-listen", false)] {
+        let (rti, ready_tx) = (rti.clone(), ready_tx.clone());
+        let (go_tx, go) = std::sync::mpsc::channel();
+        gates.push(go_tx);
+        peers.push(std::thread::spawn(move || lock_step_peer(rti, name, publish, steps, ready_tx, go)));
+    }
+    for _ in 0..2 {
+        ready.recv_timeout(LONG).unwrap();
+    }
+    let mut peer = java.spawn(
+        "LockStep",
+        &[server.local_addr().to_string(), fom_path.display().to_string(), "java".into(), steps.to_string()],
+        &[],
+    );
+    peer.expect_line("READY", LONG);
+    for g in gates {
+        g.send(()).unwrap();
+    }
+    let lines = peer.finish(LONG);
+    let listener = peers.pop().unwrap().join().unwrap();
+    let publisher = peers.pop().unwrap().join().unwrap();
+
+    let grants: Vec<String> = (1..=steps).map(|t| format!("GRANT {t}")).collect();
+    let java_grants: Vec<&String> = lines.iter().filter(|l| l.starts_with("GRANT")).collect();
+    assert_eq!(java_grants, grants.iter().collect::<Vec<_>>());
+    assert!(lines.contains(&format!("REFLECTIONS {steps} INTERACTIONS {steps}")), "{lines:?}");
+    assert_eq!(publisher.grants, (1..=steps).collect::<Vec<_>>());
+    assert_eq!(listener.grants, (1..=steps).collect::<Vec<_>>());
+
+    // The Rust publisher got the Java federate's updates, each before its grant.
+    let want: Vec<(i64, i64)> = (0..steps).map(|k| (k + 1, k)).collect();
+    let got: Vec<(i64, i64)> = publisher.reflections.iter().map(|&(t, s, _)| (t, s)).collect();
+    assert_eq!(got, want, "Java's time-stamped updates, in order, at their timestamps");
+    let got: Vec<(i64, i64)> = publisher.interactions.iter().map(|&(t, s, _)| (t, s)).collect();
+    assert_eq!(got, want);
+    // The listener got both publishers' messages, in timestamp order.
+    assert_eq!(listener.reflections.len(), 2 * steps as usize);
+    assert!(listener.reflections.windows(2).all(|w| w[0].0 <= w[1].0), "{:?}", listener.reflections);
+    assert!(listener.reflections.iter().all(|&(t, s, _)| s == t - 1));
+    let producers: std::collections::BTreeSet<_> = listener.reflections.iter().map(|r| r.2).collect();
+    assert_eq!(producers.len(), 2, "from the Java and the Rust publisher");
+    assert_eq!(listener.interactions.len(), 2 * steps as usize);
+}

@@ -16,6 +16,11 @@ pub struct RtiArgs {
     /// Largest protocol frame accepted, in bytes; a larger one closes that connection.
     #[arg(long, default_value_t = 16 * 1024 * 1024)]
     pub max_frame: usize,
+    /// Address for HLA 4 Federate Protocol federates (docs/fedpro.md), beside the native
+    /// port and in the same federations; `off` to not serve it. Default 127.0.0.1:15164,
+    /// skipped with a warning when that port is taken (an explicit address must bind).
+    #[arg(long, value_name = "ADDR")]
+    pub fedpro: Option<String>,
 }
 
 #[derive(Debug, Subcommand)]
@@ -33,9 +38,27 @@ pub enum IpcCommand {
 
 pub fn run_rti(args: RtiArgs) -> Result<ExitCode, CliError> {
     let config = cb3a_rti::ServerConfig { max_frame: args.max_frame, ..Default::default() };
-    let server = cb3a_rti::spawn_server_with(&args.listen, config)?;
+    let rti = cb3a_rti::InProcessRti::new();
+    let server = cb3a_rti::spawn_server_for(&args.listen, config, rti.clone())?;
+    let fedpro = match args.fedpro.as_deref() {
+        Some("off") => None,
+        Some(addr) => Some(cb3a_rti::fedpro::spawn_fedpro_server(addr, Default::default(), rti)?),
+        None => {
+            let addr = format!("127.0.0.1:{}", cb3a_rti::fedpro::DEFAULT_PORT);
+            match cb3a_rti::fedpro::spawn_fedpro_server(&addr, Default::default(), rti) {
+                Ok(f) => Some(f),
+                Err(e) => {
+                    eprintln!("warning: not serving the Federate Protocol: {e} (use --fedpro ADDR)");
+                    None
+                }
+            }
+        }
+    };
     // The first stdout line is the bound address, so scripts can listen on port 0.
     println!("cb3a RTI listening on tcp://{}", server.local_addr());
+    if let Some(f) = &fedpro {
+        println!("cb3a RTI Federate Protocol on fedpro://{}", f.local_addr());
+    }
     use std::io::Write;
     let _ = std::io::stdout().flush();
     loop {

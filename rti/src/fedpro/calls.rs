@@ -27,9 +27,8 @@ pub enum Call {
     ListFederations,
     /// One core service.
     Core(Request),
-    /// Accepted and answered without touching the core: asynchronous delivery. The core
-    /// already delivers receive-order messages as they come, whatever the federate's
-    /// time state (see docs/fedpro.md).
+    /// Answered without touching the core: `disableAsynchronousDelivery`, the core's only
+    /// mode (receive-order messages to a constrained federate wait for its next grant).
     Accept,
 }
 
@@ -83,7 +82,6 @@ pub enum Answer {
     Nmr,
     Nmra,
     Fqr,
-    EnableAsync,
     DisableAsync,
     QueryGalt,
     QueryLogicalTime,
@@ -359,7 +357,11 @@ pub fn decode(request: pb::CallRequest, time: TimeImpl) -> Result<(Call, Answer)
             advance(AdvanceKind::Nmra, time.time(r.time.as_ref())?, N::Nmra)
         }
         Q::FlushQueueRequestRequest(r) => advance(AdvanceKind::Fqr, time.time(r.time.as_ref())?, N::Fqr),
-        Q::EnableAsynchronousDeliveryRequest(_) => Ok((Call::Accept, N::EnableAsync)),
+        Q::EnableAsynchronousDeliveryRequest(_) => Err(Fault::new(
+            "RTIinternalError",
+            "asynchronous delivery is not implemented: receive-order messages to a time-constrained \
+             federate are delivered at its next grant",
+        )),
         Q::DisableAsynchronousDeliveryRequest(_) => Ok((Call::Accept, N::DisableAsync)),
         Q::QueryGaltRequest(_) => core(R::QueryGalt, N::QueryGalt),
         Q::QueryLogicalTimeRequest(_) => core(R::QueryLogicalTime, N::QueryLogicalTime),
@@ -577,7 +579,6 @@ fn response(answer: Answer, reply: Reply, time: TimeImpl) -> Result<A, Fault> {
         N::Nmr => A::NextMessageRequestResponse(Default::default()),
         N::Nmra => A::NextMessageRequestAvailableResponse(Default::default()),
         N::Fqr => A::FlushQueueRequestResponse(Default::default()),
-        N::EnableAsync => A::EnableAsynchronousDeliveryResponse(Default::default()),
         N::DisableAsync => A::DisableAsynchronousDeliveryResponse(Default::default()),
         N::QueryGalt => A::QueryGaltResponse(pb::QueryGaltResponse { result: query(&reply)? }),
         N::QueryLits => A::QueryLitsResponse(pb::QueryLitsResponse { result: query(&reply)? }),

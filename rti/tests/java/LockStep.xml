@@ -1,0 +1,42 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<objectModel xmlns="http://standards.ieee.org/IEEE1516-2010">
+   <modelIdentification>
+      <name>LockStep</name>
+      <type>FOM</type>
+      <version>1.0</version>
+      <purpose>cb3a Federate Protocol tests: time-stamped updates between Java and Rust federates</purpose>
+   </modelIdentification>
+   <objects>
+      <objectClass>
+         <name>HLAobjectRoot</name>
+         <objectClass>
+            <name>Probe</name>
+            <sharing>PublishSubscribe</sharing>
+            <attribute>
+               <name>Seq</name>
+               <dataType>HLAinteger64BE</dataType>
+               <updateType>Periodic</updateType>
+               <ownership>NoTransfer</ownership>
+               <sharing>PublishSubscribe</sharing>
+               <transportation>HLAreliable</transportation>
+               <order>TimeStamp</order>
+            </attribute>
+         </objectClass>
+      </objectClass>
+   </objects>
+   <interactions>
+      <interactionClass>
+         <name>HLAinteractionRoot</name>
+         <interactionClass>
+            <name>Mark</name>
+            <sharing>PublishSubscribe</sharing>
+            <transportation>HLAreliable</transportation>
+            <order>TimeStamp</order>
+            <parameter>
+               <name>Seq</name>
+               <dataType>HLAinteger64BE</dataType>
+            </parameter>
+         </interactionClass>
+      </interactionClass>
+   </interactions>
+</objectModel>
