@@ -289,3 +289,56 @@ fn java_federate_advances_in_lock_step_with_rust_federates_and_gets_tso_in_order
     assert_eq!(producers.len(), 2, "from the Java and the Rust publisher");
     assert_eq!(listener.interactions.len(), 2 * steps as usize);
 }
+
+#[test]
+fn a_silent_java_federate_is_resigned_after_the_session_timeout_and_the_federation_goes_on() {
+    let Some(java) = Java::compile(&["Silent.java"]) else { return };
+    let rti = InProcessRti::new();
+    let timeout = Duration::from_millis(1500);
+    let server = fedpro_server(&rti, FedproConfig { session_timeout: timeout, ..Default::default() });
+    let fom_path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/java/LockStep.xml");
+    let mut a = RtiAmbassador::connect(&Endpoint::in_process(&rti)).unwrap();
+    let fom = FomModule::new("LockStep.xml", std::fs::read_to_string(&fom_path).unwrap());
+    a.create_federation_execution("Silent", &[fom]).unwrap();
+    a.join_federation_execution("rust", "rust", "Silent").unwrap();
+    let probe = a.get_object_class_handle("Probe").unwrap();
+    let seq = a.get_attribute_handle(probe, "Seq").unwrap();
+    a.subscribe_object_class_attributes(probe, &[seq]).unwrap();
+    a.enable_time_regulation(LogicalTimeInterval(1)).unwrap();
+    let mut log = Vec::new();
+    wait(&mut a, &mut log, "regulation", |cb| matches!(cb, Callback::TimeRegulationEnabled { .. }));
+    a.enable_time_constrained().unwrap();
+    wait(&mut a, &mut log, "constrained", |cb| matches!(cb, Callback::TimeConstrainedEnabled { .. }));
+
+    // No heartbeat for ten minutes: the client stays silent.
+    let mut silent = java.spawn(
+        "Silent",
+        &[server.local_addr().to_string(), fom_path.display().to_string()],
+        &[("FedPro.FED_INT_HEART", "600")],
+    );
+    silent.expect_line("READY", LONG);
+    let held = Instant::now();
+    // The silent regulating federate holds time back until the server resigns it.
+    a.time_advance_request(LogicalTime(1)).unwrap();
+    wait(&mut a, &mut log, "the grant once the silent federate is resigned", |cb| {
+        matches!(cb, Callback::TimeAdvanceGrant { time: LogicalTime(1) })
+    });
+    let waited = held.elapsed();
+    assert!(waited >= timeout / 2, "the grant waited for the timeout ({waited:?})");
+    assert!(
+        log.iter().any(|cb| matches!(cb, Callback::RemoveObjectInstance { .. })),
+        "the silent federate's probe was deleted with it (automatic resign directive): {log:?}"
+    );
+    // The federation goes on.
+    for t in 2..=5 {
+        a.time_advance_request(LogicalTime(t)).unwrap();
+        wait(
+            &mut a,
+            &mut log,
+            "a grant",
+            |cb| matches!(cb, Callback::TimeAdvanceGrant { time } if time.0 == t),
+        );
+    }
+    assert_eq!(a.list_federation_executions().unwrap()[0].federate_count, 1);
+    silent.kill();
+}

@@ -447,4 +447,55 @@ mod tests {
         // The federate no longer has a message the server never got.
         assert_eq!(s.resume(first, 5, &mut Vec::new()), resume_status::NOT_ENOUGH_BUFFERED);
     }
+
+    proptest::proptest! {
+        /// What the fuzz target (rti/fuzz, `fedpro_session`) does, in CI: a NEW_SESSION,
+        /// then messages of any type, sequence and payload, cut anywhere. Never a panic, and
+        /// the resume buffer stays within its bound.
+        #[test]
+        fn arbitrary_messages_never_panic_the_session_layer(
+            msgs in proptest::collection::vec(
+                (proptest::sample::select(vec![1i32, 2, 3, 4, 5, 6, 10, 11, 20, 21, 22, 23, 99]),
+                 0i32..6, proptest::collection::vec(proptest::prelude::any::<u8>(), 0..40)),
+                0..20),
+            cut in 1usize..64,
+        ) {
+            let mut stream = Vec::new();
+            encode_message(&mut stream, MessageType::NewSession, 0, 0, NO_SEQ, &1i32.to_be_bytes());
+            for (code, seq, payload) in &msgs {
+                let mut m = Vec::new();
+                encode_message(&mut m, MessageType::Heartbeat, *seq, 7, NO_SEQ, payload);
+                m[20..24].copy_from_slice(&code.to_be_bytes());
+                stream.extend_from_slice(&m);
+            }
+            let mut r = MessageReader::new(4096);
+            let mut session: Option<Session> = None;
+            let mut out = Vec::new();
+            'feed: for piece in stream.chunks(cut) {
+                r.push(piece);
+                loop {
+                    let (h, p) = match r.next_message() {
+                        Ok(Some(m)) => m,
+                        Ok(None) => break,
+                        Err(_) => break 'feed,
+                    };
+                    match &mut session {
+                        None => {
+                            proptest::prop_assert!(opening(&h, &p).is_ok());
+                            session = Some(Session::start(7, 4, &mut out));
+                        }
+                        Some(s) => match s.receive(&h, p, &mut out) {
+                            Ok(Some(Inbound::Call { seq, .. })) => {
+                                s.send_call_response(seq, &pb::CallResponse::default(), &mut out);
+                                s.send_callback(&pb::CallbackRequest::default(), &mut out);
+                                proptest::prop_assert!(s.unacknowledged() <= 4);
+                            }
+                            Ok(_) => {}
+                            Err(_) => break 'feed,
+                        },
+                    }
+                }
+            }
+        }
+    }
 }

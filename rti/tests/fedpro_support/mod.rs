@@ -190,3 +190,179 @@ pub fn decode_unicode_string(b: &[u8]) -> Option<String> {
     let units: Vec<u16> = body.chunks(2).map(|c| u16::from_be_bytes([c[0], c[1]])).collect();
     String::from_utf16(&units).ok()
 }
+
+/// A hand-driven Federate Protocol client: the session layer from the test's side.
+pub mod raw {
+    use std::io::{Read, Write};
+    use std::net::TcpStream;
+    use std::time::{Duration, Instant};
+
+    use cb3a_rti::fedpro::header::{
+        DEFAULT_MAX_PACKET, Header, MessageReader, MessageType, NO_SEQ, encode_message,
+    };
+    use cb3a_rti::fedpro::pb;
+    use cb3a_rti::fedpro::pb::call_request::CallRequest as Q;
+    use cb3a_rti::fedpro::pb::call_response::CallResponse as A;
+    use prost::Message;
+    use prost::bytes::Bytes;
+
+    pub struct Raw {
+        stream: TcpStream,
+        reader: MessageReader,
+        pub session: u64,
+        seq: i32,
+        pub callbacks: Vec<pb::CallbackRequest>,
+    }
+
+    impl Raw {
+        /// Connects and opens a session (NEW_SESSION, NEW_SESSION_STATUS ok).
+        pub fn open(addr: std::net::SocketAddr) -> Raw {
+            let stream = TcpStream::connect(addr).unwrap();
+            stream.set_nodelay(true).unwrap();
+            let mut raw = Raw {
+                stream,
+                reader: MessageReader::new(DEFAULT_MAX_PACKET),
+                session: 0,
+                seq: 0,
+                callbacks: Vec::new(),
+            };
+            let mut b = Vec::new();
+            encode_message(&mut b, MessageType::NewSession, 0, 0, NO_SEQ, &1i32.to_be_bytes());
+            raw.stream.write_all(&b).unwrap();
+            let (h, p) = raw.read(Duration::from_secs(10)).expect("NEW_SESSION_STATUS");
+            assert_eq!(h.kind, MessageType::NewSessionStatus);
+            assert_eq!(&p[..], &0i32.to_be_bytes());
+            raw.session = h.session_id;
+            raw
+        }
+
+        /// The next message, or `None` on timeout or end of stream.
+        pub fn read(&mut self, timeout: Duration) -> Option<(Header, Bytes)> {
+            let deadline = Instant::now() + timeout;
+            let mut chunk = [0u8; 4096];
+            loop {
+                if let Some(m) = self.reader.next_message().unwrap() {
+                    return Some(m);
+                }
+                let left = deadline.checked_duration_since(Instant::now())?;
+                self.stream.set_read_timeout(Some(left.max(Duration::from_millis(1)))).unwrap();
+                match self.stream.read(&mut chunk) {
+                    Ok(0) => return None,
+                    Ok(n) => self.reader.push(&chunk[..n]),
+                    Err(_) => return None,
+                }
+            }
+        }
+
+        /// Sends one message with the next sequence number.
+        pub fn send(&mut self, kind: MessageType, payload: &[u8]) -> i32 {
+            self.seq += 1;
+            let mut b = Vec::new();
+            encode_message(&mut b, kind, self.seq, self.session, NO_SEQ, payload);
+            self.stream.write_all(&b).unwrap();
+            self.seq
+        }
+
+        pub fn send_bytes(&mut self, bytes: &[u8]) {
+            self.stream.write_all(bytes).unwrap();
+        }
+
+        /// Makes a call and returns its response (callbacks on the way are kept).
+        pub fn call(&mut self, q: Q) -> A {
+            let req = pb::CallRequest { call_request: Some(q) };
+            let seq = self.send(MessageType::HlaCallRequest, &req.encode_to_vec());
+            loop {
+                let (h, p) = self.read(Duration::from_secs(10)).expect("a call response");
+                match h.kind {
+                    MessageType::HlaCallResponse => {
+                        assert_eq!(&p[..4], &seq.to_be_bytes());
+                        return pb::CallResponse::decode(p.slice(4..)).unwrap().call_response.unwrap();
+                    }
+                    MessageType::HlaCallbackRequest => {
+                        self.callbacks.push(pb::CallbackRequest::decode(p).unwrap())
+                    }
+                    other => panic!("unexpected {other:?}"),
+                }
+            }
+        }
+
+        /// Whether the server closes the connection within `timeout` (messages before are dropped).
+        pub fn closed_within(&mut self, timeout: Duration) -> bool {
+            let deadline = Instant::now() + timeout;
+            let mut chunk = [0u8; 4096];
+            while Instant::now() < deadline {
+                self.stream.set_read_timeout(Some(Duration::from_millis(50))).unwrap();
+                match self.stream.read(&mut chunk) {
+                    Ok(0) => return true,
+                    Ok(_) => {}
+                    Err(e)
+                        if matches!(
+                            e.kind(),
+                            std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut
+                        ) => {}
+                    Err(_) => return true,
+                }
+            }
+            false
+        }
+
+        /// connectWithConfiguration, then join `federation` as `name`.
+        pub fn connect_and_join(&mut self, federation: &str, name: &str) -> Bytes {
+            let r = self.call(Q::ConnectWithConfigurationRequest(pb::ConnectWithConfigurationRequest {
+                rti_configuration: Some(pb::RtiConfiguration::default()),
+            }));
+            assert!(matches!(r, A::ConnectWithConfigurationResponse(_)), "{r:?}");
+            let r = self.call(Q::JoinFederationExecutionWithNameRequest(
+                pb::JoinFederationExecutionWithNameRequest {
+                    federate_name: name.into(),
+                    federate_type: "raw".into(),
+                    federation_name: federation.into(),
+                },
+            ));
+            let A::JoinFederationExecutionWithNameResponse(j) = r else { panic!("join: {r:?}") };
+            let result = j.result.unwrap();
+            assert_eq!(result.logical_time_implementation_name, "HLAinteger64Time");
+            result.federate_handle.unwrap().data
+        }
+    }
+}
+
+/// Captures what the RTI logs (tracing), for tests that check a logged reason.
+pub mod logs {
+    use std::sync::{Arc, Mutex, OnceLock};
+
+    #[derive(Clone, Default)]
+    struct Buf(Arc<Mutex<Vec<u8>>>);
+
+    impl std::io::Write for Buf {
+        fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
+            self.0.lock().unwrap().extend_from_slice(b);
+            Ok(b.len())
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+
+    static BUF: OnceLock<Buf> = OnceLock::new();
+
+    /// Starts capturing (once per test binary).
+    pub fn capture() {
+        BUF.get_or_init(|| {
+            let buf = Buf::default();
+            let writer = buf.clone();
+            let subscriber = tracing_subscriber::fmt()
+                .with_max_level(tracing::Level::INFO)
+                .with_ansi(false)
+                .with_writer(move || writer.clone())
+                .finish();
+            tracing::subscriber::set_global_default(subscriber).unwrap();
+            buf
+        });
+    }
+
+    /// Everything logged so far.
+    pub fn text() -> String {
+        BUF.get().map(|b| String::from_utf8_lossy(&b.0.lock().unwrap()).into_owned()).unwrap_or_default()
+    }
+}
