@@ -236,8 +236,27 @@ fn lock_step_peer(
 #[test]
 fn java_federate_advances_in_lock_step_with_rust_federates_and_gets_tso_in_order() {
     let Some(java) = Java::compile(&["LockStep.java"]) else { return };
+    lock_step(&java, None);
+}
+
+#[test]
+fn java_federate_resumes_after_a_proxy_cuts_its_connection_and_nothing_is_lost_or_duplicated() {
+    let Some(java) = Java::compile(&["LockStep.java"]) else { return };
+    logs::capture();
+    let proxy = lock_step(&java, Some(6000)).unwrap();
+    assert!(proxy.has_cut(), "the proxy cut the first connection");
+    assert!(proxy.connections() >= 2, "the client came back ({} connections)", proxy.connections());
+    assert!(logs::text().contains("Federate Protocol session resumed"), "{}", logs::text());
+}
+
+/// Runs the lock-step federation; with `cut`, the Java federate goes through a proxy that
+/// cuts its connection after that many bytes from the server. Every check of the run
+/// (in order, at their timestamps, each exactly once) holds either way.
+fn lock_step(java: &Java, cut: Option<usize>) -> Option<CuttingProxy> {
     let rti = InProcessRti::new();
     let server = fedpro_server(&rti, FedproConfig::default());
+    let proxy = cut.map(|c| CuttingProxy::start(server.local_addr(), c));
+    let address = proxy.as_ref().map_or(server.local_addr(), |p| p.addr);
     let fom_path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/java/LockStep.xml");
     let fom = FomModule::new("LockStep.xml", std::fs::read_to_string(&fom_path).unwrap());
     let mut creator = RtiAmbassador::connect(&Endpoint::in_process(&rti)).unwrap();
@@ -257,7 +276,7 @@ fn java_federate_advances_in_lock_step_with_rust_federates_and_gets_tso_in_order
     }
     let mut peer = java.spawn(
         "LockStep",
-        &[server.local_addr().to_string(), fom_path.display().to_string(), "java".into(), steps.to_string()],
+        &[address.to_string(), fom_path.display().to_string(), "java".into(), steps.to_string()],
         &[],
     );
     peer.expect_line("READY", LONG);
@@ -288,6 +307,7 @@ fn java_federate_advances_in_lock_step_with_rust_federates_and_gets_tso_in_order
     let producers: std::collections::BTreeSet<_> = listener.reflections.iter().map(|r| r.2).collect();
     assert_eq!(producers.len(), 2, "from the Java and the Rust publisher");
     assert_eq!(listener.interactions.len(), 2 * steps as usize);
+    proxy
 }
 
 #[test]

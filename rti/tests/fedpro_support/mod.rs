@@ -366,3 +366,73 @@ pub mod logs {
         BUF.get().map(|b| String::from_utf8_lossy(&b.0.lock().unwrap()).into_owned()).unwrap_or_default()
     }
 }
+
+/// A TCP proxy between a client and the server that cuts its first connection once it
+/// has forwarded `cut_after` bytes from the server, then forwards later ones untouched.
+pub struct CuttingProxy {
+    pub addr: std::net::SocketAddr,
+    connections: std::sync::Arc<std::sync::atomic::AtomicUsize>,
+    cut: std::sync::Arc<std::sync::atomic::AtomicBool>,
+}
+
+impl CuttingProxy {
+    pub fn start(server: std::net::SocketAddr, cut_after: usize) -> CuttingProxy {
+        use std::io::{Read, Write};
+        use std::net::{Shutdown, TcpListener, TcpStream};
+        use std::sync::Arc;
+        use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+        let listener = TcpListener::bind("127.0.0.1:0").unwrap();
+        let addr = listener.local_addr().unwrap();
+        let connections = Arc::new(AtomicUsize::new(0));
+        let cut = Arc::new(AtomicBool::new(false));
+        let (count, cut_flag) = (connections.clone(), cut.clone());
+        std::thread::spawn(move || {
+            for client in listener.incoming() {
+                let Ok(client) = client else { return };
+                let Ok(upstream) = TcpStream::connect(server) else { return };
+                let first = count.fetch_add(1, Ordering::SeqCst) == 0;
+                let pump =
+                    |mut from: TcpStream, mut to: TcpStream, limit: Option<(usize, Arc<AtomicBool>)>| {
+                        std::thread::spawn(move || {
+                            let mut buf = [0u8; 1024];
+                            let mut total = 0;
+                            loop {
+                                let n = match from.read(&mut buf) {
+                                    Ok(0) | Err(_) => break,
+                                    Ok(n) => n,
+                                };
+                                if let Some((limit, flag)) = &limit
+                                    && total + n > *limit
+                                {
+                                    // Cut mid-stream: part of a message may be gone with it.
+                                    let _ = to.write_all(&buf[..limit - total]);
+                                    flag.store(true, Ordering::SeqCst);
+                                    break;
+                                }
+                                total += n;
+                                if to.write_all(&buf[..n]).is_err() {
+                                    break;
+                                }
+                            }
+                            let _ = from.shutdown(Shutdown::Both);
+                            let _ = to.shutdown(Shutdown::Both);
+                        });
+                    };
+                let limit = first.then(|| (cut_after, cut_flag.clone()));
+                pump(client.try_clone().unwrap(), upstream.try_clone().unwrap(), None);
+                pump(upstream, client, limit);
+            }
+        });
+        CuttingProxy { addr, connections, cut }
+    }
+
+    /// Connections accepted so far.
+    pub fn connections(&self) -> usize {
+        self.connections.load(std::sync::atomic::Ordering::SeqCst)
+    }
+
+    /// Whether the first connection has been cut.
+    pub fn has_cut(&self) -> bool {
+        self.cut.load(std::sync::atomic::Ordering::SeqCst)
+    }
+}
