@@ -15,6 +15,7 @@ use crate::client::TcpLink;
 use crate::core::{AdvanceKind, FomSource, Reply, Request};
 use crate::endpoint::Endpoint;
 use crate::error::RtiError;
+use crate::fedpro::FedproLink;
 use crate::inproc::InProcLink;
 use crate::pacing::Pacer;
 use crate::types::{
@@ -27,6 +28,7 @@ use crate::types::{
 enum Link {
     InProc(InProcLink),
     Tcp(Box<TcpLink>),
+    Fedpro(Box<FedproLink>),
     Closed,
 }
 
@@ -60,6 +62,7 @@ impl RtiAmbassador {
         let link = match endpoint {
             Endpoint::InProcess(rti) => Link::InProc(rti.connect()?),
             Endpoint::Tcp(addr) => Link::Tcp(Box::new(TcpLink::connect(addr)?)),
+            Endpoint::Fedpro(addr) => Link::Fedpro(Box::new(FedproLink::connect(addr)?)),
         };
         Ok(RtiAmbassador { link, queue: VecDeque::new(), federate: None, pacer: None })
     }
@@ -78,6 +81,7 @@ impl RtiAmbassador {
         match &mut self.link {
             Link::InProc(l) => l.call(req),
             Link::Tcp(l) => l.call(req),
+            Link::Fedpro(l) => l.call(req),
             Link::Closed => Err(RtiError::NotConnected { service: req.service() }),
         }
     }
@@ -87,6 +91,7 @@ impl RtiAmbassador {
         match &mut self.link {
             Link::InProc(l) => l.call(req).map(|_| ()),
             Link::Tcp(l) => l.cast(req),
+            Link::Fedpro(l) => l.cast(req),
             Link::Closed => Err(RtiError::NotConnected { service: req.service() }),
         }
     }
@@ -103,6 +108,7 @@ impl RtiAmbassador {
         match std::mem::replace(&mut self.link, Link::Closed) {
             Link::InProc(mut l) => l.disconnect(),
             Link::Tcp(mut l) => l.disconnect(),
+            Link::Fedpro(mut l) => l.disconnect(),
             Link::Closed => return Err(RtiError::NotConnected { service: "disconnect" }),
         }
         Ok(())
@@ -112,6 +118,7 @@ impl RtiAmbassador {
     pub fn flush(&mut self) -> Result<(), RtiError> {
         match &mut self.link {
             Link::Tcp(l) => l.flush(),
+            Link::Fedpro(l) => l.flush(),
             _ => Ok(()),
         }
     }
@@ -508,6 +515,7 @@ impl RtiAmbassador {
         match &mut self.link {
             Link::InProc(l) => l.fetch(&mut self.queue, max_wait),
             Link::Tcp(l) => l.fetch(&mut self.queue, max_wait),
+            Link::Fedpro(l) => l.fetch(&mut self.queue, max_wait),
             Link::Closed => Err(RtiError::NotConnected { service: "evoke_callbacks" }),
         }
     }
@@ -566,6 +574,7 @@ impl Drop for RtiAmbassador {
         match std::mem::replace(&mut self.link, Link::Closed) {
             Link::InProc(mut l) => l.disconnect(),
             Link::Tcp(mut l) => l.disconnect(),
+            Link::Fedpro(mut l) => l.disconnect(),
             Link::Closed => {}
         }
     }

@@ -26,3 +26,7 @@ mod encoding;
 mod server;
 
 pub use server::{DEFAULT_PORT, FedproConfig, FedproServer, spawn_fedpro_server};
+mod client;
+mod client_map;
+
+pub(crate) use client::FedproLink;

@@ -241,6 +241,7 @@ pub fn create(ep: &Endpoint, name: &str, options: FederationOptions) {
         Endpoint::Tcp(addr) => {
             BACKING.lock().unwrap().iter().find(|(a, _)| a == addr).map(|(_, rti)| Endpoint::in_process(rti))
         }
+        Endpoint::Fedpro(_) => None,
     };
     match backing {
         Some(local) => {

@@ -1,0 +1,358 @@
+//! The Federate Protocol client transport behind [`RtiAmbassador`](crate::RtiAmbassador)
+//! for `fedpro://HOST:PORT` endpoints: cb3a federates on any HLA 4 RTI's Federate
+//! Protocol server. Driven by the caller's thread like the native TCP link: calls block
+//! for their response, updates and interactions are pipelined, callbacks are read inside
+//! calls and evokes and answered `callbackSucceeded` as they are handed to the federate.
+
+use std::collections::VecDeque;
+use std::io::{ErrorKind, Read, Write};
+use std::net::{Shutdown, TcpStream, ToSocketAddrs};
+use std::time::{Duration, Instant};
+
+use prost::Message;
+use prost::bytes::Bytes;
+
+use super::client_map::{callback_from_pb, error_from_pb, reply_from_pb, request_to_pb};
+use super::encoding::TimeImpl;
+use super::header::{
+    DEFAULT_MAX_PACKET, Header, MessageReader, MessageType, NO_SEQ, encode_message, read_i32,
+};
+use super::pb;
+use super::pb::callback_request::CallbackRequest as C;
+use crate::callback::Callback;
+use crate::core::{Reply, Request};
+use crate::error::RtiError;
+use crate::types::FederationExecutionInformation;
+
+const CALL_TIMEOUT: Duration = Duration::from_secs(60);
+const FLUSH_AT: usize = 64 * 1024;
+/// Idle time after which the client sends a heartbeat (servers time silent sessions out).
+const HEARTBEAT_AFTER: Duration = Duration::from_secs(30);
+
+fn failed(reason: impl Into<String>) -> RtiError {
+    RtiError::ConnectionFailed { reason: reason.into() }
+}
+
+#[derive(Debug)]
+pub(crate) struct FedproLink {
+    stream: TcpStream,
+    nonblocking: bool,
+    reader: MessageReader,
+    chunk: Vec<u8>,
+    session: u64,
+    seq: i32,
+    last_received: i32,
+    out: Vec<u8>,
+    last_sent: Instant,
+    time: TimeImpl,
+    callbacks: VecDeque<Callback>,
+    response: Option<(i32, pb::CallResponse)>,
+    report: Option<Vec<FederationExecutionInformation>>,
+    pending_casts: VecDeque<(i32, &'static str)>,
+    deferred: VecDeque<RtiError>,
+    closed: Option<String>,
+}
+
+impl FedproLink {
+    /// Opens a session at `addr` and connects (`connectWithConfiguration`).
+    pub fn connect(addr: &str) -> Result<FedproLink, RtiError> {
+        let addrs: Vec<_> =
+            addr.to_socket_addrs().map_err(|e| failed(format!("cannot resolve {addr}: {e}")))?.collect();
+        let mut last = format!("no address for {addr}");
+        let mut stream = None;
+        for a in addrs {
+            match TcpStream::connect_timeout(&a, Duration::from_secs(10)) {
+                Ok(s) => {
+                    stream = Some(s);
+                    break;
+                }
+                Err(e) => last = format!("connect to {a}: {e}"),
+            }
+        }
+        let stream = stream.ok_or_else(|| failed(last))?;
+        stream.set_nodelay(true).map_err(|e| failed(format!("TCP_NODELAY: {e}")))?;
+        let mut link = FedproLink {
+            stream,
+            nonblocking: false,
+            reader: MessageReader::new(DEFAULT_MAX_PACKET),
+            chunk: vec![0u8; 256 * 1024],
+            session: 0,
+            seq: 0,
+            last_received: NO_SEQ,
+            out: Vec::with_capacity(FLUSH_AT * 2),
+            last_sent: Instant::now(),
+            time: TimeImpl::Integer64,
+            callbacks: VecDeque::new(),
+            response: None,
+            report: None,
+            pending_casts: VecDeque::new(),
+            deferred: VecDeque::new(),
+            closed: None,
+        };
+        encode_message(&mut link.out, MessageType::NewSession, 0, 0, NO_SEQ, &1i32.to_be_bytes());
+        link.flush()?;
+        let deadline = Instant::now() + Duration::from_secs(10);
+        let (h, p) = loop {
+            if let Some(m) = link.reader.next_message().map_err(|e| failed(e.to_string()))? {
+                break m;
+            }
+            if Instant::now() >= deadline {
+                return Err(failed("no NEW_SESSION_STATUS within 10 s"));
+            }
+            link.read_raw(Duration::from_millis(100))?;
+        };
+        if h.kind != MessageType::NewSessionStatus || read_i32(&p, 0) != Some(0) {
+            return Err(failed(format!("session refused: {:?} reason {:?}", h.kind, read_i32(&p, 0))));
+        }
+        link.session = h.session_id;
+        let connect = pb::CallRequest {
+            call_request: Some(pb::call_request::CallRequest::ConnectWithConfigurationRequest(
+                pb::ConnectWithConfigurationRequest {
+                    rti_configuration: Some(pb::RtiConfiguration::default()),
+                },
+            )),
+        };
+        link.roundtrip("connect", "", connect)?;
+        Ok(link)
+    }
+
+    fn send(&mut self, kind: MessageType, payload: &[u8]) -> i32 {
+        self.seq = super::header::next_seq(self.seq);
+        encode_message(&mut self.out, kind, self.seq, self.session, self.last_received, payload);
+        self.seq
+    }
+
+    pub fn flush(&mut self) -> Result<(), RtiError> {
+        if self.out.is_empty() {
+            return Ok(());
+        }
+        self.set_nonblocking(false)?;
+        let r = self.stream.write_all(&self.out);
+        self.out.clear();
+        self.last_sent = Instant::now();
+        r.map_err(|e| {
+            self.closed = Some(e.to_string());
+            failed(format!("connection lost: {e}"))
+        })
+    }
+
+    fn set_nonblocking(&mut self, on: bool) -> Result<(), RtiError> {
+        if self.nonblocking != on {
+            self.stream.set_nonblocking(on).map_err(|e| failed(format!("socket mode: {e}")))?;
+            self.nonblocking = on;
+        }
+        Ok(())
+    }
+
+    /// Reads what arrives within `wait` (zero: only what is there) and applies it.
+    fn read_some(&mut self, wait: Duration) -> Result<(), RtiError> {
+        self.read_raw(wait)?;
+        while let Some((h, p)) =
+            self.reader.next_message().map_err(|e| failed(format!("from the RTI: {e}")))?
+        {
+            self.apply(h, p)?;
+        }
+        Ok(())
+    }
+
+    /// Reads what arrives within `wait` into the message reader.
+    fn read_raw(&mut self, wait: Duration) -> Result<(), RtiError> {
+        if let Some(reason) = &self.closed {
+            return Err(failed(format!("connection lost: {reason}")));
+        }
+        if wait.is_zero() {
+            self.set_nonblocking(true)?;
+        } else {
+            self.set_nonblocking(false)?;
+            self.stream.set_read_timeout(Some(wait)).map_err(|e| failed(format!("socket mode: {e}")))?;
+        }
+        match self.stream.read(&mut self.chunk) {
+            Ok(0) => {
+                self.closed = Some("closed by the RTI".into());
+                return Err(failed("connection lost: closed by the RTI"));
+            }
+            Ok(n) => self.reader.push(self.chunk.get(..n).unwrap_or(&[])),
+            Err(e) if matches!(e.kind(), ErrorKind::WouldBlock | ErrorKind::TimedOut) => {}
+            Err(e) => {
+                self.closed = Some(e.to_string());
+                return Err(failed(format!("connection lost: {e}")));
+            }
+        }
+        Ok(())
+    }
+
+    fn apply(&mut self, h: Header, p: Bytes) -> Result<(), RtiError> {
+        match h.kind {
+            MessageType::HlaCallResponse => {
+                self.last_received = h.seq;
+                let to = read_i32(&p, 0).ok_or_else(|| failed("HLA_CALL_RESPONSE without responseTo"))?;
+                let resp = pb::CallResponse::decode(p.slice(4..))
+                    .map_err(|e| failed(format!("undecodable CallResponse: {e}")))?;
+                if self.pending_casts.front().is_some_and(|(s, _)| *s == to) {
+                    if let Some((_, service)) = self.pending_casts.pop_front()
+                        && let Some(pb::call_response::CallResponse::ExceptionData(e)) = resp.call_response
+                    {
+                        self.deferred.push_back(error_from_pb(service, "", e));
+                    }
+                } else {
+                    self.response = Some((to, resp));
+                }
+            }
+            MessageType::HlaCallbackRequest => {
+                self.last_received = h.seq;
+                let cb = pb::CallbackRequest::decode(p)
+                    .map_err(|e| failed(format!("undecodable CallbackRequest: {e}")))?;
+                let answer = match cb.callback_request {
+                    Some(C::ReportFederationExecutions(r)) => {
+                        let list = r.report.map(|r| r.federation_execution_information).unwrap_or_default();
+                        self.report = Some(
+                            list.into_iter()
+                                .map(|f| FederationExecutionInformation {
+                                    name: f.federation_execution_name,
+                                    time_implementation: f.logical_time_implementation_name,
+                                    federate_count: 0,
+                                })
+                                .collect(),
+                        );
+                        pb::callback_response::CallbackResponse::CallbackSucceeded(pb::CallbackSucceeded {})
+                    }
+                    _ => match callback_from_pb(cb, self.time) {
+                        Ok(Some(c)) => {
+                            self.callbacks.push_back(c);
+                            pb::callback_response::CallbackResponse::CallbackSucceeded(
+                                pb::CallbackSucceeded {},
+                            )
+                        }
+                        Ok(None) => {
+                            pb::callback_response::CallbackResponse::CallbackFailed(pb::ExceptionData {
+                                exception_name: "FederateInternalError".into(),
+                                details: "callback not supported by the cb3a client".into(),
+                            })
+                        }
+                        Err(f) => pb::callback_response::CallbackResponse::CallbackFailed(f.to_pb()),
+                    },
+                };
+                let mut payload = h.seq.to_be_bytes().to_vec();
+                let _ = pb::CallbackResponse { callback_response: Some(answer) }.encode(&mut payload);
+                self.send(MessageType::HlaCallbackResponse, &payload);
+            }
+            MessageType::SessionTerminated => self.closed = Some("session terminated".into()),
+            _ => {}
+        }
+        Ok(())
+    }
+
+    fn roundtrip(
+        &mut self,
+        service: &'static str,
+        federation: &str,
+        req: pb::CallRequest,
+    ) -> Result<(Reply, Option<String>), RtiError> {
+        let seq = self.send(MessageType::HlaCallRequest, &req.encode_to_vec());
+        self.flush()?;
+        let deadline = Instant::now() + CALL_TIMEOUT;
+        loop {
+            if let Some((to, resp)) = self.response.take() {
+                if to == seq {
+                    let r = reply_from_pb(service, federation, resp.call_response, self.time);
+                    self.flush()?;
+                    return r;
+                }
+            }
+            let now = Instant::now();
+            if now >= deadline {
+                return Err(failed(format!("no response to {service} within {CALL_TIMEOUT:?}")));
+            }
+            self.read_some((deadline - now).min(Duration::from_secs(1)))?;
+            self.flush()?;
+        }
+    }
+
+    pub fn call(&mut self, req: Request) -> Result<Reply, RtiError> {
+        if let Some(e) = self.deferred.pop_front() {
+            return Err(e);
+        }
+        let service = req.service();
+        let federation = match &req {
+            Request::CreateFederationExecution { name, .. }
+            | Request::DestroyFederationExecution { name } => name.clone(),
+            Request::JoinFederationExecution { federation, .. } => federation.clone(),
+            _ => String::new(),
+        };
+        let list = matches!(req, Request::ListFederationExecutions);
+        let wire = request_to_pb(req, self.time)?;
+        let (reply, time_name) = self.roundtrip(service, &federation, wire)?;
+        if let Some(name) = time_name {
+            self.time = TimeImpl::from_name(&name).map_err(|f| RtiError::RTIinternalError(f.details))?;
+        }
+        if list {
+            let deadline = Instant::now() + CALL_TIMEOUT;
+            while self.report.is_none() {
+                if Instant::now() >= deadline {
+                    return Err(failed("no reportFederationExecutions after listFederationExecutions"));
+                }
+                self.read_some(Duration::from_millis(100))?;
+            }
+            self.flush()?;
+            return Ok(Reply::Federations(self.report.take().unwrap_or_default()));
+        }
+        Ok(reply)
+    }
+
+    /// Sends without waiting; a failure is returned by a later call.
+    pub fn cast(&mut self, req: Request) -> Result<(), RtiError> {
+        if let Some(e) = self.deferred.pop_front() {
+            return Err(e);
+        }
+        let service = req.service();
+        let wire = request_to_pb(req, self.time)?;
+        let seq = self.send(MessageType::HlaCallRequest, &wire.encode_to_vec());
+        self.pending_casts.push_back((seq, service));
+        if self.out.len() >= FLUSH_AT {
+            self.flush()?;
+            self.read_some(Duration::ZERO)?;
+        }
+        Ok(())
+    }
+
+    pub fn fetch(&mut self, into: &mut VecDeque<Callback>, max_wait: Duration) -> Result<(), RtiError> {
+        if self.out.is_empty() && self.last_sent.elapsed() > HEARTBEAT_AFTER {
+            self.send(MessageType::Heartbeat, &[]);
+        }
+        self.flush()?;
+        self.read_some(Duration::ZERO)?;
+        let deadline = Instant::now() + max_wait;
+        while self.callbacks.is_empty() {
+            let now = Instant::now();
+            if now >= deadline {
+                break;
+            }
+            self.read_some(deadline - now)?;
+        }
+        self.flush()?;
+        into.extend(self.callbacks.drain(..));
+        Ok(())
+    }
+
+    /// Disconnects and ends the session (TERMINATE_SESSION).
+    pub fn disconnect(&mut self) {
+        if self.closed.is_none() {
+            let req = pb::CallRequest {
+                call_request: Some(pb::call_request::CallRequest::DisconnectRequest(
+                    pb::DisconnectRequest {},
+                )),
+            };
+            let _ = self.roundtrip("disconnect", "", req);
+            self.send(MessageType::TerminateSession, &[]);
+            let _ = self.flush();
+            let deadline = Instant::now() + Duration::from_secs(2);
+            while self.closed.is_none() && Instant::now() < deadline {
+                if self.read_some(Duration::from_millis(100)).is_err() {
+                    break;
+                }
+            }
+        }
+        let _ = self.stream.shutdown(Shutdown::Both);
+        self.closed = Some("disconnected".into());
+    }
+}
