@@ -148,7 +148,7 @@ impl RtiAmbassador {
         model: Arc<ObjectModel>,
         options: FederationOptions,
     ) -> Result<(), RtiError> {
-        if matches!(self.link, Link::Tcp(_)) {
+        if matches!(self.link, Link::Tcp(_) | Link::Fedpro(_)) {
             return Err(RtiError::RTIinternalError(
                 "a prebuilt ObjectModel cannot cross TCP; pass FOM modules as text".into(),
             ));

@@ -1,6 +1,7 @@
 //! hperf-style benchmarks (after Portico's hperf): throughput of N objects × updates per
 //! loop with 100 B and 1 KB payloads, and ping/ack round trips; in-process and over
-//! loopback TCP, next to a raw TCP ping-pong measured in the same run as the floor.
+//! loopback TCP (the native protocol and the HLA 4 Federate Protocol), next to a raw TCP
+//! ping-pong measured in the same run as the floor.
 //! Wall-clock time is read here, in a driver, never in the core.
 
 mod floors;
@@ -16,8 +17,9 @@ use crate::ambassador::RtiAmbassador;
 use crate::callback::Callback;
 use crate::endpoint::Endpoint;
 use crate::error::RtiError;
+use crate::fedpro::{FedproConfig, FedproServer, spawn_fedpro_server};
 use crate::inproc::InProcessRti;
-use crate::server::{ServerConfig, spawn_server_for};
+use crate::server::{ServerConfig, ServerHandle, spawn_server_for};
 use crate::types::{
     AttributeHandle, FederationOptions, InteractionClassHandle, ObjectInstanceHandle, ParameterHandle,
 };
@@ -37,6 +39,8 @@ pub struct BenchConfig {
     pub pings: usize,
     pub in_process: bool,
     pub tcp: bool,
+    /// Also the same TCP runs over the Federate Protocol (`fedpro://`), beside native.
+    pub fedpro: bool,
 }
 
 impl Default for BenchConfig {
@@ -49,6 +53,7 @@ impl Default for BenchConfig {
             pings: 2_000,
             in_process: true,
             tcp: true,
+            fedpro: true,
         }
     }
 }
@@ -107,10 +112,14 @@ impl fmt::Display for BenchReport {
                 t.seconds,
                 t.per_second()
             )?;
-            let floor_name = if t.transport == "tcp" { "raw tcp" } else { "raw queue" };
+            let floor_name = if matches!(t.transport, "tcp" | "fedpro") { "raw tcp" } else { "raw queue" };
             let floor = self.floors.iter().find(|x| x.transport == floor_name && x.payload == t.payload);
             if let Some(fl) = floor.filter(|_| !t.transport.starts_with("raw")) {
                 write!(f, "  = {:.3} of {floor_name}", t.per_second() / fl.per_second().max(1e-9))?;
+            }
+            let native = self.throughput.iter().find(|x| x.transport == "tcp" && x.payload == t.payload);
+            if let Some(n) = native.filter(|_| t.transport == "fedpro") {
+                write!(f, "  = {:.3} of native tcp", t.per_second() / n.per_second().max(1e-9))?;
             }
             writeln!(f)?;
         }
@@ -123,11 +132,15 @@ impl fmt::Display for BenchReport {
                 "  {:<10} median {:>8.1} us  p99 {:>8.1} us  ({} samples)",
                 l.transport, l.median_us, l.p99_us, l.samples
             )?;
-            if let Some(fl) = floor.filter(|_| l.transport == "tcp" || l.transport == "raw relay") {
+            if let Some(fl) = floor.filter(|_| matches!(l.transport, "tcp" | "fedpro" | "raw relay")) {
                 write!(f, "  = {:.2} x raw TCP", l.median_us / fl.max(1e-9))?;
             }
-            if let Some(r) = relay.filter(|_| l.transport == "tcp") {
+            if let Some(r) = relay.filter(|_| matches!(l.transport, "tcp" | "fedpro")) {
                 write!(f, " = {:.2} x raw relay", l.median_us / r.max(1e-9))?;
+            }
+            let native = self.latency.iter().find(|x| x.transport == "tcp").map(|n| n.median_us);
+            if let Some(n) = native.filter(|_| l.transport == "fedpro") {
+                write!(f, " = {:.2} x native tcp", l.median_us / n.max(1e-9))?;
             }
             writeln!(f)?;
         }
@@ -275,10 +288,47 @@ fn inproc_throughput(cfg: &BenchConfig, payload: usize) -> Result<Throughput, Rt
     Ok(Throughput { transport: "in-process", payload, reflections: got, seconds })
 }
 
-fn tcp_throughput(cfg: &BenchConfig, payload: usize) -> Result<Throughput, RtiError> {
+/// Which TCP protocol a remote run speaks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Wire {
+    Native,
+    Fedpro,
+}
+
+impl Wire {
+    fn name(self) -> &'static str {
+        match self {
+            Wire::Native => "tcp",
+            Wire::Fedpro => "fedpro",
+        }
+    }
+}
+
+/// A server of either protocol, kept alive for the run (dropping it stops it).
+enum Served {
+    Native { _server: ServerHandle },
+    Fedpro { _server: FedproServer },
+}
+
+fn serve(wire: Wire, rti: &InProcessRti) -> Result<(Served, Endpoint), RtiError> {
+    Ok(match wire {
+        Wire::Native => {
+            let s = spawn_server_for("127.0.0.1:0", ServerConfig::default(), rti.clone())?;
+            let ep = s.endpoint();
+            (Served::Native { _server: s }, ep)
+        }
+        Wire::Fedpro => {
+            let s = spawn_fedpro_server("127.0.0.1:0", FedproConfig::default(), rti.clone())?;
+            let ep = Endpoint::Fedpro(s.local_addr().to_string());
+            (Served::Fedpro { _server: s }, ep)
+        }
+    })
+}
+
+fn tcp_throughput(cfg: &BenchConfig, payload: usize, wire: Wire) -> Result<Throughput, RtiError> {
     let rti = InProcessRti::new();
-    let server = spawn_server_for("127.0.0.1:0", ServerConfig::default(), rti.clone())?;
-    let r = setup(&Endpoint::in_process(&rti), &server.endpoint(), "hperf", cfg.objects)?;
+    let (_server, endpoint) = serve(wire, &rti)?;
+    let r = setup(&Endpoint::in_process(&rti), &endpoint, "hperf", cfg.objects)?;
     let Roles { mut sender, mut receiver, objects, attr, .. } = r;
     let expected = (cfg.tcp_loops * objects.len()) as u64;
     let counter = std::thread::spawn(move || -> Result<(u64, Instant), RtiError> {
@@ -301,7 +351,7 @@ fn tcp_throughput(cfg: &BenchConfig, payload: usize) -> Result<Throughput, RtiEr
         counter.join().map_err(|_| RtiError::RTIinternalError("receiver thread panicked".into()))??;
     let seconds = end.duration_since(start).as_secs_f64();
     drop(sender);
-    Ok(Throughput { transport: "tcp", payload, reflections: got, seconds })
+    Ok(Throughput { transport: wire.name(), payload, reflections: got, seconds })
 }
 
 fn stats(transport: &'static str, mut us: Vec<f64>) -> Latency {
@@ -336,10 +386,10 @@ fn inproc_latency(cfg: &BenchConfig) -> Result<Latency, RtiError> {
     Ok(stats("in-process", samples))
 }
 
-fn tcp_latency(cfg: &BenchConfig) -> Result<Latency, RtiError> {
+fn tcp_latency(cfg: &BenchConfig, wire: Wire) -> Result<Latency, RtiError> {
     let rti = InProcessRti::new();
-    let server = spawn_server_for("127.0.0.1:0", ServerConfig::default(), rti.clone())?;
-    let r = setup(&Endpoint::in_process(&rti), &server.endpoint(), "hperf-lat", 1)?;
+    let (_server, endpoint) = serve(wire, &rti)?;
+    let r = setup(&Endpoint::in_process(&rti), &endpoint, "hperf-lat", 1)?;
     let Roles { mut sender, mut receiver, ping, ack, param, ack_param, .. } = r;
     let pings = cfg.pings;
     let echo = std::thread::spawn(move || -> Result<(), RtiError> {
@@ -372,7 +422,7 @@ fn tcp_latency(cfg: &BenchConfig) -> Result<Latency, RtiError> {
         }
     }
     echo.join().map_err(|_| RtiError::RTIinternalError("echo thread panicked".into()))??;
-    Ok(stats("tcp", samples))
+    Ok(stats(wire.name(), samples))
 }
 
 /// Runs the configured measurements (what `cb3a bench rti` prints).
@@ -387,11 +437,17 @@ pub fn run_hperf(cfg: &BenchConfig) -> Result<BenchReport, RtiError> {
     }
     if cfg.tcp {
         for &p in &cfg.payloads {
-            report.throughput.push(tcp_throughput(cfg, p)?);
+            report.throughput.push(tcp_throughput(cfg, p, Wire::Native)?);
+            if cfg.fedpro {
+                report.throughput.push(tcp_throughput(cfg, p, Wire::Fedpro)?);
+            }
             report.floors.push(floors::raw_tcp_throughput(cfg, p)?);
         }
         report.raw_tcp = Some(floors::raw_tcp_latency(cfg)?);
-        report.latency.push(tcp_latency(cfg)?);
+        report.latency.push(tcp_latency(cfg, Wire::Native)?);
+        if cfg.fedpro {
+            report.latency.push(tcp_latency(cfg, Wire::Fedpro)?);
+        }
         report.raw_relay = Some(floors::raw_relay_latency(cfg)?);
     }
     Ok(report)
@@ -414,12 +470,18 @@ mod tests {
         let r = run_hperf(&cfg).unwrap();
         assert_eq!(r.throughput[0].reflections, 15);
         assert_eq!(r.throughput[1].reflections, 12);
+        assert_eq!((r.throughput[2].transport, r.throughput[2].reflections), ("fedpro", 12));
+        assert_eq!(
+            r.latency.iter().map(|l| l.transport).collect::<Vec<_>>(),
+            ["in-process", "tcp", "fedpro"]
+        );
         assert!(r.latency.iter().all(|l| l.samples == 5));
         assert_eq!(r.raw_tcp.as_ref().map(|l| l.samples), Some(5));
         assert_eq!(r.raw_relay.as_ref().map(|l| l.samples), Some(5));
         let text = r.to_string();
         assert!(text.contains("x raw TCP") && text.contains("x raw relay"), "{text}");
         assert!(text.contains("of raw tcp") && text.contains("of raw queue"), "{text}");
+        assert!(text.contains("of native tcp") && text.contains("x native tcp"), "{text}");
         assert_eq!(r.floors.len(), 2);
         assert!(r.floors.iter().all(|f| f.reflections > 0));
     }

@@ -45,9 +45,14 @@ pub struct Java {
 }
 
 impl Java {
-    /// Compiles `tests/java/<sources>` against the reference client; `None` (a failure
-    /// under CI) without javac, java or the client.
+    /// Compiles `rti/tests/java/<sources>` against the reference client; `None` (a
+    /// failure under CI) without javac, java or the client.
     pub fn compile(sources: &[&str]) -> Option<Java> {
+        Java::compile_in(&Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/java"), sources)
+    }
+
+    /// As [`Java::compile`] with the sources in `src_dir` (for suites of other crates).
+    pub fn compile_in(src_dir: &Path, sources: &[&str]) -> Option<Java> {
         let fedpro = fedpro_dir()?;
         let (Some(javac), Some(java)) = (tool("javac"), tool("java")) else {
             assert!(!ci(), "javac and java (Java 17) are required under CI");
@@ -57,7 +62,6 @@ impl Java {
         let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("fedpro-java");
         std::fs::create_dir_all(&out).unwrap();
         let lib = format!("{}/*", fedpro.join("lib").display());
-        let src_dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/java");
         let status = Command::new(&javac)
             .arg("-cp")
             .arg(&lib)
@@ -152,6 +156,14 @@ impl JavaFederate {
             }
             std::thread::sleep(Duration::from_millis(20));
         }
+    }
+
+    /// Everything printed so far, including lines not yet read.
+    pub fn drain(&mut self) -> Vec<String> {
+        while let Ok(l) = self.lines.recv_timeout(Duration::from_millis(200)) {
+            self.seen.push(l);
+        }
+        std::mem::take(&mut self.seen)
     }
 
     /// Kills the process (a client that vanishes).
