@@ -15,6 +15,7 @@ use crate::client::TcpLink;
 use crate::core::{AdvanceKind, FomSource, Reply, Request};
 use crate::endpoint::Endpoint;
 use crate::error::RtiError;
+use crate::fedpro::FedproLink;
 use crate::inproc::InProcLink;
 use crate::pacing::Pacer;
 use crate::pipeline::PipelineGuard;
@@ -28,6 +29,7 @@ use crate::types::{
 enum Link {
     InProc(InProcLink),
     Tcp(Box<TcpLink>),
+    Fedpro(Box<FedproLink>),
     Closed,
 }
 
@@ -70,6 +72,7 @@ impl RtiAmbassador {
         let link = match endpoint {
             Endpoint::InProcess(rti) => Link::InProc(rti.connect()?),
             Endpoint::Tcp(addr) => Link::Tcp(Box::new(TcpLink::connect(addr)?)),
+            Endpoint::Fedpro(addr) => Link::Fedpro(Box::new(FedproLink::connect(addr)?)),
         };
         Ok(RtiAmbassador {
             link,
@@ -95,6 +98,7 @@ impl RtiAmbassador {
         let r = match &mut self.link {
             Link::InProc(l) => l.call(req),
             Link::Tcp(l) => l.call(req),
+            Link::Fedpro(l) => l.call(req),
             Link::Closed => Err(RtiError::NotConnected { service: req.service() }),
         };
         self.guard.after_call(effect, r.is_ok());
@@ -108,7 +112,8 @@ impl RtiAmbassador {
         match &mut self.link {
             Link::InProc(l) => l.call(req).map(|_| ()),
             Link::Tcp(l) if safe => l.cast(req),
-            Link::Tcp(l) => {
+            Link::Fedpro(l) if safe => l.cast(req),
+            Link::Tcp(_) | Link::Fedpro(_) => {
                 let proof = match &req {
                     Request::UpdateAttributeValues { object, values, .. } => {
                         Proof::Update(*object, values.iter().map(|(a, _)| *a).collect())
@@ -118,7 +123,11 @@ impl RtiAmbassador {
                     }
                     _ => Proof::Nothing,
                 };
-                l.call(req)?;
+                match &mut self.link {
+                    Link::Tcp(l) => l.call(req)?,
+                    Link::Fedpro(l) => l.call(req)?,
+                    _ => return Err(RtiError::NotConnected { service: req.service() }),
+                };
                 match proof {
                     Proof::Update(o, attrs) => self.guard.accepted_update(o, &attrs),
                     Proof::Send(c, params) => self.guard.accepted_send(c, &params),
@@ -142,6 +151,7 @@ impl RtiAmbassador {
         match std::mem::replace(&mut self.link, Link::Closed) {
             Link::InProc(mut l) => l.disconnect(),
             Link::Tcp(mut l) => l.disconnect(),
+            Link::Fedpro(mut l) => l.disconnect(),
             Link::Closed => return Err(RtiError::NotConnected { service: "disconnect" }),
         }
         Ok(())
@@ -151,6 +161,7 @@ impl RtiAmbassador {
     pub fn flush(&mut self) -> Result<(), RtiError> {
         match &mut self.link {
             Link::Tcp(l) => l.flush(),
+            Link::Fedpro(l) => l.flush(),
             _ => Ok(()),
         }
     }
@@ -180,7 +191,7 @@ impl RtiAmbassador {
         model: Arc<ObjectModel>,
         options: FederationOptions,
     ) -> Result<(), RtiError> {
-        if matches!(self.link, Link::Tcp(_)) {
+        if matches!(self.link, Link::Tcp(_) | Link::Fedpro(_)) {
             return Err(RtiError::RTIinternalError(
                 "a prebuilt ObjectModel cannot cross TCP; pass FOM modules as text".into(),
             ));
@@ -567,6 +578,7 @@ impl RtiAmbassador {
         let r = match &mut self.link {
             Link::InProc(l) => l.fetch(&mut self.queue, max_wait),
             Link::Tcp(l) => l.fetch(&mut self.queue, max_wait),
+            Link::Fedpro(l) => l.fetch(&mut self.queue, max_wait),
             Link::Closed => Err(RtiError::NotConnected { service: "evoke_callbacks" }),
         };
         for cb in self.queue.iter().skip(seen) {
@@ -629,6 +641,7 @@ impl Drop for RtiAmbassador {
         match std::mem::replace(&mut self.link, Link::Closed) {
             Link::InProc(mut l) => l.disconnect(),
             Link::Tcp(mut l) => l.disconnect(),
+            Link::Fedpro(mut l) => l.disconnect(),
             Link::Closed => {}
         }
     }

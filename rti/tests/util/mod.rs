@@ -248,6 +248,7 @@ pub fn backing(ep: &Endpoint) -> Option<InProcessRti> {
         Endpoint::Tcp(addr) => {
             BACKING.lock().unwrap().iter().rev().find(|(a, _)| a == addr).map(|(_, rti)| rti.clone())
         }
+        Endpoint::Fedpro(_) => None,
     }
 }
 
