@@ -206,6 +206,33 @@ impl Chart {
         self.states.iter().skip(1).map(|s| s.id.as_str()).collect()
     }
 
+    /// Every literal `<send target>` of the chart (not `targetexpr`s), sorted, without
+    /// duplicates: a host checks it declares each one it delivers to
+    /// ([`crate::Interpreter::declare_target`]).
+    pub fn send_targets(&self) -> Vec<&str> {
+        fn walk<'c>(block: &'c [Exec], out: &mut std::collections::BTreeSet<&'c str>) {
+            for item in block {
+                match &item.kind {
+                    ExecKind::Send(spec) => {
+                        if let Some(Attr::Static(t)) = &spec.target {
+                            out.insert(t);
+                        }
+                    }
+                    ExecKind::If(branches) => branches.iter().for_each(|(_, b)| walk(b, out)),
+                    ExecKind::Foreach(each) => walk(&each.body, out),
+                    _ => {}
+                }
+            }
+        }
+        let mut out = std::collections::BTreeSet::new();
+        for state in &self.states {
+            state.onentry.iter().chain(&state.onexit).for_each(|b| walk(b, &mut out));
+            state.invokes.iter().for_each(|i| walk(&i.finalize, &mut out));
+        }
+        self.transitions.iter().for_each(|t| walk(&t.content, &mut out));
+        out.into_iter().collect()
+    }
+
     /// True if the chart has a state (or history pseudo-state) with this id.
     pub fn has_state(&self, id: &str) -> bool {
         self.ids.contains_key(id)

@@ -104,6 +104,18 @@ struct Sim {
     out: Vec<Output>,
 }
 
+/// The targets the GeoSurv II host maps to messages (docs/sbed.md; the SBED component declares
+/// the same list).
+const HOST_TARGETS: [&str; 4] = ["#autopilot", "#obstacleDetector", "#parachute", "#surveySensors"];
+
+#[test]
+fn every_send_target_of_the_chart_is_one_the_host_declares() {
+    // A send to an undeclared target raises error.execution and ends its block: a new target
+    // in the chart must be declared by the host (federates/src/components/sbed.rs) too.
+    let chart = load_file(chart_path()).unwrap();
+    assert_eq!(chart.send_targets(), HOST_TARGETS);
+}
+
 fn chart_path() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../federations/uavsim/geosurv2.scxml")
 }
@@ -132,7 +144,7 @@ impl Sim {
             inserts: 0,
         }));
         register(&mut sbed, &plan);
-        for target in ["#autopilot", "#parachute", "#surveySensors", "#obstacleDetector"] {
+        for target in HOST_TARGETS {
             sbed.declare_target(target);
         }
         for (name, value) in presets {

@@ -183,3 +183,14 @@ fn a_long_flat_expression_is_refused_at_load_not_overflowing_when_evaluated() {
     sbed.start(Time::ZERO);
     assert_eq!(sbed.get_var("s"), Some(&Value::from(200.0)));
 }
+
+#[test]
+fn a_chart_lists_its_literal_send_targets_for_the_host_to_declare() {
+    let text = r##"<scxml xmlns="http://www.w3.org/2005/07/scxml" datamodel="ecmascript">
+      <datamodel><data id="t" expr="'#dyn'"/></datamodel>
+      <state id="S">
+        <onentry><if cond="true"><send event="a" target="#b"/><else/><foreach array="[1]" item="i"><send event="a" target="#a"/></foreach></if></onentry>
+        <transition event="x"><send event="a" target="#b"/><send event="a" targetexpr="t"/><send event="self"/></transition>
+      </state></scxml>"##;
+    assert_eq!(load_str(text, "t.scxml").unwrap().send_targets(), ["#a", "#b"]);
+}
