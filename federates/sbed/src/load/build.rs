@@ -28,10 +28,12 @@ pub(super) struct Builder<'a> {
 /// Builds the chart of `root`, taking its children as it goes: each state's subtree is freed once
 /// built, so a big chart's element tree and model are not both whole in memory at once.
 pub(super) fn build(root: &mut Element, origin: &str, depth: usize) -> Result<Chart, LoadError> {
+    let counts = arena_sizes(root);
     let mut b = Builder {
         origin,
-        states: Vec::new(),
-        transitions: Vec::new(),
+        // Sized up front: growing by doubling, then shrinking, would hold both buffers at once.
+        states: Vec::with_capacity(counts.0),
+        transitions: Vec::with_capacity(counts.1),
         ids: HashMap::new(),
         pending: Vec::new(),
         in_refs: Vec::new(),
@@ -39,7 +41,7 @@ pub(super) fn build(root: &mut Element, origin: &str, depth: usize) -> Result<Ch
         depth,
     };
     if root.name != "scxml" {
-        return Err(b.err(root.pos, Problem::NotScxml(root.name.clone())));
+        return Err(b.err(root.pos, Problem::NotScxml(root.name.to_string())));
     }
     match root.attr("datamodel") {
         None | Some("ecmascript" | "sbed" | "null") => {}
@@ -72,8 +74,6 @@ pub(super) fn build(root: &mut Element, origin: &str, depth: usize) -> Result<Ch
         s.onexit.shrink_to_fit();
         s.data.shrink_to_fit();
     }
-    b.states.shrink_to_fit();
-    b.transitions.shrink_to_fit();
     Ok(Chart {
         origin: origin.to_owned(),
         name,
@@ -83,6 +83,26 @@ pub(super) fn build(root: &mut Element, origin: &str, depth: usize) -> Result<Ch
         ids: b.ids,
         slots: std::sync::Arc::new(b.slots),
     })
+}
+
+/// Upper bounds on the states and transitions a document makes: every state element (and the
+/// root), and every `<transition>` plus one synthesised initial transition per state. Nested
+/// charts of `<invoke>` are counted too (a small overestimate).
+fn arena_sizes(root: &Element) -> (usize, usize) {
+    let mut stack = vec![root];
+    let (mut states, mut transitions) = (0, 0);
+    while let Some(el) = stack.pop() {
+        match el.name.as_ref() {
+            "scxml" | "state" | "parallel" | "final" | "history" => {
+                states += 1;
+                transitions += 1;
+            }
+            "transition" => transitions += 1,
+            _ => {}
+        }
+        stack.extend(el.children.iter());
+    }
+    (states, transitions)
 }
 
 pub(super) fn bad_attr(element: &str, attr: &str, value: &str, why: &str) -> Problem {
@@ -101,7 +121,7 @@ impl Builder<'_> {
 
     pub(super) fn required<'e>(&self, el: &'e Element, attr: &str) -> Result<&'e str, LoadError> {
         el.attr(attr).ok_or_else(|| {
-            self.err(el.pos, Problem::MissingAttr { element: el.name.clone(), attr: attr.into() })
+            self.err(el.pos, Problem::MissingAttr { element: el.name.to_string(), attr: attr.into() })
         })
     }
 
@@ -174,7 +194,7 @@ impl Builder<'_> {
     /// Builds the state for `el` (and, recursively, its children); returns its index.
     fn state(&mut self, el: &mut Element, parent: Option<usize>) -> Result<usize, LoadError> {
         let index = self.states.len();
-        let kind = match el.name.as_str() {
+        let kind = match el.name.as_ref() {
             "scxml" => StateKind::Root,
             "state" => StateKind::Atomic,
             "parallel" => StateKind::Parallel,
@@ -223,8 +243,10 @@ impl Builder<'_> {
         let mut initial_element: Option<Element> = None;
         let mut history_default: Option<Element> = None;
         for mut child in std::mem::take(&mut el.children) {
-            let name = std::mem::take(&mut child.name);
-            let name = name.as_str();
+            // Taken out so `child` can be moved below while its name is matched on; a borrowed
+            // name clones without allocating.
+            let taken = std::mem::take(&mut child.name);
+            let name: &str = &taken;
             let allowed = match kind {
                 StateKind::History { .. } => name == "transition",
                 StateKind::Final => matches!(name, "onentry" | "onexit" | "donedata"),
@@ -257,12 +279,12 @@ impl Builder<'_> {
             if !allowed {
                 return Err(self.err(
                     child.pos,
-                    Problem::UnexpectedChild { child: name.into(), parent: el.name.clone() },
+                    Problem::UnexpectedChild { child: name.into(), parent: el.name.to_string() },
                 ));
             }
             match name {
                 "state" | "parallel" | "final" | "history" => {
-                    child.name = name.to_owned();
+                    child.name = taken.clone();
                     let c = self.state(&mut child, Some(index))?;
                     self.node_mut(index).children.push(c);
                 }
@@ -304,7 +326,7 @@ impl Builder<'_> {
                     self.node_mut(index).data.extend(data);
                 }
                 "invoke" => {
-                    child.name = name.to_owned();
+                    child.name = taken.clone();
                     let invoke = self.invoke(&mut child)?;
                     self.node_mut(index).invokes.push(invoke);
                 }
@@ -315,14 +337,14 @@ impl Builder<'_> {
                             Problem::Inconsistent("a <final> has at most one <donedata>".into()),
                         ));
                     }
-                    child.name = name.to_owned();
+                    child.name = taken.clone();
                     let data = self.donedata(&child)?;
                     self.node_mut(index).donedata = Some(Box::new(data));
                 }
                 other => {
                     return Err(self.err(
                         child.pos,
-                        Problem::UnexpectedChild { child: other.into(), parent: el.name.clone() },
+                        Problem::UnexpectedChild { child: other.into(), parent: el.name.to_string() },
                     ));
                 }
             }
@@ -361,7 +383,7 @@ impl Builder<'_> {
                     if t.name != "transition" {
                         return Err(self.err(
                             t.pos,
-                            Problem::UnexpectedChild { child: t.name.clone(), parent: "initial".into() },
+                            Problem::UnexpectedChild { child: t.name.to_string(), parent: "initial".into() },
                         ));
                     }
                     let tx = self.default_transition(t, index)?;

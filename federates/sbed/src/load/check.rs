@@ -50,7 +50,7 @@ impl Builder<'_> {
                     return Err(self.err(
                         el.pos,
                         Problem::UnknownAttr {
-                            element: el.name.clone(),
+                            element: el.name.to_string(),
                             attr: key.to_string(),
                             allowed: if allowed.is_empty() { "none".into() } else { allowed.join(", ") },
                         },

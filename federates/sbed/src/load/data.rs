@@ -16,7 +16,7 @@ impl Builder<'_> {
             if d.name != "data" {
                 return Err(self.err(
                     d.pos,
-                    Problem::UnexpectedChild { child: d.name.clone(), parent: "datamodel".into() },
+                    Problem::UnexpectedChild { child: d.name.to_string(), parent: "datamodel".into() },
                 ));
             }
             let id = self.required(d, "id")?.to_owned();

@@ -20,7 +20,7 @@ impl Builder<'_> {
     }
 
     fn exec(&mut self, el: &Element, parent: &str) -> Result<Exec, LoadError> {
-        let kind = match el.name.as_str() {
+        let kind = match el.name.as_ref() {
             "raise" => ExecKind::Raise(self.required(el, "event")?.to_owned()),
             "send" => ExecKind::Send(Box::new(self.send(el)?)),
             "cancel" => match self.either(el, "sendid", "sendidexpr")? {
@@ -81,7 +81,7 @@ impl Builder<'_> {
         let mut branches = vec![(Some(self.expr(el, "cond", first)?), Vec::new())];
         let mut seen_else = false;
         for child in &el.children {
-            match child.name.as_str() {
+            match child.name.as_ref() {
                 "elseif" | "else" if seen_else => {
                     return Err(self.err(
                         child.pos,
@@ -155,7 +155,7 @@ impl Builder<'_> {
         let mut params = Vec::new();
         let mut content = None;
         for child in &el.children {
-            match child.name.as_str() {
+            match child.name.as_ref() {
                 "param" => {
                     let name = self.required(child, "name")?.to_owned();
                     let expr = match (child.attr("expr"), child.attr("location")) {
@@ -185,7 +185,7 @@ impl Builder<'_> {
                 other => {
                     return Err(self.err(
                         child.pos,
-                        Problem::UnexpectedChild { child: other.into(), parent: el.name.clone() },
+                        Problem::UnexpectedChild { child: other.into(), parent: el.name.to_string() },
                     ));
                 }
             }
@@ -225,7 +225,7 @@ pub(super) fn content_literal(text: &str) -> Expr {
 }
 
 fn missing(el: &Element, attr: &str) -> Problem {
-    Problem::MissingAttr { element: el.name.clone(), attr: attr.into() }
+    Problem::MissingAttr { element: el.name.to_string(), attr: attr.into() }
 }
 
 fn exclusive(element: &str, a: &str, b: &str) -> Problem {

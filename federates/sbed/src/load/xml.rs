@@ -15,7 +15,7 @@ use crate::model::Pos;
 pub(crate) struct Element<'a> {
     /// Local name for elements in the SCXML namespace, whatever prefix they were written with
     /// (`<ns0:scxml>` is `scxml`); any other prefixed name is kept as written (`conf:pass`).
-    pub(crate) name: String,
+    pub(crate) name: Cow<'a, str>,
     pub(crate) attrs: Vec<(Cow<'a, str>, Cow<'a, str>)>,
     pub(crate) children: Vec<Element<'a>>,
     /// Concatenated character data directly inside this element.
@@ -58,10 +58,8 @@ fn start_element<'a>(
     pos: Pos,
 ) -> Result<Element<'a>, (Pos, Problem)> {
     let name = match reader.resolve_element(e.name()) {
-        (ResolveResult::Bound(Namespace(ns)), local) if ns == SCXML_NS => {
-            String::from_utf8_lossy(local.as_ref()).into_owned()
-        }
-        _ => String::from_utf8_lossy(e.name().as_ref()).into_owned(),
+        (ResolveResult::Bound(Namespace(ns)), local) if ns == SCXML_NS => borrowed(text, local.into_inner()),
+        _ => borrowed(text, e.name().into_inner()),
     };
     let mut attrs = Vec::new();
     for attr in e.attributes() {
