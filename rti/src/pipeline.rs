@@ -35,6 +35,8 @@ struct TimeMirror {
     logical: LogicalTime,
     lookahead: LogicalTimeInterval,
     pending: Option<(AdvanceKind, LogicalTime)>,
+    /// How the last grant was asked for (zero lookahead after TAR/NMR is strict).
+    last_kind: Option<AdvanceKind>,
 }
 
 impl TimeMirror {
@@ -57,6 +59,11 @@ impl TimeMirror {
             // The bound of a pending NMR/NMRA/FQR depends on the other federates.
             Some(_) => return false,
         };
+        let kind = self.pending.map(|(k, _)| k).or(self.last_kind);
+        if self.lookahead.0 == 0 && matches!(kind, Some(AdvanceKind::Tar | AdvanceKind::Nmr)) {
+            // Zero lookahead after (or while asking) a TAR or NMR: strictly later only.
+            return t > base;
+        }
         t >= base.plus(self.lookahead)
     }
 }
@@ -223,6 +230,7 @@ impl PipelineGuard {
             }
             C::TimeAdvanceGrant { time } => {
                 self.time.logical = *time;
+                self.time.last_kind = self.time.pending.map(|(k, _)| k);
                 self.time.pending = None;
             }
             C::RemoveObjectInstance { object, .. } => {
@@ -305,5 +313,10 @@ mod tests {
         assert!(!safe(&g, &update(1, &[3], Some(1_000))), "a pending NMR depends on the others");
         g.on_callback(&Callback::TimeAdvanceGrant { time: LogicalTime(250) });
         assert!(safe(&g, &update(1, &[3], Some(260))));
+        g.after_call(CallEffect::Lookahead(LogicalTimeInterval(0)), true);
+        assert!(!safe(&g, &update(1, &[3], Some(250))), "zero lookahead after an NMR: strictly later");
+        assert!(safe(&g, &update(1, &[3], Some(251))));
+        g.after_call(CallEffect::Advance(AdvanceKind::Tara, LogicalTime(300)), true);
+        assert!(safe(&g, &update(1, &[3], Some(300))), "the Available forms may send at their time");
     }
 }

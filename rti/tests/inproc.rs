@@ -207,4 +207,5 @@ defects_in_process!(
     synchronized_only_to_the_set,
     errors_reported_by_the_failing_call,
     join_keeps_type_and_takes_modules,
+    zero_lookahead_tar_and_available_forms,
 );

@@ -107,4 +107,5 @@ defects_over_tcp!(
     synchronized_only_to_the_set,
     errors_reported_by_the_failing_call,
     join_keeps_type_and_takes_modules,
+    zero_lookahead_tar_and_available_forms,
 );

@@ -1,11 +1,15 @@
 //! Time management: regulation, constrained delivery and the grant algorithm.
 //!
-//! GALT for federate F is the least timestamp any *other* regulating federate may still
-//! send: min over regulating j != F of (E_j + L_j), where E_j is j's logical time when idle,
-//! the requested time of a pending TAR/TARA, and for a pending NMR/NMRA/FQR the earliest
-//! time it could be granted (min of its request, its first queued TSO message and its own
-//! GALT, found by relaxation). Leaving F out and counting pending requests is what lets
-//! federates whose lookahead is smaller than their step advance (see the crate docs).
+//! Each regulating federate j has a *promise*: the least timestamp it may still send.
+//! Idle, it is its logical time plus lookahead; with a TAR/TARA pending, the requested
+//! time plus lookahead; with an NMR/NMRA/FQR pending, the earliest time it could still be
+//! granted (min of its request, its first queued TSO message and its own GALT, found by
+//! relaxation) plus lookahead. With zero lookahead the promise of a federate whose
+//! pending (or, idle, last granted) advance is a TAR or NMR is *open*: it may only send
+//! strictly after that time (1516-2010 8.1.1); the Available forms (TARA, NMRA) and FQR
+//! keep it closed, letting it send at that very time. GALT for federate F is the least
+//! promise of the *other* regulating federates. Leaving F out and counting pending
+//! requests is what lets federates whose lookahead is smaller than their step advance.
 //!
 //! Delivery to a time-constrained federate is held until a grant: receive-order messages
 //! first, sorted by (sender, sender sequence), then timestamp-order messages sorted by
@@ -21,6 +25,25 @@ use super::request::AdvanceKind;
 use crate::callback::Callback;
 use crate::error::RtiError;
 use crate::types::{FederateHandle, LogicalTime, LogicalTimeInterval, OrderType};
+
+/// A lower bound on future timestamps: `open` means strictly after `time`.
+/// Ordered so that (t, closed) < (t, open) < (t + 1, closed).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub(crate) struct Bound {
+    pub time: LogicalTime,
+    pub open: bool,
+}
+
+impl Bound {
+    fn closed(time: LogicalTime) -> Bound {
+        Bound { time, open: false }
+    }
+
+    /// Whether a message stamped `t` keeps this promise.
+    fn admits(self, t: LogicalTime) -> bool {
+        t > self.time || (t == self.time && !self.open)
+    }
+}
 
 /// A message waiting for a grant, ordered by (time, sender, seq).
 #[derive(Debug)]
@@ -75,6 +98,9 @@ pub(crate) struct TimeState {
     pub constrained: bool,
     pub constrained_pending: bool,
     pub advancing: Option<(AdvanceKind, LogicalTime)>,
+    /// How the last grant was asked for (the promise of an idle zero-lookahead federate
+    /// depends on it).
+    pub last_grant: Option<AdvanceKind>,
     pub tso: BinaryHeap<Reverse<Message>>,
     pub held_ro: Vec<Message>,
 }
@@ -84,12 +110,24 @@ impl TimeState {
         self.tso.peek().map(|m| m.0.time)
     }
 
-    /// The time a regulating federate's messages must not precede, before lookahead.
-    fn promise_base(&self) -> LogicalTime {
-        match self.advancing {
-            Some((AdvanceKind::Tar | AdvanceKind::Tara, t)) => t,
-            _ => self.logical,
+    /// Whether a zero lookahead promises strictly later messages: after (or while
+    /// asking for) a TAR or NMR, not the Available forms or FQR.
+    fn strict(&self) -> bool {
+        let kind = self.advancing.map(|(k, _)| k).or(self.last_grant);
+        self.lookahead.0 == 0 && matches!(kind, Some(AdvanceKind::Tar | AdvanceKind::Nmr))
+    }
+
+    /// The promise made from the earliest time `e` this federate can be granted.
+    fn promise_from(&self, e: Bound) -> Bound {
+        if self.lookahead.0 > 0 {
+            Bound { time: e.time.plus(self.lookahead), open: e.open }
+        } else {
+            Bound { time: e.time, open: e.open || self.strict() }
         }
+    }
+
+    fn pending_next_message(&self) -> bool {
+        matches!(self.advancing, Some((AdvanceKind::Nmr | AdvanceKind::Nmra | AdvanceKind::Fqr, _)))
     }
 }
 
@@ -100,40 +138,43 @@ impl Federation {
         if t.0 < 0 {
             return Err(RtiError::InvalidLogicalTime { time: t, reason: "negative".into() });
         }
-        let bound = self.send_bound(h)?;
-        let Some(bound) = bound else { return Ok(false) };
-        if t < bound {
-            return Err(RtiError::InvalidLogicalTime {
-                time: t,
-                reason: format!("before logical time + lookahead = {bound}"),
-            });
+        let Some(bound) = self.send_bound(h)? else { return Ok(false) };
+        if !bound.admits(t) {
+            let reason = if bound.open {
+                format!("not after {} (zero lookahead after a TAR or NMR)", bound.time)
+            } else {
+                format!("before the promised bound {} (time + lookahead)", bound.time)
+            };
+            return Err(RtiError::InvalidLogicalTime { time: t, reason });
         }
         Ok(true)
     }
 
-    /// The least timestamp `h` may send now (`None` when it is not regulating): its
-    /// logical time, or the time of a pending TAR/TARA, plus lookahead. A pending
-    /// NMR/NMRA/FQR counts at the relaxed time GALT computations give it (the earliest
-    /// time it could still be granted), since others may already have been granted on
-    /// the strength of that promise.
-    pub fn send_bound(&self, h: FederateHandle) -> Result<Option<LogicalTime>, RtiError> {
-        let ts = &self.fed(h)?.time;
-        if !ts.regulating {
+    /// The least timestamp `h` may send now (`None` when it is not regulating). A pending
+    /// NMR/NMRA/FQR counts at the relaxed time GALT computations give it, since others
+    /// may already have been granted on the strength of that promise.
+    pub fn send_bound(&self, h: FederateHandle) -> Result<Option<Bound>, RtiError> {
+        let t = &self.fed(h)?.time;
+        if !t.regulating {
             return Ok(None);
         }
-        let mut base = ts.promise_base();
-        if matches!(ts.advancing, Some((AdvanceKind::Nmr | AdvanceKind::Nmra | AdvanceKind::Fqr, _))) {
-            let relaxed = self.earliest().get((h.0 as usize).saturating_sub(1)).copied().flatten();
-            if let Some(e) = relaxed {
-                base = base.max(e);
-            }
+        if !(t.constrained && t.pending_next_message()) {
+            // Nothing to relax: the promise follows from the federate's own state.
+            let base = match t.advancing {
+                Some((AdvanceKind::Tar | AdvanceKind::Tara, r)) => r,
+                Some((_, r)) => t.next_tso().map_or(r, |m| m.min(r)).max(t.logical),
+                None => t.logical,
+            };
+            return Ok(Some(t.promise_from(Bound::closed(base))));
         }
-        Ok(Some(base.plus(ts.lookahead)))
+        Ok(self.promises().get((h.0 as usize).saturating_sub(1)).copied().flatten())
     }
 
-    /// E_j for every federate slot (None when not regulating), relaxed to a fixed point.
-    fn earliest(&self) -> Vec<Option<LogicalTime>> {
-        let base: Vec<Option<LogicalTime>> = self
+    /// The promise of every federate slot (None when not regulating), with pending
+    /// NMR/NMRA/FQR of constrained federates relaxed to a fixed point.
+    fn promises(&self) -> Vec<Option<Bound>> {
+        // The earliest time each federate could be granted (before lookahead).
+        let earliest: Vec<Option<Bound>> = self
             .federates
             .iter()
             .map(|f| {
@@ -141,83 +182,76 @@ impl Federation {
                 if !t.regulating {
                     return None;
                 }
-                Some(match t.advancing {
+                Some(Bound::closed(match t.advancing {
                     Some((AdvanceKind::Tar | AdvanceKind::Tara, r)) => r,
-                    Some((_, r)) => t.next_tso().map_or(r, |m| m.min(r)),
+                    Some((_, r)) => t.next_tso().map_or(r, |m| m.min(r)).max(t.logical),
                     None => t.logical,
-                })
+                }))
             })
             .collect();
+        let promise = |i: usize, e: Option<Bound>| -> Option<Bound> {
+            let f = self.federates.get(i)?.as_ref()?;
+            e.map(|e| f.time.promise_from(e))
+        };
+        let mut e = earliest;
+        let mut p: Vec<Option<Bound>> = e.iter().enumerate().map(|(i, x)| promise(i, *x)).collect();
         let relaxable: Vec<bool> = self
             .federates
             .iter()
-            .map(|f| {
-                f.as_ref().is_some_and(|f| {
-                    f.time.constrained
-                        && matches!(
-                            f.time.advancing,
-                            Some((AdvanceKind::Nmr | AdvanceKind::Nmra | AdvanceKind::Fqr, _))
-                        )
-                })
-            })
+            .map(|f| f.as_ref().is_some_and(|f| f.time.constrained && f.time.pending_next_message()))
             .collect();
-        let mut e = base;
         if !relaxable.contains(&true) {
-            return e;
+            return p;
         }
+        // Lowering one federate's earliest time can lower the others' GALT: iterate to
+        // the fixed point (each pass lowers at least one value, so n + 1 passes suffice).
         for _ in 0..=e.len() {
             let mut changed = false;
             for i in 0..e.len() {
                 if !relaxable.get(i).copied().unwrap_or(false) {
                     continue;
                 }
-                if let (Some(cur), Some(g)) = (e.get(i).copied().flatten(), self.galt_from(&e, i)) {
-                    if g < cur {
-                        if let Some(slot) = e.get_mut(i) {
-                            *slot = Some(g);
-                        }
-                        changed = true;
+                let (Some(cur), Some(g)) = (e.get(i).copied().flatten(), galt_of(&p, i)) else { continue };
+                // Never below the federate's own time: it cannot be granted earlier.
+                let logical =
+                    self.federates.get(i).and_then(Option::as_ref).map_or(g.time, |f| f.time.logical);
+                let lowered = if g.time < logical { Bound::closed(logical) } else { g };
+                if lowered < cur {
+                    if let Some(slot) = e.get_mut(i) {
+                        *slot = Some(lowered);
                     }
+                    if let Some(slot) = p.get_mut(i) {
+                        *slot = promise(i, Some(lowered));
+                    }
+                    changed = true;
                 }
             }
             if !changed {
                 break;
             }
         }
-        e
-    }
-
-    /// min over regulating j != `me` of E_j + L_j.
-    fn galt_from(&self, e: &[Option<LogicalTime>], me: usize) -> Option<LogicalTime> {
-        let mut galt: Option<LogicalTime> = None;
-        for (j, (f, ej)) in self.federates.iter().zip(e).enumerate() {
-            if j == me {
-                continue;
-            }
-            if let (Some(f), Some(ej)) = (f, ej) {
-                let v = ej.plus(f.time.lookahead);
-                galt = Some(galt.map_or(v, |g| g.min(v)));
-            }
-        }
-        galt
+        p
     }
 
     pub fn galt(&self, h: FederateHandle) -> Option<LogicalTime> {
-        let e = self.earliest();
-        self.galt_from(&e, (h.0 as usize).saturating_sub(1))
+        self.galt_bound(h).map(|b| b.time)
+    }
+
+    fn galt_bound(&self, h: FederateHandle) -> Option<Bound> {
+        galt_of(&self.promises(), (h.0 as usize).saturating_sub(1))
     }
 
     /// Grants every pending advance the current GALTs allow, and completes pending
     /// constrained enables.
     pub fn try_grants(&mut self, out: &mut Outbox) {
         for _ in 0..=self.federates.len() {
-            let e = self.earliest();
+            let p = self.promises();
             let mut granted_any = false;
             for i in 0..self.federates.len() {
-                let galt = self.galt_from(&e, i);
+                let galt = galt_of(&p, i);
                 let Federation { federates, log, .. } = self;
                 let Some(Some(f)) = federates.get_mut(i) else { continue };
-                if f.time.constrained_pending && galt.is_none_or(|g| g >= f.time.logical) {
+                if f.time.constrained_pending && galt.is_none_or(|g| g >= Bound::closed(f.time.logical)) {
                     f.time.constrained_pending = false;
                     f.time.constrained = true;
                     let cb = Callback::TimeConstrainedEnabled { time: f.time.logical };
@@ -381,27 +415,33 @@ impl Federation {
     }
 }
 
+/// min over regulating j != `me` of their promise.
+fn galt_of(p: &[Option<Bound>], me: usize) -> Option<Bound> {
+    p.iter().enumerate().filter(|(j, _)| *j != me).filter_map(|(_, b)| *b).min()
+}
+
 /// The time `t` would be granted at now, if its pending advance can be granted.
-fn grant_time(t: &TimeState, galt: Option<LogicalTime>) -> Option<LogicalTime> {
+fn grant_time(t: &TimeState, galt: Option<Bound>) -> Option<LogicalTime> {
     let (kind, req) = t.advancing?;
     // A federate that is not constrained is never held back.
     let galt = if t.constrained { galt } else { None };
     let next = t.next_tso();
+    // TAR and NMR promise every message up to and including the grant: nothing may come
+    // at or before it. The Available forms only promise nothing before it.
+    let beyond = |at: LogicalTime| galt.is_none_or(|g| g > Bound::closed(at));
+    let up_to = |at: LogicalTime| galt.is_none_or(|g| g >= Bound::closed(at));
     match kind {
-        AdvanceKind::Tar => galt.is_none_or(|g| g > req).then_some(req),
-        AdvanceKind::Tara => galt.is_none_or(|g| g >= req).then_some(req),
+        AdvanceKind::Tar => beyond(req).then_some(req),
+        AdvanceKind::Tara => up_to(req).then_some(req),
         AdvanceKind::Nmr | AdvanceKind::Nmra => {
             let target = next.map_or(req, |n| n.min(req));
-            let ok = match kind {
-                AdvanceKind::Nmr => galt.is_none_or(|g| g > target),
-                _ => galt.is_none_or(|g| g >= target),
-            };
+            let ok = if kind == AdvanceKind::Nmr { beyond(target) } else { up_to(target) };
             ok.then_some(target)
         }
         AdvanceKind::Fqr => {
             let mut target = req;
             if let Some(g) = galt {
-                target = target.min(g);
+                target = target.min(g.time);
             }
             if let Some(n) = next {
                 target = target.min(n);
@@ -414,6 +454,7 @@ fn grant_time(t: &TimeState, galt: Option<LogicalTime>) -> Option<LogicalTime> {
 fn grant(log: &mut Option<String>, out: &mut Outbox, f: &mut Federate, at: LogicalTime) {
     let flush_all = matches!(f.time.advancing, Some((AdvanceKind::Fqr, _)));
     flush_held(log, out, f, if flush_all { None } else { Some(at) });
+    f.time.last_grant = f.time.advancing.map(|(k, _)| k);
     f.time.advancing = None;
     f.time.logical = at;
     deliver(log, out, f, Callback::TimeAdvanceGrant { time: at });

@@ -240,3 +240,46 @@ pub fn join_keeps_type_and_takes_modules(ep: &Endpoint) {
     let kept = rti.with_core(|core| core.federate_type("join-fom", hb).map(str::to_string)).unwrap();
     assert_eq!(kept.as_deref(), Some("shipyard"));
 }
+
+/// Zero lookahead (1516-2010 8.1.1): after or while asking a TAR or NMR a federate may
+/// only send strictly later, so zero-lookahead federates advance together by TAR too;
+/// the Available forms let it send at its own time, and hold TAR-ers back accordingly.
+pub fn zero_lookahead_tar_and_available_forms(ep: &Endpoint) {
+    let mut z = tm_federates(ep, "zero-la", &[0, 0]);
+    let h = handles(&mut z[0].rti);
+    for f in z.iter_mut() {
+        f.rti.publish_interaction_class(h.event).unwrap();
+        f.rti.subscribe_interaction_class(h.event).unwrap();
+    }
+    for f in z.iter_mut() {
+        f.rti.time_advance_request(t(5)).unwrap();
+    }
+    for f in z.iter_mut() {
+        f.wait_grant(5);
+    }
+    let e = z[0].rti.send_interaction(h.event, vec![(h.data, bytes(b"x"))], b"", Some(t(5))).unwrap_err();
+    assert_eq!(e.hla_name(), "InvalidLogicalTime", "{e}");
+    z[0].rti.send_interaction(h.event, vec![(h.data, bytes(b"y"))], b"", Some(t(6))).unwrap();
+    // After TARA, sending at the granted time is allowed, and a TAR to that time waits.
+    z[0].rti.time_advance_request_available(t(8)).unwrap();
+    z[1].rti.time_advance_request_available(t(8)).unwrap();
+    z[0].wait_grant(8);
+    z[1].wait_grant(8);
+    z[0].rti.send_interaction(h.event, vec![(h.data, bytes(b"z"))], b"", Some(t(8))).unwrap();
+    z[0].rti.flush().unwrap();
+    z[1].rti.time_advance_request(t(8)).unwrap();
+    z[0].rti.query_logical_time().unwrap();
+    z[1].poll();
+    assert!(z[1].grants().is_empty(), "TAR(8) must wait while the other may still send at 8");
+    z[0].rti.time_advance_request(t(9)).unwrap();
+    z[1].wait_grant(8);
+    let at: Vec<i64> = z[1]
+        .got
+        .iter()
+        .filter_map(|c| match c {
+            Callback::ReceiveInteraction { time: Some(ts), .. } => Some(ts.0),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(at, vec![6, 8]);
+}
