@@ -413,6 +413,86 @@ impl RtiAmbassador {
         self.done(req)
     }
 
+    // ---- ownership management ----
+
+    /// Gives the attributes up at once: a federate acquiring them gets them, else they
+    /// become unowned.
+    pub fn unconditional_attribute_ownership_divestiture(
+        &mut self,
+        object: ObjectInstanceHandle,
+        attributes: &[AttributeHandle],
+    ) -> Result<(), RtiError> {
+        self.done(Request::UnconditionalAttributeOwnershipDivestiture {
+            object,
+            attributes: attributes.to_vec(),
+        })
+    }
+
+    /// Asks for the attributes (they must be published at the object's class): unowned
+    /// ones arrive at once by `AttributeOwnershipAcquisitionNotification`; the owners of
+    /// the others get `RequestAttributeOwnershipRelease`, and the acquisition stays pending.
+    pub fn attribute_ownership_acquisition(
+        &mut self,
+        object: ObjectInstanceHandle,
+        attributes: &[AttributeHandle],
+        tag: &[u8],
+    ) -> Result<(), RtiError> {
+        let req = Request::AttributeOwnershipAcquisition {
+            object,
+            attributes: attributes.to_vec(),
+            tag: Bytes::copy_from_slice(tag),
+        };
+        self.done(req)
+    }
+
+    /// Takes the unowned attributes; owned ones come back as `AttributeOwnershipUnavailable`.
+    pub fn attribute_ownership_acquisition_if_available(
+        &mut self,
+        object: ObjectInstanceHandle,
+        attributes: &[AttributeHandle],
+    ) -> Result<(), RtiError> {
+        self.done(Request::AttributeOwnershipAcquisitionIfAvailable {
+            object,
+            attributes: attributes.to_vec(),
+        })
+    }
+
+    /// Hands over those of `attributes` another federate is acquiring; returns them.
+    pub fn attribute_ownership_divestiture_if_wanted(
+        &mut self,
+        object: ObjectInstanceHandle,
+        attributes: &[AttributeHandle],
+    ) -> Result<Vec<AttributeHandle>, RtiError> {
+        let req = Request::AttributeOwnershipDivestitureIfWanted { object, attributes: attributes.to_vec() };
+        expect_reply!(self, req, Reply::Attributes(a) => a)
+    }
+
+    /// Withdraws a pending acquisition; confirmed by a callback.
+    pub fn cancel_attribute_ownership_acquisition(
+        &mut self,
+        object: ObjectInstanceHandle,
+        attributes: &[AttributeHandle],
+    ) -> Result<(), RtiError> {
+        self.done(Request::CancelAttributeOwnershipAcquisition { object, attributes: attributes.to_vec() })
+    }
+
+    /// The owner arrives as an `InformAttributeOwnership` callback.
+    pub fn query_attribute_ownership(
+        &mut self,
+        object: ObjectInstanceHandle,
+        attribute: AttributeHandle,
+    ) -> Result<(), RtiError> {
+        self.done(Request::QueryAttributeOwnership { object, attribute })
+    }
+
+    pub fn is_attribute_owned_by_federate(
+        &mut self,
+        object: ObjectInstanceHandle,
+        attribute: AttributeHandle,
+    ) -> Result<bool, RtiError> {
+        expect_reply!(self, Request::IsAttributeOwnedByFederate { object, attribute }, Reply::Owned(b) => b)
+    }
+
     // ---- support services ----
 
     /// Object class by qualified name, with or without `HLAobjectRoot.`.

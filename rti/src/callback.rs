@@ -57,6 +57,31 @@ pub enum Callback {
     },
     /// `provideAttributeValueUpdate`: someone asked the owner for fresh values.
     ProvideAttributeValueUpdate { object: ObjectInstanceHandle, attributes: Vec<AttributeHandle>, tag: Bytes },
+    /// `requestAttributeOwnershipRelease`: another federate is acquiring these attributes.
+    RequestAttributeOwnershipRelease {
+        object: ObjectInstanceHandle,
+        attributes: Vec<AttributeHandle>,
+        tag: Bytes,
+    },
+    /// `attributeOwnershipAcquisitionNotification`: these attributes are now this federate's.
+    AttributeOwnershipAcquisitionNotification {
+        object: ObjectInstanceHandle,
+        attributes: Vec<AttributeHandle>,
+        tag: Bytes,
+    },
+    /// `attributeOwnershipUnavailable`: an acquisition-if-available found them owned.
+    AttributeOwnershipUnavailable { object: ObjectInstanceHandle, attributes: Vec<AttributeHandle> },
+    /// `confirmAttributeOwnershipAcquisitionCancellation`.
+    ConfirmAttributeOwnershipAcquisitionCancellation {
+        object: ObjectInstanceHandle,
+        attributes: Vec<AttributeHandle>,
+    },
+    /// `informAttributeOwnership` (`owner: Some`) or `attributeIsNotOwned` (`None`).
+    InformAttributeOwnership {
+        object: ObjectInstanceHandle,
+        attribute: AttributeHandle,
+        owner: Option<FederateHandle>,
+    },
     /// `timeRegulationEnabled`.
     TimeRegulationEnabled { time: LogicalTime },
     /// `timeConstrainedEnabled`.
@@ -86,6 +111,16 @@ impl Callback {
             Callback::ReceiveInteraction { .. } => "receiveInteraction",
             Callback::RemoveObjectInstance { .. } => "removeObjectInstance",
             Callback::ProvideAttributeValueUpdate { .. } => "provideAttributeValueUpdate",
+            Callback::RequestAttributeOwnershipRelease { .. } => "requestAttributeOwnershipRelease",
+            Callback::AttributeOwnershipAcquisitionNotification { .. } => {
+                "attributeOwnershipAcquisitionNotification"
+            }
+            Callback::AttributeOwnershipUnavailable { .. } => "attributeOwnershipUnavailable",
+            Callback::ConfirmAttributeOwnershipAcquisitionCancellation { .. } => {
+                "confirmAttributeOwnershipAcquisitionCancellation"
+            }
+            Callback::InformAttributeOwnership { owner: Some(_), .. } => "informAttributeOwnership",
+            Callback::InformAttributeOwnership { owner: None, .. } => "attributeIsNotOwned",
             Callback::TimeRegulationEnabled { .. } => "timeRegulationEnabled",
             Callback::TimeConstrainedEnabled { .. } => "timeConstrainedEnabled",
             Callback::TimeAdvanceGrant { .. } => "timeAdvanceGrant",

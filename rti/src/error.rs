@@ -61,6 +61,25 @@ pub enum RtiError {
     /// Update refused: the federate does not own that attribute of that instance.
     #[error("AttributeNotOwned: attribute {attribute} of object {object} is not owned by this federate")]
     AttributeNotOwned { object: ObjectInstanceHandle, attribute: AttributeHandle },
+    /// Acquisition refused: the federate does not publish the attribute at the object's class.
+    #[error(
+        "AttributeNotPublished: attribute {attribute} of object class {class} is not published by this federate"
+    )]
+    AttributeNotPublished { class: ObjectClassHandle, attribute: AttributeHandle },
+    /// Acquisition of an attribute this federate owns already.
+    #[error(
+        "FederateOwnsAttributes: attribute {attribute} of object {object} is owned by this federate already"
+    )]
+    AttributeAlreadyOwned { object: ObjectInstanceHandle, attribute: AttributeHandle },
+    /// This federate is already acquiring the attribute.
+    #[error("AttributeAlreadyBeingAcquired: attribute {attribute} of object {object}")]
+    AttributeAlreadyBeingAcquired { object: ObjectInstanceHandle, attribute: AttributeHandle },
+    /// Cancel of an acquisition that was never requested.
+    #[error("AttributeAcquisitionWasNotRequested: attribute {attribute} of object {object}")]
+    AttributeAcquisitionWasNotRequested { object: ObjectInstanceHandle, attribute: AttributeHandle },
+    /// Resign refused: acquisitions are pending and the action does not cancel them.
+    #[error("OwnershipAcquisitionPending: federate {federate} is still acquiring attributes")]
+    OwnershipAcquisitionPending { federate: FederateHandle },
     /// The object instance handle is not known to this federate.
     #[error("ObjectInstanceNotKnown: object instance {object} is not known")]
     ObjectInstanceNotKnown { object: ObjectInstanceHandle },
@@ -155,6 +174,11 @@ impl RtiError {
             InteractionClassNotPublished { .. } => "InteractionClassNotPublished",
             AttributeNotOwned { .. } => "AttributeNotOwned",
             ObjectInstanceNotKnown { .. } => "ObjectInstanceNotKnown",
+            AttributeNotPublished { .. } => "AttributeNotPublished",
+            AttributeAlreadyOwned { .. } => "FederateOwnsAttributes",
+            AttributeAlreadyBeingAcquired { .. } => "AttributeAlreadyBeingAcquired",
+            AttributeAcquisitionWasNotRequested { .. } => "AttributeAcquisitionWasNotRequested",
+            OwnershipAcquisitionPending { .. } => "OwnershipAcquisitionPending",
             ObjectInstanceNameInUse { .. } => "ObjectInstanceNameInUse",
             ObjectInstanceNameNotReserved { .. } => "ObjectInstanceNameNotReserved",
             IllegalName { .. } => "IllegalName",

@@ -144,6 +144,13 @@ impl ResignAction {
         )
     }
 
+    pub(crate) fn cancels_acquisitions(self) -> bool {
+        matches!(
+            self,
+            ResignAction::CancelPendingOwnershipAcquisitions | ResignAction::CancelThenDeleteThenDivest
+        )
+    }
+
     pub(crate) fn divests(self) -> bool {
         matches!(
             self,

@@ -209,3 +209,8 @@ defects_in_process!(
     join_keeps_type_and_takes_modules,
     zero_lookahead_tar_and_available_forms,
 );
+
+#[test]
+fn ownership_transfer() {
+    scenarios::ownership::ownership_transfer(&ep());
+}

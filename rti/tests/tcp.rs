@@ -109,3 +109,9 @@ defects_over_tcp!(
     join_keeps_type_and_takes_modules,
     zero_lookahead_tar_and_available_forms,
 );
+
+#[test]
+fn ownership_transfer() {
+    let s = server();
+    scenarios::ownership::ownership_transfer(&s.endpoint());
+}

@@ -166,6 +166,9 @@ impl Federation {
         h: FederateHandle,
         action: ResignAction,
     ) -> Result<(), RtiError> {
+        if self.acquisitions_pending(h) && !action.cancels_acquisitions() {
+            return Err(RtiError::OwnershipAcquisitionPending { federate: h });
+        }
         let privilege = self.tables.privilege;
         let deletable: Vec<u64> = self
             .objects
@@ -187,12 +190,12 @@ impl Federation {
                 return Err(RtiError::FederateOwnsAttributes { federate: h, objects: left as u32 });
             }
         }
+        self.drop_acquisitions(h);
         for obj in deletable {
             self.remove_object(out, h, obj, Bytes::new(), None);
         }
-        for o in self.objects.iter_mut().flatten() {
-            o.divest_all(h);
-        }
+        // What is left goes to whoever is acquiring it, else becomes unowned.
+        self.divest_everything(out, h);
         if let Some(slot) = (h.0 as usize).checked_sub(1).and_then(|i| self.federates.get_mut(i)) {
             *slot = None;
         }

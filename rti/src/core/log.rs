@@ -72,9 +72,17 @@ pub(crate) fn append(log: &mut String, to: FederateHandle, cb: &Callback) {
         | Callback::FederationSynchronized { label, .. } => write!(log, " label={label:?}"),
         Callback::ObjectInstanceNameReservationSucceeded { name }
         | Callback::ObjectInstanceNameReservationFailed { name } => write!(log, " name={name:?}"),
-        Callback::ProvideAttributeValueUpdate { object, attributes, .. } => {
+        Callback::ProvideAttributeValueUpdate { object, attributes, .. }
+        | Callback::RequestAttributeOwnershipRelease { object, attributes, .. }
+        | Callback::AttributeOwnershipAcquisitionNotification { object, attributes, .. }
+        | Callback::AttributeOwnershipUnavailable { object, attributes }
+        | Callback::ConfirmAttributeOwnershipAcquisitionCancellation { object, attributes } => {
             write!(log, " obj={object} attrs={}", attributes.len())
         }
+        Callback::InformAttributeOwnership { object, attribute, owner } => match owner {
+            Some(w) => write!(log, " obj={object} a{attribute} owner={w}"),
+            None => write!(log, " obj={object} a{attribute}"),
+        },
     };
     log.push('\n');
 }

@@ -10,11 +10,14 @@ mod fom;
 mod log;
 mod objects;
 mod outbox;
+mod ownership;
 mod request;
 mod time;
 
 use std::collections::{BTreeMap, VecDeque};
 use std::sync::Arc;
+
+use prost::bytes::Bytes;
 
 pub use outbox::ConnId;
 pub use request::{AdvanceKind, FomSource, Reply, Request};
@@ -316,6 +319,27 @@ fn member_request(
             Ok(Reply::Lookahead(t.lookahead))
         }
         R::ModifyLookahead { lookahead } => done(fed.modify_lookahead(out, h, lookahead)),
+        R::UnconditionalAttributeOwnershipDivestiture { object, attributes } => {
+            done(fed.unconditional_divest(out, h, object, &attributes))
+        }
+        R::AttributeOwnershipAcquisition { object, attributes, tag } => {
+            done(fed.acquire(out, h, object, &attributes, tag, false))
+        }
+        R::AttributeOwnershipAcquisitionIfAvailable { object, attributes } => {
+            done(fed.acquire(out, h, object, &attributes, Bytes::new(), true))
+        }
+        R::AttributeOwnershipDivestitureIfWanted { object, attributes } => {
+            fed.divest_if_wanted(out, h, object, &attributes).map(Reply::Attributes)
+        }
+        R::CancelAttributeOwnershipAcquisition { object, attributes } => {
+            done(fed.cancel_acquisition(out, h, object, &attributes))
+        }
+        R::QueryAttributeOwnership { object, attribute } => {
+            done(fed.query_ownership(out, h, object, attribute))
+        }
+        R::IsAttributeOwnedByFederate { object, attribute } => {
+            fed.is_owned_by(h, object, attribute).map(Reply::Owned)
+        }
         R::CreateFederationExecution { .. }
         | R::DestroyFederationExecution { .. }
         | R::ListFederationExecutions

@@ -27,6 +27,8 @@ pub(crate) struct ObjectInstance {
     pub producer: FederateHandle,
     /// Federates that discovered the object, and the class they know it as.
     pub known_by: Vec<(FederateHandle, u32)>,
+    /// Pending acquisitions, oldest first: the first asker gets a released attribute.
+    pub acquiring: Vec<(AttributeHandle, FederateHandle)>,
 }
 
 impl ObjectInstance {
@@ -43,6 +45,18 @@ impl ObjectInstance {
             .and_then(|o| o.1)
     }
 
+    /// Gives attribute `a` to `who` (or leaves it unowned).
+    pub fn set_owner(&mut self, a: AttributeHandle, who: Option<FederateHandle>) {
+        match self.owners.binary_search_by_key(&a, |(x, _)| *x) {
+            Ok(i) => {
+                if let Some(slot) = self.owners.get_mut(i) {
+                    slot.1 = who;
+                }
+            }
+            Err(i) => self.owners.insert(i, (a, who)),
+        }
+    }
+
     pub fn owns_any(&self, h: FederateHandle) -> bool {
         self.owners.iter().any(|(_, o)| *o == Some(h)) || self.deleter == Some(h)
     }
@@ -53,18 +67,6 @@ impl ObjectInstance {
         match privilege {
             Some(p) => self.owner(p),
             None => self.deleter,
-        }
-    }
-
-    /// Leaves every attribute `h` owns unowned (and drops its delete privilege).
-    pub fn divest_all(&mut self, h: FederateHandle) {
-        for (_, o) in &mut self.owners {
-            if *o == Some(h) {
-                *o = None;
-            }
-        }
-        if self.deleter == Some(h) {
-            self.deleter = None;
         }
     }
 }
@@ -130,6 +132,7 @@ impl Federation {
             deleter,
             producer: h,
             known_by: Vec::new(),
+            acquiring: Vec::new(),
         }));
         self.discover_to_all(out, handle);
         Ok(handle)

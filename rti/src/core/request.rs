@@ -193,6 +193,41 @@ pub enum Request {
     GetDeliveryLog {
         federation: String,
     },
+    /// Gives up the attributes at once; pending acquirers get them, else they are unowned.
+    UnconditionalAttributeOwnershipDivestiture {
+        object: ObjectInstanceHandle,
+        attributes: Vec<AttributeHandle>,
+    },
+    /// Asks for the attributes: unowned ones are granted at once, owners of the others
+    /// are asked to release them (`RequestAttributeOwnershipRelease`).
+    AttributeOwnershipAcquisition {
+        object: ObjectInstanceHandle,
+        attributes: Vec<AttributeHandle>,
+        tag: Bytes,
+    },
+    /// Takes the unowned attributes; the owned ones are reported unavailable.
+    AttributeOwnershipAcquisitionIfAvailable {
+        object: ObjectInstanceHandle,
+        attributes: Vec<AttributeHandle>,
+    },
+    /// Hands the attributes some federate is acquiring to it; replies with those divested.
+    AttributeOwnershipDivestitureIfWanted {
+        object: ObjectInstanceHandle,
+        attributes: Vec<AttributeHandle>,
+    },
+    CancelAttributeOwnershipAcquisition {
+        object: ObjectInstanceHandle,
+        attributes: Vec<AttributeHandle>,
+    },
+    /// Answered by an `InformAttributeOwnership` callback.
+    QueryAttributeOwnership {
+        object: ObjectInstanceHandle,
+        attribute: AttributeHandle,
+    },
+    IsAttributeOwnedByFederate {
+        object: ObjectInstanceHandle,
+        attribute: AttributeHandle,
+    },
 }
 
 impl Request {
@@ -249,6 +284,15 @@ impl Request {
             QueryLookahead => "query_lookahead",
             ModifyLookahead { .. } => "modify_lookahead",
             GetDeliveryLog { .. } => "get_delivery_log",
+            UnconditionalAttributeOwnershipDivestiture { .. } => {
+                "unconditional_attribute_ownership_divestiture"
+            }
+            AttributeOwnershipAcquisition { .. } => "attribute_ownership_acquisition",
+            AttributeOwnershipAcquisitionIfAvailable { .. } => "attribute_ownership_acquisition_if_available",
+            AttributeOwnershipDivestitureIfWanted { .. } => "attribute_ownership_divestiture_if_wanted",
+            CancelAttributeOwnershipAcquisition { .. } => "cancel_attribute_ownership_acquisition",
+            QueryAttributeOwnership { .. } => "query_attribute_ownership",
+            IsAttributeOwnedByFederate { .. } => "is_attribute_owned_by_federate",
         }
     }
 }
@@ -269,4 +313,6 @@ pub enum Reply {
     OptionalTime(Option<LogicalTime>),
     Lookahead(LogicalTimeInterval),
     Log(String),
+    Attributes(Vec<AttributeHandle>),
+    Owned(bool),
 }

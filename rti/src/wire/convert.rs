@@ -22,6 +22,27 @@ fn attrs_from(v: Vec<u32>) -> Vec<AttributeHandle> {
     v.into_iter().map(AttributeHandle).collect()
 }
 
+/// An object and attributes (with a tag) in the shape the wire shares for them.
+fn target(
+    object: ObjectInstanceHandle,
+    attributes: &[AttributeHandle],
+    tag: Bytes,
+) -> pb::RequestAttributeValueUpdate {
+    pb::RequestAttributeValueUpdate { target: object.0, attributes: attrs(attributes), tag }
+}
+
+fn provide(object: ObjectInstanceHandle, attributes: &[AttributeHandle], tag: Bytes) -> pb::Provide {
+    pb::Provide { object: object.0, attributes: attrs(attributes), tag }
+}
+
+/// The single attribute of a query.
+fn one_attribute(v: &[u32]) -> Result<AttributeHandle, String> {
+    match v {
+        [a] => Ok(AttributeHandle(*a)),
+        _ => Err(format!("an ownership query names exactly one attribute, not {}", v.len())),
+    }
+}
+
 fn time_from(t: Option<i64>) -> Option<LogicalTime> {
     t.map(LogicalTime)
 }
@@ -190,6 +211,27 @@ pub(crate) fn request_to_pb(req: Request) -> Result<B, RtiError> {
         Request::GetObjectInstanceHandle { name } => B::GetObjectInstanceHandle(name),
         Request::GetObjectInstanceName { object } => B::GetObjectInstanceName(object.0),
         Request::GetKnownObjectClassHandle { object } => B::GetKnownObjectClassHandle(object.0),
+        Request::UnconditionalAttributeOwnershipDivestiture { object, attributes } => {
+            B::UnconditionalAttributeOwnershipDivestiture(target(object, &attributes, Bytes::new()))
+        }
+        Request::AttributeOwnershipAcquisition { object, attributes, tag } => {
+            B::AttributeOwnershipAcquisition(target(object, &attributes, tag))
+        }
+        Request::AttributeOwnershipAcquisitionIfAvailable { object, attributes } => {
+            B::AttributeOwnershipAcquisitionIfAvailable(target(object, &attributes, Bytes::new()))
+        }
+        Request::AttributeOwnershipDivestitureIfWanted { object, attributes } => {
+            B::AttributeOwnershipDivestitureIfWanted(target(object, &attributes, Bytes::new()))
+        }
+        Request::CancelAttributeOwnershipAcquisition { object, attributes } => {
+            B::CancelAttributeOwnershipAcquisition(target(object, &attributes, Bytes::new()))
+        }
+        Request::QueryAttributeOwnership { object, attribute } => {
+            B::QueryAttributeOwnership(target(object, &[attribute], Bytes::new()))
+        }
+        Request::IsAttributeOwnedByFederate { object, attribute } => {
+            B::IsAttributeOwnedByFederate(target(object, &[attribute], Bytes::new()))
+        }
         Request::EnableTimeRegulation { lookahead } => B::EnableTimeRegulation(lookahead.0),
         Request::DisableTimeRegulation => B::DisableTimeRegulation(pb::Empty {}),
         Request::EnableTimeConstrained => B::EnableTimeConstrained(pb::Empty {}),
@@ -356,6 +398,37 @@ pub fn request_from_pb(body: B) -> Result<Request, String> {
         B::QueryLookahead(_) => Request::QueryLookahead,
         B::ModifyLookahead(l) => Request::ModifyLookahead { lookahead: LogicalTimeInterval(l) },
         B::GetDeliveryLog(federation) => Request::GetDeliveryLog { federation },
+        B::UnconditionalAttributeOwnershipDivestiture(m) => {
+            Request::UnconditionalAttributeOwnershipDivestiture {
+                object: ObjectInstanceHandle(m.target),
+                attributes: attrs_from(m.attributes),
+            }
+        }
+        B::AttributeOwnershipAcquisition(m) => Request::AttributeOwnershipAcquisition {
+            object: ObjectInstanceHandle(m.target),
+            attributes: attrs_from(m.attributes),
+            tag: m.tag,
+        },
+        B::AttributeOwnershipAcquisitionIfAvailable(m) => Request::AttributeOwnershipAcquisitionIfAvailable {
+            object: ObjectInstanceHandle(m.target),
+            attributes: attrs_from(m.attributes),
+        },
+        B::AttributeOwnershipDivestitureIfWanted(m) => Request::AttributeOwnershipDivestitureIfWanted {
+            object: ObjectInstanceHandle(m.target),
+            attributes: attrs_from(m.attributes),
+        },
+        B::CancelAttributeOwnershipAcquisition(m) => Request::CancelAttributeOwnershipAcquisition {
+            object: ObjectInstanceHandle(m.target),
+            attributes: attrs_from(m.attributes),
+        },
+        B::QueryAttributeOwnership(m) => Request::QueryAttributeOwnership {
+            object: ObjectInstanceHandle(m.target),
+            attribute: one_attribute(&m.attributes)?,
+        },
+        B::IsAttributeOwnedByFederate(m) => Request::IsAttributeOwnedByFederate {
+            object: ObjectInstanceHandle(m.target),
+            attribute: one_attribute(&m.attributes)?,
+        },
     })
 }
 
@@ -383,6 +456,8 @@ pub(crate) fn reply_to_pb(r: Reply) -> R {
         Reply::OptionalTime(t) => R::OptionalTime(pb::OptionalTime { time: t.map(|t| t.0) }),
         Reply::Lookahead(l) => R::Lookahead(l.0),
         Reply::Log(l) => R::Log(l),
+        Reply::Attributes(a) => R::AttributeList(pb::AttributeList { attributes: attrs(&a) }),
+        Reply::Owned(b) => R::Owned(b),
     }
 }
 
@@ -412,6 +487,8 @@ pub(crate) fn reply_from_pb(r: R) -> Option<Reply> {
         R::OptionalTime(t) => Reply::OptionalTime(time_from(t.time)),
         R::Lookahead(l) => Reply::Lookahead(LogicalTimeInterval(l)),
         R::Log(l) => Reply::Log(l),
+        R::AttributeList(l) => Reply::Attributes(attrs_from(l.attributes)),
+        R::Owned(b) => Reply::Owned(b),
     })
 }
 
@@ -484,6 +561,25 @@ pub(crate) fn callback_to_pb(cb: Callback) -> pb::Callback {
                 tag,
             })
         }
+        Callback::RequestAttributeOwnershipRelease { object, attributes, tag } => {
+            C::RequestAttributeOwnershipRelease(provide(object, &attributes, tag))
+        }
+        Callback::AttributeOwnershipAcquisitionNotification { object, attributes, tag } => {
+            C::AttributeOwnershipAcquisitionNotification(provide(object, &attributes, tag))
+        }
+        Callback::AttributeOwnershipUnavailable { object, attributes } => {
+            C::AttributeOwnershipUnavailable(provide(object, &attributes, Bytes::new()))
+        }
+        Callback::ConfirmAttributeOwnershipAcquisitionCancellation { object, attributes } => {
+            C::ConfirmAttributeOwnershipAcquisitionCancellation(provide(object, &attributes, Bytes::new()))
+        }
+        Callback::InformAttributeOwnership { object, attribute, owner } => {
+            C::InformAttributeOwnership(pb::Ownership {
+                object: object.0,
+                attribute: attribute.0,
+                owner: owner.map(|o| o.0),
+            })
+        }
         Callback::TimeRegulationEnabled { time } => C::TimeRegulationEnabled(time.0),
         Callback::TimeConstrainedEnabled { time } => C::TimeConstrainedEnabled(time.0),
         Callback::TimeAdvanceGrant { time } => C::TimeAdvanceGrant(time.0),
@@ -547,6 +643,33 @@ pub(crate) fn callback_from_pb(cb: pb::Callback) -> Option<Callback> {
             attributes: attrs_from(p.attributes),
             tag: p.tag,
         },
+        C::RequestAttributeOwnershipRelease(p) => Callback::RequestAttributeOwnershipRelease {
+            object: ObjectInstanceHandle(p.object),
+            attributes: attrs_from(p.attributes),
+            tag: p.tag,
+        },
+        C::AttributeOwnershipAcquisitionNotification(p) => {
+            Callback::AttributeOwnershipAcquisitionNotification {
+                object: ObjectInstanceHandle(p.object),
+                attributes: attrs_from(p.attributes),
+                tag: p.tag,
+            }
+        }
+        C::AttributeOwnershipUnavailable(p) => Callback::AttributeOwnershipUnavailable {
+            object: ObjectInstanceHandle(p.object),
+            attributes: attrs_from(p.attributes),
+        },
+        C::ConfirmAttributeOwnershipAcquisitionCancellation(p) => {
+            Callback::ConfirmAttributeOwnershipAcquisitionCancellation {
+                object: ObjectInstanceHandle(p.object),
+                attributes: attrs_from(p.attributes),
+            }
+        }
+        C::InformAttributeOwnership(o) => Callback::InformAttributeOwnership {
+            object: ObjectInstanceHandle(o.object),
+            attribute: AttributeHandle(o.attribute),
+            owner: o.owner.map(FederateHandle),
+        },
         C::TimeRegulationEnabled(t) => Callback::TimeRegulationEnabled { time: LogicalTime(t) },
         C::TimeConstrainedEnabled(t) => Callback::TimeConstrainedEnabled { time: LogicalTime(t) },
         C::TimeAdvanceGrant(t) => Callback::TimeAdvanceGrant { time: LogicalTime(t) },
@@ -607,6 +730,13 @@ mod tests {
                 }
             }),
             any::<i64>().prop_map(|t| Callback::TimeAdvanceGrant { time: LogicalTime(t) }),
+            (any::<u64>(), any::<u32>(), proptest::option::of(any::<u32>())).prop_map(|(o, a, w)| {
+                Callback::InformAttributeOwnership {
+                    object: ObjectInstanceHandle(o),
+                    attribute: AttributeHandle(a),
+                    owner: w.map(FederateHandle),
+                }
+            }),
             (".{0,12}", proptest::collection::vec(any::<u32>(), 0..4)).prop_map(|(label, f)| {
                 Callback::FederationSynchronized {
                     label,

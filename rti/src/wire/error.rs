@@ -39,9 +39,18 @@ pub(crate) fn error_to_pb(e: &RtiError) -> pb::Error {
         InteractionParameterNotDefined { class, parameter } => {
             (String::new(), String::new(), class.0.into(), parameter.0.into())
         }
-        AttributeNotOwned { object, attribute } => {
+        AttributeNotOwned { object, attribute }
+        | AttributeAlreadyBeingAcquired { object, attribute }
+        | AttributeAcquisitionWasNotRequested { object, attribute } => {
             (String::new(), String::new(), object.0, attribute.0.into())
         }
+        AttributeAlreadyOwned { object, attribute } => {
+            ("attribute".to_string(), String::new(), object.0, attribute.0.into())
+        }
+        AttributeNotPublished { class, attribute } => {
+            (String::new(), String::new(), class.0.into(), attribute.0.into())
+        }
+        OwnershipAcquisitionPending { federate } => (String::new(), String::new(), federate.0.into(), 0),
         ObjectInstanceNotKnown { object } | DeletePrivilegeNotHeld { object } => {
             (String::new(), String::new(), object.0, 0)
         }
@@ -117,9 +126,25 @@ pub(crate) fn error_from_pb(e: pb::Error, service: &'static str) -> RtiError {
         "TimeRegulationIsNotEnabled" => TimeRegulationIsNotEnabled { service },
         "InTimeAdvancingState" => InTimeAdvancingState { service },
         "FederateIsExecutionMember" => FederateIsExecutionMember,
+        // Both carry this HLA name: an acquisition of an owned attribute says "attribute".
+        "FederateOwnsAttributes" if e.text1 == "attribute" => {
+            AttributeAlreadyOwned { object: ObjectInstanceHandle(e.num1), attribute: AttributeHandle(n2_32) }
+        }
         "FederateOwnsAttributes" => {
             FederateOwnsAttributes { federate: FederateHandle(n1_32), objects: n2_32 }
         }
+        "AttributeNotPublished" => {
+            AttributeNotPublished { class: ObjectClassHandle(n1_32), attribute: AttributeHandle(n2_32) }
+        }
+        "AttributeAlreadyBeingAcquired" => AttributeAlreadyBeingAcquired {
+            object: ObjectInstanceHandle(e.num1),
+            attribute: AttributeHandle(n2_32),
+        },
+        "AttributeAcquisitionWasNotRequested" => AttributeAcquisitionWasNotRequested {
+            object: ObjectInstanceHandle(e.num1),
+            attribute: AttributeHandle(n2_32),
+        },
+        "OwnershipAcquisitionPending" => OwnershipAcquisitionPending { federate: FederateHandle(n1_32) },
         "NameNotFound" => NameNotFound { kind: static_kind(&e.text1), name: e.text2 },
         "ObjectClassNotDefined" => ObjectClassNotDefined { class: ObjectClassHandle(n1_32) },
         "ObjectClassNotPublished" => ObjectClassNotPublished { class: ObjectClassHandle(n1_32) },
@@ -173,6 +198,21 @@ mod tests {
         let all = vec![
             RtiError::FederatesCurrentlyJoined { name: "f".into(), count: 2 },
             RtiError::AttributeNotOwned { object: ObjectInstanceHandle(7), attribute: AttributeHandle(3) },
+            RtiError::AttributeAlreadyOwned {
+                object: ObjectInstanceHandle(7),
+                attribute: AttributeHandle(3),
+            },
+            RtiError::FederateOwnsAttributes { federate: FederateHandle(2), objects: 4 },
+            RtiError::AttributeNotPublished { class: ObjectClassHandle(1), attribute: AttributeHandle(3) },
+            RtiError::AttributeAlreadyBeingAcquired {
+                object: ObjectInstanceHandle(9),
+                attribute: AttributeHandle(1),
+            },
+            RtiError::AttributeAcquisitionWasNotRequested {
+                object: ObjectInstanceHandle(9),
+                attribute: AttributeHandle(1),
+            },
+            RtiError::OwnershipAcquisitionPending { federate: FederateHandle(3) },
             RtiError::NameNotFound { kind: "attribute", name: "x".into() },
             RtiError::InvalidLogicalTime { time: LogicalTime(-5), reason: "negative".into() },
             RtiError::LogicalTimeAlreadyPassed { requested: LogicalTime(1), current: LogicalTime(2) },
