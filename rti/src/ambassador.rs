@@ -467,6 +467,49 @@ impl RtiAmbassador {
         expect_reply!(self, req, Reply::Attributes(a) => a)
     }
 
+    /// Offers the attributes: federates publishing them get `RequestAttributeOwnershipAssumption`;
+    /// once one acquires, this federate gets `RequestDivestitureConfirmation` and keeps
+    /// ownership (and the right to update) until it calls [`Self::confirm_divestiture`].
+    pub fn negotiated_attribute_ownership_divestiture(
+        &mut self,
+        object: ObjectInstanceHandle,
+        attributes: &[AttributeHandle],
+        tag: &[u8],
+    ) -> Result<(), RtiError> {
+        let req = Request::NegotiatedAttributeOwnershipDivestiture {
+            object,
+            attributes: attributes.to_vec(),
+            tag: Bytes::copy_from_slice(tag),
+        };
+        self.done(req)
+    }
+
+    /// Completes a negotiated divestiture: the attributes go to their acquirers.
+    pub fn confirm_divestiture(
+        &mut self,
+        object: ObjectInstanceHandle,
+        attributes: &[AttributeHandle],
+        tag: &[u8],
+    ) -> Result<(), RtiError> {
+        let req = Request::ConfirmDivestiture {
+            object,
+            attributes: attributes.to_vec(),
+            tag: Bytes::copy_from_slice(tag),
+        };
+        self.done(req)
+    }
+
+    pub fn cancel_negotiated_attribute_ownership_divestiture(
+        &mut self,
+        object: ObjectInstanceHandle,
+        attributes: &[AttributeHandle],
+    ) -> Result<(), RtiError> {
+        self.done(Request::CancelNegotiatedAttributeOwnershipDivestiture {
+            object,
+            attributes: attributes.to_vec(),
+        })
+    }
+
     /// Withdraws a pending acquisition; confirmed by a callback.
     pub fn cancel_attribute_ownership_acquisition(
         &mut self,

@@ -76,6 +76,14 @@ pub enum Callback {
         object: ObjectInstanceHandle,
         attributes: Vec<AttributeHandle>,
     },
+    /// `requestAttributeOwnershipAssumption`: the owner offers these attributes.
+    RequestAttributeOwnershipAssumption {
+        object: ObjectInstanceHandle,
+        attributes: Vec<AttributeHandle>,
+        tag: Bytes,
+    },
+    /// `requestDivestitureConfirmation`: someone acquires what this federate offered.
+    RequestDivestitureConfirmation { object: ObjectInstanceHandle, attributes: Vec<AttributeHandle> },
     /// `informAttributeOwnership` (`owner: Some`) or `attributeIsNotOwned` (`None`).
     InformAttributeOwnership {
         object: ObjectInstanceHandle,
@@ -119,6 +127,8 @@ impl Callback {
             Callback::ConfirmAttributeOwnershipAcquisitionCancellation { .. } => {
                 "confirmAttributeOwnershipAcquisitionCancellation"
             }
+            Callback::RequestAttributeOwnershipAssumption { .. } => "requestAttributeOwnershipAssumption",
+            Callback::RequestDivestitureConfirmation { .. } => "requestDivestitureConfirmation",
             Callback::InformAttributeOwnership { owner: Some(_), .. } => "informAttributeOwnership",
             Callback::InformAttributeOwnership { owner: None, .. } => "attributeIsNotOwned",
             Callback::TimeRegulationEnabled { .. } => "timeRegulationEnabled",

@@ -77,6 +77,15 @@ pub enum RtiError {
     /// Cancel of an acquisition that was never requested.
     #[error("AttributeAcquisitionWasNotRequested: attribute {attribute} of object {object}")]
     AttributeAcquisitionWasNotRequested { object: ObjectInstanceHandle, attribute: AttributeHandle },
+    /// A negotiated divestiture of an attribute already offered.
+    #[error("AttributeAlreadyBeingDivested: attribute {attribute} of object {object}")]
+    AttributeAlreadyBeingDivested { object: ObjectInstanceHandle, attribute: AttributeHandle },
+    /// Confirm or cancel of a divestiture that was never offered.
+    #[error("AttributeDivestitureWasNotRequested: attribute {attribute} of object {object}")]
+    AttributeDivestitureWasNotRequested { object: ObjectInstanceHandle, attribute: AttributeHandle },
+    /// Confirm of a divestiture nobody is acquiring.
+    #[error("NoAcquisitionPending: nobody is acquiring attribute {attribute} of object {object}")]
+    NoAcquisitionPending { object: ObjectInstanceHandle, attribute: AttributeHandle },
     /// Resign refused: acquisitions are pending and the action does not cancel them.
     #[error("OwnershipAcquisitionPending: federate {federate} is still acquiring attributes")]
     OwnershipAcquisitionPending { federate: FederateHandle },
@@ -179,6 +188,9 @@ impl RtiError {
             AttributeAlreadyBeingAcquired { .. } => "AttributeAlreadyBeingAcquired",
             AttributeAcquisitionWasNotRequested { .. } => "AttributeAcquisitionWasNotRequested",
             OwnershipAcquisitionPending { .. } => "OwnershipAcquisitionPending",
+            AttributeAlreadyBeingDivested { .. } => "AttributeAlreadyBeingDivested",
+            AttributeDivestitureWasNotRequested { .. } => "AttributeDivestitureWasNotRequested",
+            NoAcquisitionPending { .. } => "NoAcquisitionPending",
             ObjectInstanceNameInUse { .. } => "ObjectInstanceNameInUse",
             ObjectInstanceNameNotReserved { .. } => "ObjectInstanceNameNotReserved",
             IllegalName { .. } => "IllegalName",

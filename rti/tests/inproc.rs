@@ -214,3 +214,8 @@ defects_in_process!(
 fn ownership_transfer() {
     scenarios::ownership::ownership_transfer(&ep());
 }
+
+#[test]
+fn negotiated_divestiture() {
+    scenarios::ownership::negotiated_divestiture(&ep());
+}

@@ -115,3 +115,9 @@ fn ownership_transfer() {
     let s = server();
     scenarios::ownership::ownership_transfer(&s.endpoint());
 }
+
+#[test]
+fn negotiated_divestiture() {
+    let s = server();
+    scenarios::ownership::negotiated_divestiture(&s.endpoint());
+}

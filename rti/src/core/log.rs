@@ -76,7 +76,9 @@ pub(crate) fn append(log: &mut String, to: FederateHandle, cb: &Callback) {
         | Callback::RequestAttributeOwnershipRelease { object, attributes, .. }
         | Callback::AttributeOwnershipAcquisitionNotification { object, attributes, .. }
         | Callback::AttributeOwnershipUnavailable { object, attributes }
-        | Callback::ConfirmAttributeOwnershipAcquisitionCancellation { object, attributes } => {
+        | Callback::ConfirmAttributeOwnershipAcquisitionCancellation { object, attributes }
+        | Callback::RequestAttributeOwnershipAssumption { object, attributes, .. }
+        | Callback::RequestDivestitureConfirmation { object, attributes } => {
             write!(log, " obj={object} attrs={}", attributes.len())
         }
         Callback::InformAttributeOwnership { object, attribute, owner } => match owner {

@@ -340,6 +340,15 @@ fn member_request(
         R::IsAttributeOwnedByFederate { object, attribute } => {
             fed.is_owned_by(h, object, attribute).map(Reply::Owned)
         }
+        R::NegotiatedAttributeOwnershipDivestiture { object, attributes, tag } => {
+            done(fed.negotiated_divest(out, h, object, &attributes, tag))
+        }
+        R::ConfirmDivestiture { object, attributes, .. } => {
+            done(fed.confirm_divestiture(out, h, object, &attributes))
+        }
+        R::CancelNegotiatedAttributeOwnershipDivestiture { object, attributes } => {
+            done(fed.cancel_negotiated_divest(h, object, &attributes))
+        }
         R::CreateFederationExecution { .. }
         | R::DestroyFederationExecution { .. }
         | R::ListFederationExecutions

@@ -29,6 +29,8 @@ pub(crate) struct ObjectInstance {
     pub known_by: Vec<(FederateHandle, u32)>,
     /// Pending acquisitions, oldest first: the first asker gets a released attribute.
     pub acquiring: Vec<(AttributeHandle, FederateHandle)>,
+    /// Attributes their owner offers by negotiated divestiture.
+    pub divesting: Vec<AttributeHandle>,
 }
 
 impl ObjectInstance {
@@ -133,6 +135,7 @@ impl Federation {
             producer: h,
             known_by: Vec::new(),
             acquiring: Vec::new(),
+            divesting: Vec::new(),
         }));
         self.discover_to_all(out, handle);
         Ok(handle)

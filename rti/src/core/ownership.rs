@@ -39,6 +39,7 @@ impl Federation {
         let mut gained: Vec<(FederateHandle, Vec<AttributeHandle>)> = Vec::new();
         for &a in attributes {
             let next = o.acquiring.iter().position(|(x, _)| *x == a).map(|p| o.acquiring.remove(p).1);
+            o.divesting.retain(|x| *x != a);
             o.set_owner(a, next);
             if let Some(w) = next {
                 match gained.iter_mut().find(|(f, _)| *f == w) {
@@ -130,26 +131,37 @@ impl Federation {
                 return Err(RtiError::AttributeAlreadyBeingAcquired { object, attribute: a });
             }
         }
-        let (mut free, mut asked): (Vec<AttributeHandle>, Vec<(FederateHandle, Vec<AttributeHandle>)>) =
-            (Vec::new(), Vec::new());
+        // Owners offering an attribute (negotiated divestiture) are asked to confirm;
+        // others are asked to release it. Offered attributes count as available.
+        type Groups = Vec<(FederateHandle, Vec<AttributeHandle>)>;
+        let (mut free, mut asked, mut confirm): (Vec<AttributeHandle>, Groups, Groups) =
+            (Vec::new(), Vec::new(), Vec::new());
         let mut unavailable = Vec::new();
+        let add = |groups: &mut Groups, w: FederateHandle, a: AttributeHandle| match groups
+            .iter_mut()
+            .find(|(f, _)| *f == w)
+        {
+            Some((_, list)) => list.push(a),
+            None => groups.push((w, vec![a])),
+        };
         for &a in attributes {
             match o.owner(a) {
                 None => free.push(a),
+                Some(w) if o.divesting.contains(&a) => add(&mut confirm, w, a),
                 Some(_) if if_available => unavailable.push(a),
-                Some(w) => match asked.iter_mut().find(|(f, _)| *f == w) {
-                    Some((_, list)) => list.push(a),
-                    None => asked.push((w, vec![a])),
-                },
+                Some(w) => add(&mut asked, w, a),
             }
         }
         if let Some(Some(o)) = self.objects.get_mut(i) {
             for &a in &free {
                 o.set_owner(a, Some(h));
             }
-            for (_, list) in &asked {
+            for (_, list) in asked.iter().chain(&confirm) {
                 o.acquiring.extend(list.iter().map(|a| (*a, h)));
             }
+        }
+        for (w, attributes) in confirm {
+            self.send_to(out, w, Callback::RequestDivestitureConfirmation { object, attributes });
         }
         if !free.is_empty() {
             let cb = Callback::AttributeOwnershipAcquisitionNotification {
@@ -165,6 +177,111 @@ impl Federation {
         for (w, attributes) in asked {
             let cb = Callback::RequestAttributeOwnershipRelease { object, attributes, tag: tag.clone() };
             self.send_to(out, w, cb);
+        }
+        Ok(())
+    }
+
+    pub fn negotiated_divest(
+        &mut self,
+        out: &mut Outbox,
+        h: FederateHandle,
+        object: ObjectInstanceHandle,
+        attributes: &[AttributeHandle],
+        tag: Bytes,
+    ) -> Result<(), RtiError> {
+        let i = self.object_index(h, object)?;
+        self.check_defined(h, object, attributes)?;
+        let Some(Some(o)) = self.objects.get(i) else {
+            return Err(RtiError::ObjectInstanceNotKnown { object });
+        };
+        for &a in attributes {
+            if o.owner(a) != Some(h) {
+                return Err(RtiError::AttributeNotOwned { object, attribute: a });
+            }
+            if o.divesting.contains(&a) {
+                return Err(RtiError::AttributeAlreadyBeingDivested { object, attribute: a });
+            }
+        }
+        let wanted: Vec<AttributeHandle> =
+            attributes.iter().copied().filter(|a| o.acquiring.iter().any(|(x, _)| x == a)).collect();
+        // Offer to the other federates that know the object, each for what it publishes.
+        let mut offers = Vec::new();
+        for (f, class) in &o.known_by {
+            let Ok(fed) = self.fed(*f) else { continue };
+            let Some(published) = fed.published.get(class) else { continue };
+            let mine: Vec<AttributeHandle> =
+                attributes.iter().copied().filter(|a| published.binary_search(a).is_ok()).collect();
+            if !mine.is_empty() && *f != h {
+                offers.push((*f, mine));
+            }
+        }
+        if let Some(Some(o)) = self.objects.get_mut(i) {
+            o.divesting.extend_from_slice(attributes);
+        }
+        if !wanted.is_empty() {
+            self.send_to(out, h, Callback::RequestDivestitureConfirmation { object, attributes: wanted });
+        }
+        for (f, attributes) in offers {
+            let cb = Callback::RequestAttributeOwnershipAssumption { object, attributes, tag: tag.clone() };
+            self.send_to(out, f, cb);
+        }
+        Ok(())
+    }
+
+    /// Checks `attributes` are owned by `h` and offered by it.
+    fn check_offered(
+        &self,
+        h: FederateHandle,
+        i: usize,
+        object: ObjectInstanceHandle,
+        attributes: &[AttributeHandle],
+    ) -> Result<(), RtiError> {
+        let Some(Some(o)) = self.objects.get(i) else {
+            return Err(RtiError::ObjectInstanceNotKnown { object });
+        };
+        for &a in attributes {
+            if o.owner(a) != Some(h) {
+                return Err(RtiError::AttributeNotOwned { object, attribute: a });
+            }
+            if !o.divesting.contains(&a) {
+                return Err(RtiError::AttributeDivestitureWasNotRequested { object, attribute: a });
+            }
+        }
+        Ok(())
+    }
+
+    pub fn confirm_divestiture(
+        &mut self,
+        out: &mut Outbox,
+        h: FederateHandle,
+        object: ObjectInstanceHandle,
+        attributes: &[AttributeHandle],
+    ) -> Result<(), RtiError> {
+        let i = self.object_index(h, object)?;
+        self.check_defined(h, object, attributes)?;
+        self.check_offered(h, i, object, attributes)?;
+        if let Some(Some(o)) = self.objects.get(i) {
+            for &a in attributes {
+                if !o.acquiring.iter().any(|(x, _)| *x == a) {
+                    return Err(RtiError::NoAcquisitionPending { object, attribute: a });
+                }
+            }
+        }
+        self.release(out, i, attributes);
+        Ok(())
+    }
+
+    pub fn cancel_negotiated_divest(
+        &mut self,
+        h: FederateHandle,
+        object: ObjectInstanceHandle,
+        attributes: &[AttributeHandle],
+    ) -> Result<(), RtiError> {
+        let i = self.object_index(h, object)?;
+        self.check_defined(h, object, attributes)?;
+        self.check_offered(h, i, object, attributes)?;
+        if let Some(Some(o)) = self.objects.get_mut(i) {
+            o.divesting.retain(|a| !attributes.contains(a));
         }
         Ok(())
     }

@@ -228,6 +228,23 @@ pub enum Request {
         object: ObjectInstanceHandle,
         attribute: AttributeHandle,
     },
+    /// Offers the attributes: publishers that know the object are asked to assume them;
+    /// each acquirer makes the RTI ask this owner for `ConfirmDivestiture`.
+    NegotiatedAttributeOwnershipDivestiture {
+        object: ObjectInstanceHandle,
+        attributes: Vec<AttributeHandle>,
+        tag: Bytes,
+    },
+    /// Completes a negotiated divestiture: the attributes go to their pending acquirers.
+    ConfirmDivestiture {
+        object: ObjectInstanceHandle,
+        attributes: Vec<AttributeHandle>,
+        tag: Bytes,
+    },
+    CancelNegotiatedAttributeOwnershipDivestiture {
+        object: ObjectInstanceHandle,
+        attributes: Vec<AttributeHandle>,
+    },
 }
 
 impl Request {
@@ -293,6 +310,11 @@ impl Request {
             CancelAttributeOwnershipAcquisition { .. } => "cancel_attribute_ownership_acquisition",
             QueryAttributeOwnership { .. } => "query_attribute_ownership",
             IsAttributeOwnedByFederate { .. } => "is_attribute_owned_by_federate",
+            NegotiatedAttributeOwnershipDivestiture { .. } => "negotiated_attribute_ownership_divestiture",
+            ConfirmDivestiture { .. } => "confirm_divestiture",
+            CancelNegotiatedAttributeOwnershipDivestiture { .. } => {
+                "cancel_negotiated_attribute_ownership_divestiture"
+            }
         }
     }
 }

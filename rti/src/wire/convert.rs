@@ -232,6 +232,15 @@ pub(crate) fn request_to_pb(req: Request) -> Result<B, RtiError> {
         Request::IsAttributeOwnedByFederate { object, attribute } => {
             B::IsAttributeOwnedByFederate(target(object, &[attribute], Bytes::new()))
         }
+        Request::NegotiatedAttributeOwnershipDivestiture { object, attributes, tag } => {
+            B::NegotiatedAttributeOwnershipDivestiture(target(object, &attributes, tag))
+        }
+        Request::ConfirmDivestiture { object, attributes, tag } => {
+            B::ConfirmDivestiture(target(object, &attributes, tag))
+        }
+        Request::CancelNegotiatedAttributeOwnershipDivestiture { object, attributes } => {
+            B::CancelNegotiatedAttributeOwnershipDivestiture(target(object, &attributes, Bytes::new()))
+        }
         Request::EnableTimeRegulation { lookahead } => B::EnableTimeRegulation(lookahead.0),
         Request::DisableTimeRegulation => B::DisableTimeRegulation(pb::Empty {}),
         Request::EnableTimeConstrained => B::EnableTimeConstrained(pb::Empty {}),
@@ -429,6 +438,22 @@ pub fn request_from_pb(body: B) -> Result<Request, String> {
             object: ObjectInstanceHandle(m.target),
             attribute: one_attribute(&m.attributes)?,
         },
+        B::NegotiatedAttributeOwnershipDivestiture(m) => Request::NegotiatedAttributeOwnershipDivestiture {
+            object: ObjectInstanceHandle(m.target),
+            attributes: attrs_from(m.attributes),
+            tag: m.tag,
+        },
+        B::ConfirmDivestiture(m) => Request::ConfirmDivestiture {
+            object: ObjectInstanceHandle(m.target),
+            attributes: attrs_from(m.attributes),
+            tag: m.tag,
+        },
+        B::CancelNegotiatedAttributeOwnershipDivestiture(m) => {
+            Request::CancelNegotiatedAttributeOwnershipDivestiture {
+                object: ObjectInstanceHandle(m.target),
+                attributes: attrs_from(m.attributes),
+            }
+        }
     })
 }
 
@@ -573,6 +598,12 @@ pub(crate) fn callback_to_pb(cb: Callback) -> pb::Callback {
         Callback::ConfirmAttributeOwnershipAcquisitionCancellation { object, attributes } => {
             C::ConfirmAttributeOwnershipAcquisitionCancellation(provide(object, &attributes, Bytes::new()))
         }
+        Callback::RequestAttributeOwnershipAssumption { object, attributes, tag } => {
+            C::RequestAttributeOwnershipAssumption(provide(object, &attributes, tag))
+        }
+        Callback::RequestDivestitureConfirmation { object, attributes } => {
+            C::RequestDivestitureConfirmation(provide(object, &attributes, Bytes::new()))
+        }
         Callback::InformAttributeOwnership { object, attribute, owner } => {
             C::InformAttributeOwnership(pb::Ownership {
                 object: object.0,
@@ -665,6 +696,15 @@ pub(crate) fn callback_from_pb(cb: pb::Callback) -> Option<Callback> {
                 attributes: attrs_from(p.attributes),
             }
         }
+        C::RequestAttributeOwnershipAssumption(p) => Callback::RequestAttributeOwnershipAssumption {
+            object: ObjectInstanceHandle(p.object),
+            attributes: attrs_from(p.attributes),
+            tag: p.tag,
+        },
+        C::RequestDivestitureConfirmation(p) => Callback::RequestDivestitureConfirmation {
+            object: ObjectInstanceHandle(p.object),
+            attributes: attrs_from(p.attributes),
+        },
         C::InformAttributeOwnership(o) => Callback::InformAttributeOwnership {
             object: ObjectInstanceHandle(o.object),
             attribute: AttributeHandle(o.attribute),

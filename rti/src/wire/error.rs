@@ -41,7 +41,10 @@ pub(crate) fn error_to_pb(e: &RtiError) -> pb::Error {
         }
         AttributeNotOwned { object, attribute }
         | AttributeAlreadyBeingAcquired { object, attribute }
-        | AttributeAcquisitionWasNotRequested { object, attribute } => {
+        | AttributeAcquisitionWasNotRequested { object, attribute }
+        | AttributeAlreadyBeingDivested { object, attribute }
+        | AttributeDivestitureWasNotRequested { object, attribute }
+        | NoAcquisitionPending { object, attribute } => {
             (String::new(), String::new(), object.0, attribute.0.into())
         }
         AttributeAlreadyOwned { object, attribute } => {
@@ -145,6 +148,17 @@ pub(crate) fn error_from_pb(e: pb::Error, service: &'static str) -> RtiError {
             attribute: AttributeHandle(n2_32),
         },
         "OwnershipAcquisitionPending" => OwnershipAcquisitionPending { federate: FederateHandle(n1_32) },
+        "AttributeAlreadyBeingDivested" => AttributeAlreadyBeingDivested {
+            object: ObjectInstanceHandle(e.num1),
+            attribute: AttributeHandle(n2_32),
+        },
+        "AttributeDivestitureWasNotRequested" => AttributeDivestitureWasNotRequested {
+            object: ObjectInstanceHandle(e.num1),
+            attribute: AttributeHandle(n2_32),
+        },
+        "NoAcquisitionPending" => {
+            NoAcquisitionPending { object: ObjectInstanceHandle(e.num1), attribute: AttributeHandle(n2_32) }
+        }
         "NameNotFound" => NameNotFound { kind: static_kind(&e.text1), name: e.text2 },
         "ObjectClassNotDefined" => ObjectClassNotDefined { class: ObjectClassHandle(n1_32) },
         "ObjectClassNotPublished" => ObjectClassNotPublished { class: ObjectClassHandle(n1_32) },

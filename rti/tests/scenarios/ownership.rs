@@ -106,3 +106,54 @@ pub fn ownership_transfer(ep: &Endpoint) {
     assert_eq!(got, vec![h.position, h.name]);
     assert!(p.rti.is_attribute_owned_by_federate(o, h.position).unwrap());
 }
+
+/// Negotiated divestiture: offer, assumption request, acquisition, confirmation.
+pub fn negotiated_divestiture(ep: &Endpoint) {
+    create(ep, "own-neg", FederationOptions::default());
+    let mut p = Fed::join(ep, "own-neg", "p");
+    let mut q = Fed::join(ep, "own-neg", "q");
+    let h = handles(&mut p.rti);
+    for f in [&mut p, &mut q] {
+        f.rti.publish_object_class_attributes(h.vehicle, &[h.position, h.name]).unwrap();
+    }
+    q.rti.subscribe_object_class_attributes(h.vehicle, &[h.position]).unwrap();
+    let o = p.rti.register_object_instance(h.vehicle).unwrap();
+    q.wait(|c| matches!(c, Callback::DiscoverObjectInstance { object, .. } if *object == o));
+
+    let e = p.rti.confirm_divestiture(o, &[h.position], b"").unwrap_err();
+    assert_eq!(e.hla_name(), "AttributeDivestitureWasNotRequested");
+    let e = q.rti.negotiated_attribute_ownership_divestiture(o, &[h.position], b"").unwrap_err();
+    assert_eq!(e.hla_name(), "AttributeNotOwned");
+    p.rti.negotiated_attribute_ownership_divestiture(o, &[h.position], b"take it").unwrap();
+    let offer = q.wait(|c| matches!(c, Callback::RequestAttributeOwnershipAssumption { .. }));
+    assert_eq!(
+        offer,
+        Callback::RequestAttributeOwnershipAssumption {
+            object: o,
+            attributes: vec![h.position],
+            tag: bytes(b"take it")
+        }
+    );
+    let e = p.rti.negotiated_attribute_ownership_divestiture(o, &[h.position], b"").unwrap_err();
+    assert_eq!(e.hla_name(), "AttributeAlreadyBeingDivested");
+    let e = p.rti.confirm_divestiture(o, &[h.position], b"").unwrap_err();
+    assert_eq!(e.hla_name(), "NoAcquisitionPending");
+    // Still the owner until it confirms.
+    p.rti.update_attribute_values(o, vec![(h.position, bytes(b"p"))], b"", None).unwrap();
+    q.rti.attribute_ownership_acquisition(o, &[h.position], b"").unwrap();
+    let ask = p.wait(|c| matches!(c, Callback::RequestDivestitureConfirmation { .. }));
+    assert_eq!(ask, Callback::RequestDivestitureConfirmation { object: o, attributes: vec![h.position] });
+    p.rti.confirm_divestiture(o, &[h.position], b"").unwrap();
+    let n = q.wait(|c| matches!(c, Callback::AttributeOwnershipAcquisitionNotification { .. }));
+    assert!(
+        matches!(n, Callback::AttributeOwnershipAcquisitionNotification { attributes, .. } if attributes == vec![h.position])
+    );
+    assert!(q.rti.is_attribute_owned_by_federate(o, h.position).unwrap());
+    let e = p.rti.update_attribute_values(o, vec![(h.position, bytes(b"p"))], b"", None).unwrap_err();
+    assert_eq!(e.hla_name(), "AttributeNotOwned");
+    // Cancel an offer.
+    p.rti.negotiated_attribute_ownership_divestiture(o, &[h.name], b"").unwrap();
+    p.rti.cancel_negotiated_attribute_ownership_divestiture(o, &[h.name]).unwrap();
+    let e = p.rti.cancel_negotiated_attribute_ownership_divestiture(o, &[h.name]).unwrap_err();
+    assert_eq!(e.hla_name(), "AttributeDivestitureWasNotRequested");
+}
