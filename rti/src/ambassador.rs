@@ -536,7 +536,35 @@ impl RtiAmbassador {
         expect_reply!(self, Request::IsAttributeOwnedByFederate { object, attribute }, Reply::Owned(b) => b)
     }
 
+    /// Gives back a name reserved by this federate and not used for a registration.
+    pub fn release_object_instance_name(&mut self, name: &str) -> Result<(), RtiError> {
+        self.done(Request::ReleaseObjectInstanceName { name: name.into() })
+    }
+
     // ---- support services ----
+
+    /// The handle of the joined federate called `name`.
+    pub fn get_federate_handle(&mut self, name: &str) -> Result<FederateHandle, RtiError> {
+        expect_reply!(self, Request::GetFederateHandle { name: name.into() }, Reply::Federate(f) => f)
+    }
+
+    pub fn get_federate_name(&mut self, federate: FederateHandle) -> Result<String, RtiError> {
+        expect_reply!(self, Request::GetFederateName { federate }, Reply::Name(n) => n)
+    }
+
+    pub fn get_automatic_resign_directive(&mut self) -> Result<ResignAction, RtiError> {
+        expect_reply!(self, Request::GetAutomaticResignDirective, Reply::ResignDirective(a) => a)
+    }
+
+    /// Receive-order messages arrive as soon as they are sent even while time constrained
+    /// (instead of with the next grant).
+    pub fn enable_asynchronous_delivery(&mut self) -> Result<(), RtiError> {
+        self.done(Request::EnableAsynchronousDelivery)
+    }
+
+    pub fn disable_asynchronous_delivery(&mut self) -> Result<(), RtiError> {
+        self.done(Request::DisableAsynchronousDelivery)
+    }
 
     /// Object class by qualified name, with or without `HLAobjectRoot.`.
     pub fn get_object_class_handle(&mut self, name: &str) -> Result<ObjectClassHandle, RtiError> {

@@ -86,6 +86,10 @@ pub enum RtiError {
     /// Confirm of a divestiture nobody is acquiring.
     #[error("NoAcquisitionPending: nobody is acquiring attribute {attribute} of object {object}")]
     NoAcquisitionPending { object: ObjectInstanceHandle, attribute: AttributeHandle },
+    #[error("AsynchronousDeliveryAlreadyEnabled")]
+    AsynchronousDeliveryAlreadyEnabled,
+    #[error("AsynchronousDeliveryAlreadyDisabled")]
+    AsynchronousDeliveryAlreadyDisabled,
     /// Resign refused: acquisitions are pending and the action does not cancel them.
     #[error("OwnershipAcquisitionPending: federate {federate} is still acquiring attributes")]
     OwnershipAcquisitionPending { federate: FederateHandle },
@@ -191,6 +195,8 @@ impl RtiError {
             AttributeAlreadyBeingDivested { .. } => "AttributeAlreadyBeingDivested",
             AttributeDivestitureWasNotRequested { .. } => "AttributeDivestitureWasNotRequested",
             NoAcquisitionPending { .. } => "NoAcquisitionPending",
+            AsynchronousDeliveryAlreadyEnabled => "AsynchronousDeliveryAlreadyEnabled",
+            AsynchronousDeliveryAlreadyDisabled => "AsynchronousDeliveryAlreadyDisabled",
             ObjectInstanceNameInUse { .. } => "ObjectInstanceNameInUse",
             ObjectInstanceNameNotReserved { .. } => "ObjectInstanceNameNotReserved",
             IllegalName { .. } => "IllegalName",

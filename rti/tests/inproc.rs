@@ -219,3 +219,13 @@ fn ownership_transfer() {
 fn negotiated_divestiture() {
     scenarios::ownership::negotiated_divestiture(&ep());
 }
+
+#[test]
+fn names_and_directives() {
+    scenarios::extras::names_and_directives(&ep());
+}
+
+#[test]
+fn asynchronous_delivery() {
+    scenarios::extras::asynchronous_delivery(&ep());
+}

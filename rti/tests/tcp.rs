@@ -121,3 +121,15 @@ fn negotiated_divestiture() {
     let s = server();
     scenarios::ownership::negotiated_divestiture(&s.endpoint());
 }
+
+#[test]
+fn names_and_directives() {
+    let s = server();
+    scenarios::extras::names_and_directives(&s.endpoint());
+}
+
+#[test]
+fn asynchronous_delivery() {
+    let s = server();
+    scenarios::extras::asynchronous_delivery(&s.endpoint());
+}

@@ -395,6 +395,15 @@ impl Federation {
         Ok(())
     }
 
+    pub fn release_name(&mut self, h: FederateHandle, name: &str) -> Result<(), RtiError> {
+        let f = self.fed_mut(h)?;
+        if !f.reserved_names.remove(name) {
+            return Err(RtiError::ObjectInstanceNameNotReserved { name: name.to_string() });
+        }
+        self.reservations.remove(name);
+        Ok(())
+    }
+
     /// The nearest class at or above `class` that `f` subscribes to.
     pub fn subscribed_class_for(&self, f: &Federate, class: u32) -> Option<u32> {
         let mut cur = Some(class);

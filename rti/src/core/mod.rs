@@ -349,6 +349,18 @@ fn member_request(
         R::CancelNegotiatedAttributeOwnershipDivestiture { object, attributes } => {
             done(fed.cancel_negotiated_divest(h, object, &attributes))
         }
+        R::ReleaseObjectInstanceName { name } => done(fed.release_name(h, &name)),
+        R::GetFederateHandle { name } => fed
+            .federates
+            .iter()
+            .flatten()
+            .find(|f| f.name == name)
+            .map(|f| Reply::Federate(f.handle))
+            .ok_or(RtiError::NameNotFound { kind: "federate", name }),
+        R::GetFederateName { federate } => fed.fed(federate).map(|f| Reply::Name(f.name.clone())),
+        R::GetAutomaticResignDirective => Ok(Reply::ResignDirective(fed.fed(h)?.resign_directive)),
+        R::EnableAsynchronousDelivery => done(fed.set_async_delivery(out, h, true)),
+        R::DisableAsynchronousDelivery => done(fed.set_async_delivery(out, h, false)),
         R::CreateFederationExecution { .. }
         | R::DestroyFederationExecution { .. }
         | R::ListFederationExecutions

@@ -245,6 +245,20 @@ pub enum Request {
         object: ObjectInstanceHandle,
         attributes: Vec<AttributeHandle>,
     },
+    /// Gives back a name this federate reserved and has not used.
+    ReleaseObjectInstanceName {
+        name: String,
+    },
+    GetFederateHandle {
+        name: String,
+    },
+    GetFederateName {
+        federate: FederateHandle,
+    },
+    GetAutomaticResignDirective,
+    /// Receive-order messages reach a constrained federate at once, not at its next grant.
+    EnableAsynchronousDelivery,
+    DisableAsynchronousDelivery,
 }
 
 impl Request {
@@ -315,6 +329,12 @@ impl Request {
             CancelNegotiatedAttributeOwnershipDivestiture { .. } => {
                 "cancel_negotiated_attribute_ownership_divestiture"
             }
+            ReleaseObjectInstanceName { .. } => "release_object_instance_name",
+            GetFederateHandle { .. } => "get_federate_handle",
+            GetFederateName { .. } => "get_federate_name",
+            GetAutomaticResignDirective => "get_automatic_resign_directive",
+            EnableAsynchronousDelivery => "enable_asynchronous_delivery",
+            DisableAsynchronousDelivery => "disable_asynchronous_delivery",
         }
     }
 }
@@ -337,4 +357,6 @@ pub enum Reply {
     Log(String),
     Attributes(Vec<AttributeHandle>),
     Owned(bool),
+    ResignDirective(ResignAction),
+    Federate(FederateHandle),
 }

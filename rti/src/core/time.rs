@@ -62,7 +62,7 @@ impl Message {
     /// Delivers now, or holds for the receiver's next grant when it is constrained.
     pub fn route(self, log: &mut Option<String>, out: &mut Outbox, recv: &mut Federate, order: OrderType) {
         let t = &mut recv.time;
-        if !t.constrained {
+        if !t.constrained || (order == OrderType::Receive && t.async_delivery) {
             deliver(log, out, recv, self.cb);
         } else if order == OrderType::TimeStamp {
             t.tso.push(Reverse(self));
@@ -97,6 +97,8 @@ pub(crate) struct TimeState {
     pub lookahead: LogicalTimeInterval,
     pub constrained: bool,
     pub constrained_pending: bool,
+    /// Asynchronous delivery: receive-order messages are not held for the next grant.
+    pub async_delivery: bool,
     pub advancing: Option<(AdvanceKind, LogicalTime)>,
     /// How the last grant was asked for (the promise of an idle zero-lookahead federate
     /// depends on it).
@@ -382,6 +384,33 @@ impl Federation {
         }
         t.advancing = Some((kind, time));
         self.try_grants(out);
+        Ok(())
+    }
+
+    pub fn set_async_delivery(
+        &mut self,
+        out: &mut Outbox,
+        h: FederateHandle,
+        on: bool,
+    ) -> Result<(), RtiError> {
+        let Federation { federates, log, .. } = self;
+        let Some(Some(f)) = (h.0 as usize).checked_sub(1).and_then(|i| federates.get_mut(i)) else {
+            return Err(RtiError::InvalidFederateHandle { federate: h });
+        };
+        match (on, f.time.async_delivery) {
+            (true, true) => return Err(RtiError::AsynchronousDeliveryAlreadyEnabled),
+            (false, false) => return Err(RtiError::AsynchronousDeliveryAlreadyDisabled),
+            _ => {}
+        }
+        f.time.async_delivery = on;
+        if on {
+            // What was held waits no longer, in the same deterministic order.
+            let mut ro = std::mem::take(&mut f.time.held_ro);
+            ro.sort_by_key(|m| (m.sender, m.seq));
+            for m in ro {
+                deliver(log, out, f, m.cb);
+            }
+        }
         Ok(())
     }
 

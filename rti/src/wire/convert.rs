@@ -241,6 +241,12 @@ pub(crate) fn request_to_pb(req: Request) -> Result<B, RtiError> {
         Request::CancelNegotiatedAttributeOwnershipDivestiture { object, attributes } => {
             B::CancelNegotiatedAttributeOwnershipDivestiture(target(object, &attributes, Bytes::new()))
         }
+        Request::ReleaseObjectInstanceName { name } => B::ReleaseObjectInstanceName(name),
+        Request::GetFederateHandle { name } => B::GetFederateHandle(name),
+        Request::GetFederateName { federate } => B::GetFederateName(federate.0),
+        Request::GetAutomaticResignDirective => B::GetAutomaticResignDirective(pb::Empty {}),
+        Request::EnableAsynchronousDelivery => B::EnableAsynchronousDelivery(pb::Empty {}),
+        Request::DisableAsynchronousDelivery => B::DisableAsynchronousDelivery(pb::Empty {}),
         Request::EnableTimeRegulation { lookahead } => B::EnableTimeRegulation(lookahead.0),
         Request::DisableTimeRegulation => B::DisableTimeRegulation(pb::Empty {}),
         Request::EnableTimeConstrained => B::EnableTimeConstrained(pb::Empty {}),
@@ -454,6 +460,12 @@ pub fn request_from_pb(body: B) -> Result<Request, String> {
                 attributes: attrs_from(m.attributes),
             }
         }
+        B::ReleaseObjectInstanceName(name) => Request::ReleaseObjectInstanceName { name },
+        B::GetFederateHandle(name) => Request::GetFederateHandle { name },
+        B::GetFederateName(f) => Request::GetFederateName { federate: FederateHandle(f) },
+        B::GetAutomaticResignDirective(_) => Request::GetAutomaticResignDirective,
+        B::EnableAsynchronousDelivery(_) => Request::EnableAsynchronousDelivery,
+        B::DisableAsynchronousDelivery(_) => Request::DisableAsynchronousDelivery,
     })
 }
 
@@ -483,6 +495,10 @@ pub(crate) fn reply_to_pb(r: Reply) -> R {
         Reply::Log(l) => R::Log(l),
         Reply::Attributes(a) => R::AttributeList(pb::AttributeList { attributes: attrs(&a) }),
         Reply::Owned(b) => R::Owned(b),
+        Reply::ResignDirective(a) => {
+            R::ResignDirective(pb::ResignFederationExecution { action: resign_to(a) })
+        }
+        Reply::Federate(f) => R::FederateHandle(f.0),
     }
 }
 
@@ -514,6 +530,8 @@ pub(crate) fn reply_from_pb(r: R) -> Option<Reply> {
         R::Log(l) => Reply::Log(l),
         R::AttributeList(l) => Reply::Attributes(attrs_from(l.attributes)),
         R::Owned(b) => Reply::Owned(b),
+        R::ResignDirective(m) => Reply::ResignDirective(resign_from(m.action).ok()?),
+        R::FederateHandle(f) => Reply::Federate(FederateHandle(f)),
     })
 }
 

@@ -82,6 +82,8 @@ pub(crate) fn error_to_pb(e: &RtiError) -> pb::Error {
         | TimeConstrainedAlreadyEnabled
         | TimeConstrainedIsNotEnabled
         | RequestForTimeConstrainedPending
+        | AsynchronousDeliveryAlreadyEnabled
+        | AsynchronousDeliveryAlreadyDisabled
         | AlreadyConnected => (String::new(), String::new(), 0, 0),
     };
     pb::Error {
@@ -188,6 +190,8 @@ pub(crate) fn error_from_pb(e: pb::Error, service: &'static str) -> RtiError {
         },
         "InvalidLookahead" => InvalidLookahead { lookahead: LogicalTimeInterval(e.num1 as i64) },
         "TimeRegulationAlreadyEnabled" => TimeRegulationAlreadyEnabled,
+        "AsynchronousDeliveryAlreadyEnabled" => AsynchronousDeliveryAlreadyEnabled,
+        "AsynchronousDeliveryAlreadyDisabled" => AsynchronousDeliveryAlreadyDisabled,
         "TimeConstrainedAlreadyEnabled" => TimeConstrainedAlreadyEnabled,
         "TimeConstrainedIsNotEnabled" => TimeConstrainedIsNotEnabled,
         "RequestForTimeConstrainedPending" => RequestForTimeConstrainedPending,
