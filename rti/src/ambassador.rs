@@ -424,7 +424,158 @@ impl RtiAmbassador {
         self.done(req)
     }
 
+    // ---- ownership management ----
+
+    /// Gives the attributes up at once: a federate acquiring them gets them, else they
+    /// become unowned.
+    pub fn unconditional_attribute_ownership_divestiture(
+        &mut self,
+        object: ObjectInstanceHandle,
+        attributes: &[AttributeHandle],
+    ) -> Result<(), RtiError> {
+        self.done(Request::UnconditionalAttributeOwnershipDivestiture {
+            object,
+            attributes: attributes.to_vec(),
+        })
+    }
+
+    /// Asks for the attributes (they must be published at the object's class): unowned
+    /// ones arrive at once by `AttributeOwnershipAcquisitionNotification`; the owners of
+    /// the others get `RequestAttributeOwnershipRelease`, and the acquisition stays pending.
+    pub fn attribute_ownership_acquisition(
+        &mut self,
+        object: ObjectInstanceHandle,
+        attributes: &[AttributeHandle],
+        tag: &[u8],
+    ) -> Result<(), RtiError> {
+        let req = Request::AttributeOwnershipAcquisition {
+            object,
+            attributes: attributes.to_vec(),
+            tag: Bytes::copy_from_slice(tag),
+        };
+        self.done(req)
+    }
+
+    /// Takes the unowned attributes; owned ones come back as `AttributeOwnershipUnavailable`.
+    pub fn attribute_ownership_acquisition_if_available(
+        &mut self,
+        object: ObjectInstanceHandle,
+        attributes: &[AttributeHandle],
+    ) -> Result<(), RtiError> {
+        self.done(Request::AttributeOwnershipAcquisitionIfAvailable {
+            object,
+            attributes: attributes.to_vec(),
+        })
+    }
+
+    /// Hands over those of `attributes` another federate is acquiring; returns them.
+    pub fn attribute_ownership_divestiture_if_wanted(
+        &mut self,
+        object: ObjectInstanceHandle,
+        attributes: &[AttributeHandle],
+    ) -> Result<Vec<AttributeHandle>, RtiError> {
+        let req = Request::AttributeOwnershipDivestitureIfWanted { object, attributes: attributes.to_vec() };
+        expect_reply!(self, req, Reply::Attributes(a) => a)
+    }
+
+    /// Offers the attributes: federates publishing them get `RequestAttributeOwnershipAssumption`;
+    /// once one acquires, this federate gets `RequestDivestitureConfirmation` and keeps
+    /// ownership (and the right to update) until it calls [`Self::confirm_divestiture`].
+    pub fn negotiated_attribute_ownership_divestiture(
+        &mut self,
+        object: ObjectInstanceHandle,
+        attributes: &[AttributeHandle],
+        tag: &[u8],
+    ) -> Result<(), RtiError> {
+        let req = Request::NegotiatedAttributeOwnershipDivestiture {
+            object,
+            attributes: attributes.to_vec(),
+            tag: Bytes::copy_from_slice(tag),
+        };
+        self.done(req)
+    }
+
+    /// Completes a negotiated divestiture: the attributes go to their acquirers.
+    pub fn confirm_divestiture(
+        &mut self,
+        object: ObjectInstanceHandle,
+        attributes: &[AttributeHandle],
+        tag: &[u8],
+    ) -> Result<(), RtiError> {
+        let req = Request::ConfirmDivestiture {
+            object,
+            attributes: attributes.to_vec(),
+            tag: Bytes::copy_from_slice(tag),
+        };
+        self.done(req)
+    }
+
+    pub fn cancel_negotiated_attribute_ownership_divestiture(
+        &mut self,
+        object: ObjectInstanceHandle,
+        attributes: &[AttributeHandle],
+    ) -> Result<(), RtiError> {
+        self.done(Request::CancelNegotiatedAttributeOwnershipDivestiture {
+            object,
+            attributes: attributes.to_vec(),
+        })
+    }
+
+    /// Withdraws a pending acquisition; confirmed by a callback.
+    pub fn cancel_attribute_ownership_acquisition(
+        &mut self,
+        object: ObjectInstanceHandle,
+        attributes: &[AttributeHandle],
+    ) -> Result<(), RtiError> {
+        self.done(Request::CancelAttributeOwnershipAcquisition { object, attributes: attributes.to_vec() })
+    }
+
+    /// The owner arrives as an `InformAttributeOwnership` callback.
+    pub fn query_attribute_ownership(
+        &mut self,
+        object: ObjectInstanceHandle,
+        attribute: AttributeHandle,
+    ) -> Result<(), RtiError> {
+        self.done(Request::QueryAttributeOwnership { object, attribute })
+    }
+
+    pub fn is_attribute_owned_by_federate(
+        &mut self,
+        object: ObjectInstanceHandle,
+        attribute: AttributeHandle,
+    ) -> Result<bool, RtiError> {
+        expect_reply!(self, Request::IsAttributeOwnedByFederate { object, attribute }, Reply::Owned(b) => b)
+    }
+
+    /// Gives back a name reserved by this federate and not used for a registration.
+    pub fn release_object_instance_name(&mut self, name: &str) -> Result<(), RtiError> {
+        self.done(Request::ReleaseObjectInstanceName { name: name.into() })
+    }
+
     // ---- support services ----
+
+    /// The handle of the joined federate called `name`.
+    pub fn get_federate_handle(&mut self, name: &str) -> Result<FederateHandle, RtiError> {
+        expect_reply!(self, Request::GetFederateHandle { name: name.into() }, Reply::Federate(f) => f)
+    }
+
+    pub fn get_federate_name(&mut self, federate: FederateHandle) -> Result<String, RtiError> {
+        expect_reply!(self, Request::GetFederateName { federate }, Reply::Name(n) => n)
+    }
+
+    pub fn get_automatic_resign_directive(&mut self) -> Result<ResignAction, RtiError> {
+        expect_reply!(self, Request::GetAutomaticResignDirective, Reply::ResignDirective(a) => a)
+    }
+
+    /// Receive-order messages arrive as soon as they are sent even while time constrained
+    /// (instead of with the next grant).
+    pub fn enable_asynchronous_delivery(&mut self) -> Result<(), RtiError> {
+        self.done(Request::EnableAsynchronousDelivery)
+    }
+
+    pub fn disable_asynchronous_delivery(&mut self) -> Result<(), RtiError> {
+        self.done(Request::DisableAsynchronousDelivery)
+    }
 
     /// Object class by qualified name, with or without `HLAobjectRoot.`.
     pub fn get_object_class_handle(&mut self, name: &str) -> Result<ObjectClassHandle, RtiError> {

@@ -61,6 +61,38 @@ pub enum RtiError {
     /// Update refused: the federate does not own that attribute of that instance.
     #[error("AttributeNotOwned: attribute {attribute} of object {object} is not owned by this federate")]
     AttributeNotOwned { object: ObjectInstanceHandle, attribute: AttributeHandle },
+    /// Acquisition refused: the federate does not publish the attribute at the object's class.
+    #[error(
+        "AttributeNotPublished: attribute {attribute} of object class {class} is not published by this federate"
+    )]
+    AttributeNotPublished { class: ObjectClassHandle, attribute: AttributeHandle },
+    /// Acquisition of an attribute this federate owns already.
+    #[error(
+        "FederateOwnsAttributes: attribute {attribute} of object {object} is owned by this federate already"
+    )]
+    AttributeAlreadyOwned { object: ObjectInstanceHandle, attribute: AttributeHandle },
+    /// This federate is already acquiring the attribute.
+    #[error("AttributeAlreadyBeingAcquired: attribute {attribute} of object {object}")]
+    AttributeAlreadyBeingAcquired { object: ObjectInstanceHandle, attribute: AttributeHandle },
+    /// Cancel of an acquisition that was never requested.
+    #[error("AttributeAcquisitionWasNotRequested: attribute {attribute} of object {object}")]
+    AttributeAcquisitionWasNotRequested { object: ObjectInstanceHandle, attribute: AttributeHandle },
+    /// A negotiated divestiture of an attribute already offered.
+    #[error("AttributeAlreadyBeingDivested: attribute {attribute} of object {object}")]
+    AttributeAlreadyBeingDivested { object: ObjectInstanceHandle, attribute: AttributeHandle },
+    /// Confirm or cancel of a divestiture that was never offered.
+    #[error("AttributeDivestitureWasNotRequested: attribute {attribute} of object {object}")]
+    AttributeDivestitureWasNotRequested { object: ObjectInstanceHandle, attribute: AttributeHandle },
+    /// Confirm of a divestiture nobody is acquiring.
+    #[error("NoAcquisitionPending: nobody is acquiring attribute {attribute} of object {object}")]
+    NoAcquisitionPending { object: ObjectInstanceHandle, attribute: AttributeHandle },
+    #[error("AsynchronousDeliveryAlreadyEnabled")]
+    AsynchronousDeliveryAlreadyEnabled,
+    #[error("AsynchronousDeliveryAlreadyDisabled")]
+    AsynchronousDeliveryAlreadyDisabled,
+    /// Resign refused: acquisitions are pending and the action does not cancel them.
+    #[error("OwnershipAcquisitionPending: federate {federate} is still acquiring attributes")]
+    OwnershipAcquisitionPending { federate: FederateHandle },
     /// The object instance handle is not known to this federate.
     #[error("ObjectInstanceNotKnown: object instance {object} is not known")]
     ObjectInstanceNotKnown { object: ObjectInstanceHandle },
@@ -155,6 +187,16 @@ impl RtiError {
             InteractionClassNotPublished { .. } => "InteractionClassNotPublished",
             AttributeNotOwned { .. } => "AttributeNotOwned",
             ObjectInstanceNotKnown { .. } => "ObjectInstanceNotKnown",
+            AttributeNotPublished { .. } => "AttributeNotPublished",
+            AttributeAlreadyOwned { .. } => "FederateOwnsAttributes",
+            AttributeAlreadyBeingAcquired { .. } => "AttributeAlreadyBeingAcquired",
+            AttributeAcquisitionWasNotRequested { .. } => "AttributeAcquisitionWasNotRequested",
+            OwnershipAcquisitionPending { .. } => "OwnershipAcquisitionPending",
+            AttributeAlreadyBeingDivested { .. } => "AttributeAlreadyBeingDivested",
+            AttributeDivestitureWasNotRequested { .. } => "AttributeDivestitureWasNotRequested",
+            NoAcquisitionPending { .. } => "NoAcquisitionPending",
+            AsynchronousDeliveryAlreadyEnabled => "AsynchronousDeliveryAlreadyEnabled",
+            AsynchronousDeliveryAlreadyDisabled => "AsynchronousDeliveryAlreadyDisabled",
             ObjectInstanceNameInUse { .. } => "ObjectInstanceNameInUse",
             ObjectInstanceNameNotReserved { .. } => "ObjectInstanceNameNotReserved",
             IllegalName { .. } => "IllegalName",

@@ -207,4 +207,25 @@ defects_in_process!(
     synchronized_only_to_the_set,
     errors_reported_by_the_failing_call,
     join_keeps_type_and_takes_modules,
+    zero_lookahead_tar_and_available_forms,
 );
+
+#[test]
+fn ownership_transfer() {
+    scenarios::ownership::ownership_transfer(&ep());
+}
+
+#[test]
+fn negotiated_divestiture() {
+    scenarios::ownership::negotiated_divestiture(&ep());
+}
+
+#[test]
+fn names_and_directives() {
+    scenarios::extras::names_and_directives(&ep());
+}
+
+#[test]
+fn asynchronous_delivery() {
+    scenarios::extras::asynchronous_delivery(&ep());
+}

@@ -107,4 +107,29 @@ defects_over_tcp!(
     synchronized_only_to_the_set,
     errors_reported_by_the_failing_call,
     join_keeps_type_and_takes_modules,
+    zero_lookahead_tar_and_available_forms,
 );
+
+#[test]
+fn ownership_transfer() {
+    let s = server();
+    scenarios::ownership::ownership_transfer(&s.endpoint());
+}
+
+#[test]
+fn negotiated_divestiture() {
+    let s = server();
+    scenarios::ownership::negotiated_divestiture(&s.endpoint());
+}
+
+#[test]
+fn names_and_directives() {
+    let s = server();
+    scenarios::extras::names_and_directives(&s.endpoint());
+}
+
+#[test]
+fn asynchronous_delivery() {
+    let s = server();
+    scenarios::extras::asynchronous_delivery(&s.endpoint());
+}

@@ -10,11 +10,14 @@ mod fom;
 mod log;
 mod objects;
 mod outbox;
+mod ownership;
 mod request;
 mod time;
 
 use std::collections::{BTreeMap, VecDeque};
 use std::sync::Arc;
+
+use prost::bytes::Bytes;
 
 pub use outbox::ConnId;
 pub use request::{AdvanceKind, FomSource, Reply, Request};
@@ -316,6 +319,48 @@ fn member_request(
             Ok(Reply::Lookahead(t.lookahead))
         }
         R::ModifyLookahead { lookahead } => done(fed.modify_lookahead(out, h, lookahead)),
+        R::UnconditionalAttributeOwnershipDivestiture { object, attributes } => {
+            done(fed.unconditional_divest(out, h, object, &attributes))
+        }
+        R::AttributeOwnershipAcquisition { object, attributes, tag } => {
+            done(fed.acquire(out, h, object, &attributes, tag, false))
+        }
+        R::AttributeOwnershipAcquisitionIfAvailable { object, attributes } => {
+            done(fed.acquire(out, h, object, &attributes, Bytes::new(), true))
+        }
+        R::AttributeOwnershipDivestitureIfWanted { object, attributes } => {
+            fed.divest_if_wanted(out, h, object, &attributes).map(Reply::Attributes)
+        }
+        R::CancelAttributeOwnershipAcquisition { object, attributes } => {
+            done(fed.cancel_acquisition(out, h, object, &attributes))
+        }
+        R::QueryAttributeOwnership { object, attribute } => {
+            done(fed.query_ownership(out, h, object, attribute))
+        }
+        R::IsAttributeOwnedByFederate { object, attribute } => {
+            fed.is_owned_by(h, object, attribute).map(Reply::Owned)
+        }
+        R::NegotiatedAttributeOwnershipDivestiture { object, attributes, tag } => {
+            done(fed.negotiated_divest(out, h, object, &attributes, tag))
+        }
+        R::ConfirmDivestiture { object, attributes, .. } => {
+            done(fed.confirm_divestiture(out, h, object, &attributes))
+        }
+        R::CancelNegotiatedAttributeOwnershipDivestiture { object, attributes } => {
+            done(fed.cancel_negotiated_divest(h, object, &attributes))
+        }
+        R::ReleaseObjectInstanceName { name } => done(fed.release_name(h, &name)),
+        R::GetFederateHandle { name } => fed
+            .federates
+            .iter()
+            .flatten()
+            .find(|f| f.name == name)
+            .map(|f| Reply::Federate(f.handle))
+            .ok_or(RtiError::NameNotFound { kind: "federate", name }),
+        R::GetFederateName { federate } => fed.fed(federate).map(|f| Reply::Name(f.name.clone())),
+        R::GetAutomaticResignDirective => Ok(Reply::ResignDirective(fed.fed(h)?.resign_directive)),
+        R::EnableAsynchronousDelivery => done(fed.set_async_delivery(out, h, true)),
+        R::DisableAsynchronousDelivery => done(fed.set_async_delivery(out, h, false)),
         R::CreateFederationExecution { .. }
         | R::DestroyFederationExecution { .. }
         | R::ListFederationExecutions

@@ -193,6 +193,72 @@ pub enum Request {
     GetDeliveryLog {
         federation: String,
     },
+    /// Gives up the attributes at once; pending acquirers get them, else they are unowned.
+    UnconditionalAttributeOwnershipDivestiture {
+        object: ObjectInstanceHandle,
+        attributes: Vec<AttributeHandle>,
+    },
+    /// Asks for the attributes: unowned ones are granted at once, owners of the others
+    /// are asked to release them (`RequestAttributeOwnershipRelease`).
+    AttributeOwnershipAcquisition {
+        object: ObjectInstanceHandle,
+        attributes: Vec<AttributeHandle>,
+        tag: Bytes,
+    },
+    /// Takes the unowned attributes; the owned ones are reported unavailable.
+    AttributeOwnershipAcquisitionIfAvailable {
+        object: ObjectInstanceHandle,
+        attributes: Vec<AttributeHandle>,
+    },
+    /// Hands the attributes some federate is acquiring to it; replies with those divested.
+    AttributeOwnershipDivestitureIfWanted {
+        object: ObjectInstanceHandle,
+        attributes: Vec<AttributeHandle>,
+    },
+    CancelAttributeOwnershipAcquisition {
+        object: ObjectInstanceHandle,
+        attributes: Vec<AttributeHandle>,
+    },
+    /// Answered by an `InformAttributeOwnership` callback.
+    QueryAttributeOwnership {
+        object: ObjectInstanceHandle,
+        attribute: AttributeHandle,
+    },
+    IsAttributeOwnedByFederate {
+        object: ObjectInstanceHandle,
+        attribute: AttributeHandle,
+    },
+    /// Offers the attributes: publishers that know the object are asked to assume them;
+    /// each acquirer makes the RTI ask this owner for `ConfirmDivestiture`.
+    NegotiatedAttributeOwnershipDivestiture {
+        object: ObjectInstanceHandle,
+        attributes: Vec<AttributeHandle>,
+        tag: Bytes,
+    },
+    /// Completes a negotiated divestiture: the attributes go to their pending acquirers.
+    ConfirmDivestiture {
+        object: ObjectInstanceHandle,
+        attributes: Vec<AttributeHandle>,
+        tag: Bytes,
+    },
+    CancelNegotiatedAttributeOwnershipDivestiture {
+        object: ObjectInstanceHandle,
+        attributes: Vec<AttributeHandle>,
+    },
+    /// Gives back a name this federate reserved and has not used.
+    ReleaseObjectInstanceName {
+        name: String,
+    },
+    GetFederateHandle {
+        name: String,
+    },
+    GetFederateName {
+        federate: FederateHandle,
+    },
+    GetAutomaticResignDirective,
+    /// Receive-order messages reach a constrained federate at once, not at its next grant.
+    EnableAsynchronousDelivery,
+    DisableAsynchronousDelivery,
 }
 
 impl Request {
@@ -249,6 +315,26 @@ impl Request {
             QueryLookahead => "query_lookahead",
             ModifyLookahead { .. } => "modify_lookahead",
             GetDeliveryLog { .. } => "get_delivery_log",
+            UnconditionalAttributeOwnershipDivestiture { .. } => {
+                "unconditional_attribute_ownership_divestiture"
+            }
+            AttributeOwnershipAcquisition { .. } => "attribute_ownership_acquisition",
+            AttributeOwnershipAcquisitionIfAvailable { .. } => "attribute_ownership_acquisition_if_available",
+            AttributeOwnershipDivestitureIfWanted { .. } => "attribute_ownership_divestiture_if_wanted",
+            CancelAttributeOwnershipAcquisition { .. } => "cancel_attribute_ownership_acquisition",
+            QueryAttributeOwnership { .. } => "query_attribute_ownership",
+            IsAttributeOwnedByFederate { .. } => "is_attribute_owned_by_federate",
+            NegotiatedAttributeOwnershipDivestiture { .. } => "negotiated_attribute_ownership_divestiture",
+            ConfirmDivestiture { .. } => "confirm_divestiture",
+            CancelNegotiatedAttributeOwnershipDivestiture { .. } => {
+                "cancel_negotiated_attribute_ownership_divestiture"
+            }
+            ReleaseObjectInstanceName { .. } => "release_object_instance_name",
+            GetFederateHandle { .. } => "get_federate_handle",
+            GetFederateName { .. } => "get_federate_name",
+            GetAutomaticResignDirective => "get_automatic_resign_directive",
+            EnableAsynchronousDelivery => "enable_asynchronous_delivery",
+            DisableAsynchronousDelivery => "disable_asynchronous_delivery",
         }
     }
 }
@@ -269,4 +355,8 @@ pub enum Reply {
     OptionalTime(Option<LogicalTime>),
     Lookahead(LogicalTimeInterval),
     Log(String),
+    Attributes(Vec<AttributeHandle>),
+    Owned(bool),
+    ResignDirective(ResignAction),
+    Federate(FederateHandle),
 }
