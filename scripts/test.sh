@@ -1,11 +1,24 @@
 #!/usr/bin/env bash
-# The project's test command (README, second command). Sets the fixture variables when
-# ../shared is beside the checkout, then runs every test of every crate.
+# The project's test command (README, second command). Points the fixture variables at
+# ../shared (always: a test whose fixture is missing then fails instead of passing by
+# skipping), runs every test of every crate, then lists how many files or cases each
+# conformance suite ran.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-if [ -d ../shared ]; then
-  export FOM_CORPUS="${FOM_CORPUS:-../shared/foms}"
-  export SCXML_W3C="${SCXML_W3C:-../shared/scxml-w3c}"
-  export CB3A_SHARED="${CB3A_SHARED:-../shared}"
+export FOM_CORPUS="${FOM_CORPUS:-../shared/foms}"
+export SCXML_W3C="${SCXML_W3C:-../shared/scxml-w3c}"
+export CB3A_SHARED="${CB3A_SHARED:-../shared}"
+# Each suite appends "<suite>: ran N <unit>" here (cb3a_test_support::fixtures::ran).
+export CB3A_CONFORMANCE_LOG="$PWD/target/conformance.log"
+mkdir -p target
+: > "$CB3A_CONFORMANCE_LOG"
+status=0
+cargo test --workspace --locked "$@" || status=$?
+echo
+echo "Conformance suites (FOM_CORPUS=$FOM_CORPUS SCXML_W3C=$SCXML_W3C CB3A_SHARED=$CB3A_SHARED):"
+if [ -s "$CB3A_CONFORMANCE_LOG" ]; then
+  sort "$CB3A_CONFORMANCE_LOG" | sed 's/^/  /'
+else
+  echo "  none reported"
 fi
-cargo test --workspace --locked "$@"
+exit "$status"

@@ -3,6 +3,8 @@
 //! encode/decode; garbage never makes a real datatype's decoder panic.
 #![allow(clippy::unwrap_used)]
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 use cb3a_fom::codec::{CodecBuilder, PlanError};
@@ -18,15 +20,6 @@ const EXPECTED_REFUSALS: &[&str] = &[
     "portico/resources/test-data/fom/ieee1516e/datatypes/enumeratedRepresentationNotABasicType.xml: \
      datatype `WaiterTasks`: representation `HLAhandleList` is not an integer type",
 ];
-
-fn corpus() -> Option<PathBuf> {
-    let Some(dir) = std::env::var_os("FOM_CORPUS") else {
-        eprintln!("FOM_CORPUS not set: skipping the FOM corpus codec test");
-        return None;
-    };
-    let dir = PathBuf::from(dir);
-    Some(if dir.is_relative() { Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(dir) } else { dir })
-}
 
 fn xml_files(dir: &Path, out: &mut Vec<PathBuf>) {
     let mut entries: Vec<_> = std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().path()).collect();
@@ -95,7 +88,7 @@ fn with_mim_datatypes(module: &ObjectModel, mim: &ObjectModel) -> ObjectModel {
 
 #[test]
 fn every_corpus_datatype_compiles_or_is_refused_by_name() {
-    let Some(dir) = corpus() else { return };
+    let Some(dir) = common::corpus() else { return };
     let mut files = Vec::new();
     xml_files(&dir, &mut files);
     let mim = standard_mim();
@@ -121,6 +114,7 @@ fn every_corpus_datatype_compiles_or_is_refused_by_name() {
         "{parsed} of {} files parsed; {compiled} datatypes compiled, {unresolved} use other modules' types",
         files.len()
     );
+    cb3a_test_support::fixtures::ran("FOM corpus codecs", parsed, "FOM files");
     assert!(failures.is_empty(), "round trips failed:\n{}", failures.join("\n"));
     // The only definitions refused are Portico's deliberately broken ones.
     assert_eq!(refused, EXPECTED_REFUSALS, "refused datatypes");

@@ -212,17 +212,7 @@ fn parse_vectors(text: &str, file: &str) -> Vec<Line> {
 
 /// `$CB3A_SHARED/brief/vectors`, relative paths taken from the workspace root.
 fn vectors_dir() -> Option<PathBuf> {
-    let Some(shared) = std::env::var_os("CB3A_SHARED") else {
-        eprintln!("CB3A_SHARED not set: skipping the vector files (EXPECTED still checked)");
-        return None;
-    };
-    let shared = PathBuf::from(shared);
-    let shared = if shared.is_relative() {
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..").join(shared)
-    } else {
-        shared
-    };
-    Some(shared.join("brief").join("vectors"))
+    Some(common::shared()?.join("brief").join("vectors"))
 }
 
 #[test]
@@ -230,6 +220,7 @@ fn openrti_and_pitch_vector_files_reproduced() {
     let Some(dir) = vectors_dir() else { return };
     let model = model();
     let mut seen = std::collections::BTreeSet::new();
+    let mut vectors = 0;
     for file in ["openrti_2023_vectors.txt", "pitch_fedpro_2010_vectors.txt", "pitch_fedpro_2025_vectors.txt"]
     {
         let path = dir.join(file);
@@ -239,8 +230,10 @@ fn openrti_and_pitch_vector_files_reproduced() {
         for line in lines {
             check(&model, &line.label, &line.bytes, file, Profile::Standard);
             seen.insert(line.label);
+            vectors += 1;
         }
     }
+    cb3a_test_support::fixtures::ran("OpenRTI and Pitch encoding vectors", vectors, "vectors");
     // Every hard-coded expectation is one the files state (no stale or invented entries).
     for (label, _) in EXPECTED {
         assert!(seen.contains(*label), "EXPECTED has {label:?}, which no vector file states");

@@ -244,6 +244,7 @@ fn every_stats_file_parses_with_the_declared_counts_or_fails_as_it_should() {
         assert_eq!(counts(&m), want, "{file}: [object classes, attributes, interactions, parameters]");
         assert!(m.sources.iter().any(|s| s.ends_with(&file)), "{file}: sources {:?}", m.sources);
     }
+    cb3a_test_support::fixtures::ran("FOM corpus (STATS.jsonl)", checked, "FOM files");
     assert!(checked >= 220, "STATS.jsonl lists {checked} FOM files");
 }
 

@@ -4,6 +4,7 @@
 
 mod common;
 
+use cb3a_test_support::Rng;
 use proptest::prelude::*;
 
 const SEEDS: &[&str] = &[
@@ -12,31 +13,21 @@ const SEEDS: &[&str] = &[
     ";; fed\n(FED (Federation x) (spaces (space S (dimension d)))\n (objects (class ObjectRoot (attribute privilegeToDelete reliable timestamp S)))\n (interactions (class InteractionRoot best_effort receive (parameter p))))",
 ];
 
-/// A tiny deterministic generator (xorshift) so failures reproduce without a seed file.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        self.0
-    }
-}
-
 const ALPHABET: &[u8] = b"<>/=\"'()[].,;&#x \n\tabcHLA0123-:!?";
 
 fn mutate(seed: &str, rng: &mut Rng) -> String {
     let mut bytes = seed.as_bytes().to_vec();
-    for _ in 0..1 + rng.next() % 6 {
-        let at = (rng.next() as usize) % bytes.len().max(1);
-        match rng.next() % 3 {
+    for _ in 0..1 + rng.below(6) {
+        let at = rng.below(bytes.len().max(1));
+        let letter = rng.pick(ALPHABET).copied().unwrap_or(b' ');
+        match rng.below(3) {
             0 if !bytes.is_empty() => {
                 bytes.remove(at.min(bytes.len() - 1));
             }
-            1 => bytes.insert(at.min(bytes.len()), ALPHABET[(rng.next() as usize) % ALPHABET.len()]),
+            1 => bytes.insert(at.min(bytes.len()), letter),
             _ if !bytes.is_empty() => {
                 let i = at.min(bytes.len() - 1);
-                bytes[i] = ALPHABET[(rng.next() as usize) % ALPHABET.len()];
+                bytes[i] = letter;
             }
             _ => {}
         }
@@ -49,7 +40,7 @@ fn seeds_parse_and_mutations_never_panic() {
     for seed in SEEDS {
         cb3a_fom::parse_str(seed, "seed").unwrap_or_else(|e| panic!("{e}"));
     }
-    let mut rng = Rng(0x5eed_cb3a);
+    let mut rng = Rng::new(0x5eed_cb3a);
     for round in 0..3000 {
         let seed = SEEDS[round % SEEDS.len()];
         let text = mutate(seed, &mut rng);

@@ -1,6 +1,6 @@
 //! `cargo +nightly fuzz run decode` (from fom/): arbitrary bytes decoded as every datatype
 //! of the UAVSim FOM (records, a variable array of records, open enumerations, strings and
-//! the MIM's variant records). Any outcome but a panic or a runaway allocation; whatever
+//! the MIM's variant records) and of the awkward test FOM (`Tree`, a recursive record). Any outcome but a panic or a runaway allocation; whatever
 //! decodes must re-encode to a value that decodes the same (NaN bit patterns aside).
 #![no_main]
 
@@ -11,14 +11,19 @@ use libfuzzer_sys::fuzz_target;
 
 // The FOM is embedded so the target needs no path at run time.
 const UAVSIM: &str = include_str!("../../../federations/uavsim/UAVSim.xml");
+const AWKWARD: &str = include_str!("../../../codegen/tests/corpus-compile/fom/awkward.xml");
 
 fn codecs() -> &'static [TypeCodec] {
     static CODECS: OnceLock<Vec<TypeCodec>> = OnceLock::new();
     CODECS.get_or_init(|| {
-        let module = cb3a_fom::parse_str(UAVSIM, "UAVSim.xml").expect("UAVSim.xml parses");
-        let model = cb3a_fom::merge(&[cb3a_fom::standard_mim(), module]).expect("UAVSim.xml merges");
-        let mut builder = cb3a_fom::codec::CodecBuilder::new(&model);
-        model.datatypes.iter().filter_map(|d| builder.codec(d.name()).ok()).collect()
+        let mut all = Vec::new();
+        for (text, file) in [(UAVSIM, "UAVSim.xml"), (AWKWARD, "awkward.xml")] {
+            let module = cb3a_fom::parse_str(text, file).expect("the FOM parses");
+            let model = cb3a_fom::merge(&[cb3a_fom::standard_mim(), module]).expect("the FOM merges");
+            let mut builder = cb3a_fom::codec::CodecBuilder::new(&model);
+            all.extend(model.datatypes.iter().filter_map(|d| builder.codec(d.name()).ok()));
+        }
+        all
     })
 }
 

@@ -6,20 +6,19 @@ pub mod datatypes;
 use std::path::{Path, PathBuf};
 
 /// `$FOM_CORPUS` (relative paths are taken from the workspace root, where CI runs), or
-/// `None` after printing why the calling test does nothing.
+/// `None` after printing why the calling test does nothing. Under CI an unset variable fails
+/// the test, and a set one naming nothing always does (see `cb3a_test_support::fixtures`).
 pub fn corpus() -> Option<PathBuf> {
-    let Some(dir) = std::env::var_os("FOM_CORPUS") else {
-        println!("FOM_CORPUS is not set: skipping this corpus test");
-        return None;
-    };
-    let dir = PathBuf::from(dir);
-    let dir =
-        if dir.is_relative() { Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(dir) } else { dir };
-    if !dir.is_dir() {
-        println!("FOM_CORPUS={} is not a directory: skipping this corpus test", dir.display());
-        return None;
-    }
-    Some(dir)
+    cb3a_test_support::fixtures::fixture("FOM_CORPUS", workspace_root(), "the FOM corpus")
+}
+
+/// `$CB3A_SHARED` under the same rules.
+pub fn shared() -> Option<PathBuf> {
+    cb3a_test_support::fixtures::fixture("CB3A_SHARED", workspace_root(), "the shared reference folder")
+}
+
+fn workspace_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
 }
 
 /// Every `.xml` and `.fed` file under `dir`, sorted.

@@ -1,0 +1,14 @@
+//! What the tests of every cb3a crate share, so each rule lives once:
+//!
+//! - [`fixtures`]: where a conformance fixture is (`$FOM_CORPUS`, `$SCXML_W3C`,
+//!   `$CB3A_SHARED`), failing instead of skipping under CI, and the count each suite prints;
+//! - [`Rng`]: the one seeded generator, so a failure reproduces from its seed;
+//! - [`garbage`]: the one garbage-input loop (seeded mutations of sample inputs, a time or
+//!   count budget, panics caught and kept as crash files) behind the plain fuzz runs.
+#![forbid(unsafe_code)]
+
+pub mod fixtures;
+pub mod garbage;
+mod rng;
+
+pub use rng::Rng;
