@@ -33,11 +33,17 @@ pub fn run(cmd: FomCommand) -> Result<ExitCode, CliError> {
     match cmd {
         FomCommand::Check { files } => {
             let model = cb3a_fom::load_modules(&files)?;
-            print!("{}", summary(&model));
+            for w in &model.warnings {
+                eprintln!("warning: {w}");
+            }
+            write_stdout(&summary(&model))?;
             Ok(ExitCode::SUCCESS)
         }
         FomCommand::Gen { files, output, no_docs } => {
             let model = cb3a_fom::load_modules(&files)?;
+            for w in &model.warnings {
+                eprintln!("warning: {w}");
+            }
             let opts = cb3a_codegen::Options { docs: !no_docs };
             let generated = cb3a_codegen::generate(&model, &opts)?;
             // The standard MIM's own clashes (HLAadjust under two parents...) are the same
@@ -49,7 +55,7 @@ pub fn run(cmd: FomCommand) -> Result<ExitCode, CliError> {
             match output {
                 Some(path) => std::fs::write(&path, generated.source)
                     .map_err(|e| CliError::Other(format!("{}: cannot write: {e}", path.display())))?,
-                None => print!("{}", generated.source),
+                None => write_stdout(&generated.source)?,
             }
             Ok(ExitCode::SUCCESS)
         }
@@ -75,17 +81,38 @@ fn summary(model: &cb3a_fom::ObjectModel) -> String {
         if class.attributes.is_empty() || class.qualified_name.starts_with("HLAobjectRoot.HLAmanager") {
             continue;
         }
-        let names: Vec<String> =
-            model.all_attributes(i).iter().map(|a| format!("{}: {}", a.name, a.datatype)).collect();
-        let _ = writeln!(out, "  object {}\n    {}", class.qualified_name, names.join("\n    "));
+        let _ = writeln!(out, "  object {}", class.qualified_name);
+        for a in model.all_attributes(i) {
+            let _ = writeln!(out, "    {}: {}", a.name, datatype_or_none(&a.datatype));
+        }
     }
     for (i, class) in model.interaction_classes.iter().enumerate() {
         if class.qualified_name.starts_with("HLAinteractionRoot.HLAmanager") {
             continue; // the MIM's management interactions would drown the user's own
         }
-        let names: Vec<String> =
-            model.all_parameters(i).iter().map(|p| format!("{}: {}", p.name, p.datatype)).collect();
-        let _ = writeln!(out, "  interaction {}\n    {}", class.qualified_name, names.join("\n    "));
+        let _ = writeln!(out, "  interaction {}", class.qualified_name);
+        for p in model.all_parameters(i) {
+            let _ = writeln!(out, "    {}: {}", p.name, datatype_or_none(&p.datatype));
+        }
     }
     out
+}
+
+/// HLA 1.3 members and 1516 members declared with `NA` carry no datatype: say so rather
+/// than print an empty type.
+fn datatype_or_none(datatype: &str) -> &str {
+    if datatype.is_empty() || datatype == "NA" { "no datatype" } else { datatype }
+}
+
+/// Prints to standard output; a reader that went away (`cb3a fom check X | head -1`) ends
+/// the output quietly instead of failing the command.
+fn write_stdout(text: &str) -> Result<(), CliError> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            Err(CliError::Other(format!("cannot write to standard output: {e}")))
+        }
+        _ => Ok(()),
+    }
 }

@@ -3,7 +3,7 @@
 //! RPR FOM 2.0, the MIM alone and NETN+RPR only when FOM_CORPUS names the corpus (relative
 //! paths are taken from the workspace root, as CI sets `FOM_CORPUS=../shared/foms`).
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 const RPR: &str = "rpr2.0-siso/annexB-informative/RPR_FOM_v2.0_1516-2010.xml";
 const NETN: &str = "netn/merged-1516-2010/NETN-Merged-With-RPR.xml";
@@ -13,6 +13,7 @@ const NETN_MIM: &str = "netn/merged-1516-2010/NETN-MIM.xml";
 fn main() {
     println!("cargo:rustc-check-cfg=cfg(fom_corpus)");
     println!("cargo:rerun-if-env-changed=FOM_CORPUS");
+    println!("cargo:rerun-if-env-changed=CI");
     let here = Path::new(env!("CARGO_MANIFEST_DIR"));
     if let Err(e) = run(here) {
         eprintln!("error: {e}");
@@ -28,13 +29,16 @@ fn run(here: &Path) -> Result<(), cb3a_codegen::CodegenError> {
         .out_name("uavsim")
         .quiet_mim(true)
         .generate()?;
-    let Some(corpus) = std::env::var_os("FOM_CORPUS").map(PathBuf::from) else {
+    // Unset under CI, or set to nothing, fails the build (cb3a_test_support::fixtures).
+    let workspace = here.join("../../..");
+    let Some(corpus) =
+        cb3a_test_support::fixtures::fixture("FOM_CORPUS", &workspace, "the RPR, MIM and NETN modules")
+    else {
         println!(
             "cargo:warning=FOM_CORPUS is not set: only the awkward test FOM and UAVSim are generated (set FOM_CORPUS=../shared/foms for RPR, MIM and NETN)"
         );
         return Ok(());
     };
-    let corpus = if corpus.is_relative() { here.join("../../..").join(corpus) } else { corpus };
     cb3a_codegen::Config::new().fom_module(corpus.join(RPR)).out_name("rpr").generate()?;
     cb3a_codegen::Config::new().out_name("mim").generate()?;
     cb3a_codegen::Config::new()
