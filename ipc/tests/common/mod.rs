@@ -23,14 +23,19 @@ pub fn hex(b: &[u8]) -> String {
 }
 
 /// `$CB3A_SHARED`, resolved against the workspace root when relative; `None` (after a
-/// notice) when unset.
+/// notice) when unset. Unset under CI (`CI=true`) or set to a folder that does not exist
+/// is a failure: a suite that skips proves nothing (the rule of `cb3a_test_support::fixtures`).
 pub fn shared_dir(test: &str) -> Option<PathBuf> {
     let Ok(v) = std::env::var("CB3A_SHARED") else {
+        let ci = std::env::var("CI").is_ok_and(|v| v == "true" || v == "1");
+        assert!(!ci, "{test}: CB3A_SHARED is not set under CI (scripts/test.sh sets it to ../shared)");
         println!("{test}: CB3A_SHARED is not set; skipping (set it to ../shared from the workspace root)");
         return None;
     };
-    let p = PathBuf::from(v);
-    Some(if p.is_absolute() { p } else { PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..").join(p) })
+    let p = PathBuf::from(&v);
+    let p = if p.is_absolute() { p } else { PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..").join(p) };
+    assert!(p.is_dir(), "{test}: CB3A_SHARED={v} names nothing (looked for {})", p.display());
+    Some(p)
 }
 
 pub fn load_capture(test: &str) -> Option<Vec<Event>> {
