@@ -90,6 +90,10 @@ pub enum ProtocolError {
     },
     #[error("acknowledgement for dispatch {dispatch} which is not outstanding on this connection")]
     BadAck { dispatch: i32 },
+    #[error(
+        "stopped reading: {queued_messages} messages ({queued_bytes} bytes) wait for it, over the {limit}-byte bound"
+    )]
+    StoppedReading { queued_bytes: usize, queued_messages: usize, limit: usize },
     #[error("reply (class 11) to dispatch {dispatch}, which is no query this connection was asked")]
     BadReply { dispatch: i32 },
 }

@@ -71,7 +71,14 @@ fn num_handlers_counts_subscribers(central: &Central) {
     assert_eq!(m.num_handlers("cb3aTestInt").unwrap(), 0);
     let mut sink = spawn_role(modules, &central.addr, &["sub-int"]);
     sink.wait_line("subscribed");
-    assert_eq!(m.num_handlers("cb3aTestInt").unwrap(), 1);
+    // The subscription is an Inform on the C module's own connection: central may see our
+    // query first, so poll as real modules do.
+    let t = Instant::now();
+    let mut n = 0;
+    while n == 0 && t.elapsed() < Duration::from_secs(5) {
+        n = m.num_handlers("cb3aTestInt").unwrap();
+    }
+    assert_eq!(n, 1);
     m.define_msg("cb3aTestInt", "int").unwrap();
     m.publish("cb3aTestInt", &Value::Int(42)).unwrap();
     assert!(sink.finish().contains("int 42\n"));

@@ -15,6 +15,10 @@ use crate::wire::{
     ByteOrder, ClassId, Frame, FrameDecoder, Header, NO_REF, QUERY_REPLY_INTENT, class, encode_parts,
 };
 
+/// Default bound on the bytes waiting for one module (64 MiB): far above what a module
+/// that keeps reading ever has queued, far below what would hurt central.
+pub const DEFAULT_MAX_QUEUED_BYTES: usize = 64 * 1024 * 1024;
+
 /// Identifies one client connection to the core; the driver picks them.
 pub type ConnId = u64;
 
@@ -68,6 +72,8 @@ pub struct CentralCore {
     broadcast_names: Vec<String>,
     broadcast_capacity: usize,
     max_section: usize,
+    /// Bytes waiting for one module beyond which central disconnects it.
+    max_queued_bytes: usize,
     bootstrap: Vec<u8>,
     class_info: HashMap<i32, Format>,
     fmt_string_pair: Format,
@@ -105,6 +111,7 @@ impl CentralCore {
             broadcast_names: Vec::new(),
             broadcast_capacity: 0,
             max_section,
+            max_queued_bytes: DEFAULT_MAX_QUEUED_BYTES,
             bootstrap: protocol::bootstrap_blob(),
             class_info: CLASS_INFO.iter().map(|(c, f)| (*c, bf(f))).collect(),
             fmt_string_pair: bf("{string, string}"),
@@ -130,6 +137,13 @@ impl CentralCore {
             );
         }
         core
+    }
+
+    /// Sets how many bytes may wait for one module before central disconnects it
+    /// (default [`DEFAULT_MAX_QUEUED_BYTES`]).
+    pub fn with_max_queued_bytes(mut self, limit: usize) -> Self {
+        self.max_queued_bytes = limit;
+        self
     }
 
     /// Registers a new connection and returns its id and the bootstrap blob to write first.
@@ -555,6 +569,16 @@ impl CentralCore {
                 .copied();
             if let Some(dropped) = c.queue.enqueue(p, limit) {
                 self.pool.release(dropped);
+            }
+            if c.queue.waiting_bytes > self.max_queued_bytes {
+                // A module that stopped taking its messages: let it go rather than let its
+                // queue take central's memory; everyone else keeps going.
+                let e = ProtocolError::StoppedReading {
+                    queued_bytes: c.queue.waiting_bytes,
+                    queued_messages: c.queue.waiting.len(),
+                    limit: self.max_queued_bytes,
+                };
+                self.fail(conn, e, out);
             }
             return;
         }

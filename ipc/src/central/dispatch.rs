@@ -58,11 +58,19 @@ pub struct ModuleQueue {
     /// The outstanding message is a first delivery (it names its message): nothing else
     /// goes to the module until it is handled.
     pub alone: bool,
+    /// Bytes of the bodies in `waiting` (what a module that stops reading costs central).
+    pub waiting_bytes: usize,
 }
 
 impl Default for ModuleQueue {
     fn default() -> Self {
-        ModuleQueue { outstanding: Vec::new(), waiting: VecDeque::new(), capacity: 1, alone: false }
+        ModuleQueue {
+            outstanding: Vec::new(),
+            waiting: VecDeque::new(),
+            capacity: 1,
+            alone: false,
+            waiting_bytes: 0,
+        }
     }
 }
 
@@ -95,14 +103,24 @@ impl ModuleQueue {
     /// dispatch id returned for release.
     pub fn enqueue(&mut self, p: Pending, limit: Option<usize>) -> Option<i32> {
         let name = p.name.clone();
+        self.waiting_bytes += p.body.len();
         self.waiting.push_back(p);
         let limit = limit?;
         let count = self.waiting.iter().filter(|q| q.name == name).count();
         if count > limit {
             let pos = self.waiting.iter().position(|q| q.name == name)?;
-            return self.waiting.remove(pos).map(|q| q.dispatch);
+            let dropped = self.waiting.remove(pos)?;
+            self.waiting_bytes -= dropped.body.len();
+            return Some(dropped.dispatch);
         }
         None
+    }
+
+    /// Takes the next waiting message.
+    pub fn pop(&mut self) -> Option<Pending> {
+        let p = self.waiting.pop_front()?;
+        self.waiting_bytes -= p.body.len();
+        Some(p)
     }
 }
 

@@ -4,5 +4,5 @@ mod core;
 mod dispatch;
 mod tcp;
 
-pub use self::core::{CentralCore, ConnId, Output};
+pub use self::core::{CentralCore, ConnId, DEFAULT_MAX_QUEUED_BYTES, Output};
 pub use tcp::{CentralConfig, CentralHandle, DEFAULT_PORT, start};

@@ -114,7 +114,7 @@ impl CentralCore {
             if !c.queue.can_send(c.named.contains(&next.name)) {
                 return;
             }
-            let Some(p) = c.queue.waiting.pop_front() else { return };
+            let Some(p) = c.queue.pop() else { return };
             self.send_now(conn, p, out);
         }
     }

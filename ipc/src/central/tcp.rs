@@ -23,6 +23,9 @@ pub struct CentralConfig {
     pub addr: SocketAddr,
     /// Largest class-data or message-data section accepted from a client.
     pub max_section: usize,
+    /// Bytes that may wait for one module (in central's queue, or unwritten to its socket)
+    /// before central disconnects it as a module that stopped reading.
+    pub max_queued_bytes: usize,
 }
 
 impl Default for CentralConfig {
@@ -30,6 +33,7 @@ impl Default for CentralConfig {
         CentralConfig {
             addr: SocketAddr::V4(SocketAddrV4::new(Ipv4Addr::LOCALHOST, DEFAULT_PORT)),
             max_section: crate::wire::DEFAULT_MAX_SECTION,
+            max_queued_bytes: super::DEFAULT_MAX_QUEUED_BYTES,
         }
     }
 }
@@ -95,7 +99,7 @@ pub fn start(config: &CentralConfig) -> std::io::Result<CentralHandle> {
     let addr = std_listener.local_addr()?;
     let runtime = tokio::runtime::Builder::new_current_thread().enable_io().build()?;
     let (stop_tx, stop_rx) = oneshot::channel();
-    let max_section = config.max_section;
+    let (max_section, max_queued) = (config.max_section, config.max_queued_bytes);
     let thread =
         std::thread::Builder::new().name(format!("ipc-central-{}", addr.port())).spawn(move || {
             runtime.block_on(async move {
@@ -108,7 +112,8 @@ pub fn start(config: &CentralConfig) -> std::io::Result<CentralHandle> {
                 };
                 info!(%addr, "IPC central listening");
                 let shared = Arc::new(Mutex::new(Shared {
-                    core: CentralCore::new(max_section),
+                    core: CentralCore::new(max_section).with_max_queued_bytes(max_queued),
+                    max_queued,
                     writers: HashMap::new(),
                 }));
                 accept_loop(listener, shared, stop_rx).await;
@@ -120,6 +125,7 @@ pub fn start(config: &CentralConfig) -> std::io::Result<CentralHandle> {
 
 struct Shared {
     core: CentralCore,
+    max_queued: usize,
     writers: HashMap<ConnId, Arc<ConnOut>>,
 }
 
@@ -131,14 +137,19 @@ struct ConnOut {
     backlog: Mutex<Vec<u8>>,
     wake: Notify,
     closing: std::sync::atomic::AtomicBool,
+    /// Wakes a flush task stuck on a socket its peer no longer reads.
+    aborted: Notify,
+    max_backlog: usize,
 }
 
 impl ConnOut {
-    fn send(&self, bytes: &[u8]) {
+    /// Writes or queues `bytes`; false when the connection's backlog went over its bound
+    /// (the peer stopped reading) and it must be closed.
+    fn send(&self, bytes: &[u8]) -> bool {
         let mut backlog = self.backlog.lock().unwrap_or_else(PoisonError::into_inner);
         if !backlog.is_empty() {
             backlog.extend_from_slice(bytes);
-            return;
+            return backlog.len() <= self.max_backlog;
         }
         let mut at = 0;
         while at < bytes.len() {
@@ -147,7 +158,7 @@ impl ConnOut {
                 Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => break,
                 Err(_) => {
                     // The reader sees the same failure and cleans up.
-                    return;
+                    return true;
                 }
             }
         }
@@ -155,11 +166,19 @@ impl ConnOut {
             backlog.extend_from_slice(bytes.get(at..).unwrap_or_default());
             self.wake.notify_one();
         }
+        backlog.len() <= self.max_backlog
     }
 
     fn close(&self) {
         self.closing.store(true, std::sync::atomic::Ordering::SeqCst);
         self.wake.notify_one();
+    }
+
+    /// Closes without flushing what the peer did not read.
+    fn abort(&self) {
+        self.backlog.lock().unwrap_or_else(PoisonError::into_inner).clear();
+        self.aborted.notify_one();
+        self.close();
     }
 
     /// Flushes the backlog whenever woken; returns once closing and flushed. The backlog
@@ -185,9 +204,17 @@ impl ConnOut {
                         }
                     }
                 };
-                if !written && self.stream.writable().await.is_err() {
-                    reader_done.notify_one();
-                    return;
+                if !written {
+                    tokio::select! {
+                        r = self.stream.writable() => if r.is_err() {
+                            reader_done.notify_one();
+                            return;
+                        },
+                        _ = self.aborted.notified() => {
+                            reader_done.notify_one();
+                            return;
+                        }
+                    }
                 }
             }
             if self.closing.load(std::sync::atomic::Ordering::SeqCst) {
@@ -200,17 +227,36 @@ impl ConnOut {
 
 impl Shared {
     fn dispatch(&mut self, outs: &mut Vec<Output>) {
-        for o in outs.drain(..) {
-            match o {
-                Output::Send { conn, bytes } => {
-                    if let Some(w) = self.writers.get(&conn) {
-                        w.send(&bytes);
+        // Closing a module that stopped reading produces more outputs (the broadcast
+        // variable changes for the others): dispatch until none are left.
+        while !outs.is_empty() {
+            let batch = std::mem::take(outs);
+            for o in batch {
+                match o {
+                    Output::Send { conn, bytes } => {
+                        if let Some(w) = self.writers.get(&conn)
+                            && !w.send(&bytes)
+                        {
+                            warn!(
+                                conn,
+                                limit = self.max_queued,
+                                "stopped reading: its unsent bytes passed the bound; closing this connection"
+                            );
+                            if let Some(w) = self.writers.remove(&conn) {
+                                w.abort();
+                            }
+                            self.core.closed(conn, outs);
+                        }
                     }
-                }
-                Output::Close { conn, error } => {
-                    debug!(conn, ?error, "closing connection");
-                    if let Some(w) = self.writers.remove(&conn) {
-                        w.close();
+                    Output::Close { conn, error } => {
+                        debug!(conn, ?error, "closing connection");
+                        if let Some(w) = self.writers.remove(&conn) {
+                            match error {
+                                // A module that stopped reading would never take the rest.
+                                Some(crate::error::ProtocolError::StoppedReading { .. }) => w.abort(),
+                                _ => w.close(),
+                            }
+                        }
                     }
                 }
             }
@@ -246,6 +292,8 @@ async fn serve(stream: TcpStream, peer: SocketAddr, shared: Arc<Mutex<Shared>>) 
         backlog: Mutex::new(Vec::new()),
         wake: Notify::new(),
         closing: std::sync::atomic::AtomicBool::new(false),
+        aborted: Notify::new(),
+        max_backlog: lock(&shared).max_queued,
     });
     let conn = {
         let mut s = lock(&shared);

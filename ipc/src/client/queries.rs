@@ -44,21 +44,36 @@ impl Module {
 
     /// `IPC_numHandlers`: how many modules currently handle `name`.
     pub fn num_handlers(&mut self, name: &str) -> Result<usize, IpcError> {
+        Ok(self.handlers(name)?.len())
+    }
+
+    /// The names of the modules currently handling `name`, as central reports them
+    /// (`x_ipc_directMsgQuery`), one entry per handler.
+    pub fn handlers(&mut self, name: &str) -> Result<Vec<String>, IpcError> {
         let q = self.msg_id(names::DIRECT_MSG_QUERY, "")?;
         let mut body = Vec::new();
         marshal(&Format::Prim(Prim::String), &Value::String(name.into()), ByteOrder::Little, &mut body)?;
         let reply = self.query_id(q, &body)?;
         if reply.msg_data.is_empty() {
-            return Ok(0);
+            return Ok(Vec::new());
         }
         let f = protocol::builtin_format(protocol::DIRECT_INFO_FORMAT);
-        match unmarshal(&f, &reply.msg_data, reply.header.class_id.data_order)? {
-            Value::Struct(fs) => match fs.first() {
-                Some(Value::Int(n)) => Ok(usize::try_from(*n).unwrap_or(0)),
-                _ => Err(IpcError::Unexpected("directMsgQuery reply without a count".into())),
-            },
-            _ => Err(IpcError::Unexpected("directMsgQuery reply not a struct".into())),
-        }
+        let Value::Struct(fs) = unmarshal(&f, &reply.msg_data, reply.header.class_id.data_order)? else {
+            return Err(IpcError::Unexpected("directMsgQuery reply not a struct".into()));
+        };
+        let Some(Value::Array(list)) = fs.get(1) else {
+            return Err(IpcError::Unexpected("directMsgQuery reply without a handler list".into()));
+        };
+        Ok(list
+            .iter()
+            .map(|h| match h {
+                Value::Struct(hf) => match hf.get(5) {
+                    Some(Value::String(m)) => m.clone(),
+                    _ => String::new(),
+                },
+                _ => String::new(),
+            })
+            .collect())
     }
 
     /// `IPC_queryResponseData`: sends `value` as query `name` (defined with

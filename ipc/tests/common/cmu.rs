@@ -17,7 +17,13 @@ pub fn cmu_dir(test: &str) -> Option<PathBuf> {
         return None;
     };
     let p = PathBuf::from(shared);
-    let p = if p.is_absolute() { p } else { Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(p) };
+    // Relative to the workspace root (where scripts/test.sh runs), whichever crate's test
+    // includes this file.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .ancestors()
+        .find(|d| d.join("Cargo.lock").is_file())
+        .unwrap_or(Path::new("."));
+    let p = if p.is_absolute() { p } else { root.join(p) };
     let dir = p.join("cmu-ipc");
     if !dir.join("lib/libipc.a").is_file() || !dir.join("bin/central").is_file() {
         missing(test, &format!("{} has no lib/libipc.a or bin/central", dir.display()));
@@ -35,23 +41,31 @@ fn missing(test: &str, what: &str) {
 
 /// The compiled C test modules (built once per test binary).
 pub fn c_modules(test: &str) -> Option<PathBuf> {
-    let dir = cmu_dir(test)?;
     static BUILT: OnceLock<Result<PathBuf, String>> = OnceLock::new();
-    let built = BUILT.get_or_init(|| {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/c/modules.c");
+    c_program(test, &BUILT, &src, &[])
+}
+
+/// Compiles `src` (once, cached in `cell`) against the real library, with extra include
+/// directories; `None` when the fixture or `cc` is missing (a failure under CI).
+pub fn c_program(
+    test: &str,
+    cell: &OnceLock<Result<PathBuf, String>>,
+    src: &Path,
+    include: &[&Path],
+) -> Option<PathBuf> {
+    let dir = cmu_dir(test)?;
+    let built = cell.get_or_init(|| {
+        let stem = src.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
         let out =
-            PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("cmu-modules-{}", std::process::id()));
-        let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/c/modules.c");
+            PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("cmu-{stem}-{}", std::process::id()));
         let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
-        let r = Command::new(&cc)
-            .arg("-Wall")
-            .arg("-I")
-            .arg(dir.join("include"))
-            .arg(&src)
-            .arg(dir.join("lib/libipc.a"))
-            .arg("-o")
-            .arg(&out)
-            .output();
-        match r {
+        let mut cmd = Command::new(&cc);
+        cmd.arg("-Wall").arg("-I").arg(dir.join("include"));
+        for i in include {
+            cmd.arg("-I").arg(i);
+        }
+        match cmd.arg(src).arg(dir.join("lib/libipc.a")).arg("-o").arg(&out).output() {
             Ok(o) if o.status.success() => Ok(out),
             Ok(o) => Err(format!("{cc} failed on {}: {}", src.display(), String::from_utf8_lossy(&o.stderr))),
             Err(e) => Err(format!("cannot run {cc}: {e}")),
@@ -142,7 +156,7 @@ pub fn spawn_role(modules: &Path, central: &str, args: &[&str]) -> Role {
     let mut child = Command::new(modules)
         .args(args)
         .env("CENTRALHOST", central)
-        .env("MODULES_TIMEOUT", "20")
+        .env("MODULES_TIMEOUT", std::env::var("MODULES_TIMEOUT").unwrap_or_else(|_| "20".into()))
         .stdin(Stdio::null())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
