@@ -60,8 +60,9 @@ pub struct BenchReport {
     pub floor: Duration,
 }
 
-fn sample(i: i64) -> Value {
-    Value::Struct(vec![Value::Int(i), Value::Double(i as f64), Value::String("hello-uav".into())])
+/// `{int, double, string}` with the given text: body = 16 + text bytes.
+pub(crate) fn sample_with(i: i64, text: &str) -> Value {
+    Value::Struct(vec![Value::Int(i), Value::Double(i as f64), Value::String(text.into())])
 }
 
 fn percentile(sorted: &[Duration], p: f64) -> Option<Duration> {
@@ -90,12 +91,12 @@ pub fn run(cfg: &BenchConfig) -> Result<BenchReport, IpcError> {
         (None, Some(h)) => h.addr().to_string(),
         (None, None) => unreachable!("a private central is started when none is given"),
     };
-    let mut rtt = ipc_round_trips(&addr, cfg.round_trips + cfg.warmup)?;
+    let mut rtt = ipc_round_trips(&addr, cfg.round_trips + cfg.warmup, "hello-uav")?;
     let mut rtt = rtt.split_off(cfg.warmup.min(rtt.len()));
     rtt.sort_unstable();
     let mut rates = Vec::new();
     for _ in 0..cfg.throughput_runs.max(1) {
-        rates.push(ipc_throughput(&addr, cfg.throughput_messages)?);
+        rates.push(ipc_throughput(&addr, cfg.throughput_messages, "hello-uav")?);
     }
     rates.sort_by(f64::total_cmp);
     let rate = rates.get(rates.len() / 2).copied().unwrap_or_default();
@@ -154,7 +155,7 @@ fn raw_tcp_round_trips(n: usize, size: usize) -> Result<Vec<Duration>, IpcError>
     Ok(times)
 }
 
-fn ipc_round_trips(addr: &str, n: usize) -> Result<Vec<Duration>, IpcError> {
+pub(crate) fn ipc_round_trips(addr: &str, n: usize, text: &str) -> Result<Vec<Duration>, IpcError> {
     let mut pinger = Module::connect("bench-ping", addr)?;
     pinger.define_msg("BENCH_PING", FORMAT)?;
     pinger.define_msg("BENCH_PONG", FORMAT)?;
@@ -163,6 +164,8 @@ fn ipc_round_trips(addr: &str, n: usize) -> Result<Vec<Duration>, IpcError> {
     ponger.define_msg("BENCH_PING", FORMAT)?;
     ponger.define_msg("BENCH_PONG", FORMAT)?;
     ponger.subscribe_queued("BENCH_PING")?;
+    // Subscriptions are Informs on other connections: wait until central has both.
+    wait_for_handlers(&mut pinger, &["BENCH_PING", "BENCH_PONG"])?;
     let echo = std::thread::spawn(move || -> Result<(), IpcError> {
         let mut done = 0;
         while done < n {
@@ -177,7 +180,7 @@ fn ipc_round_trips(addr: &str, n: usize) -> Result<Vec<Duration>, IpcError> {
     let mut times = Vec::with_capacity(n);
     for i in 0..n {
         let t = Instant::now();
-        pinger.publish("BENCH_PING", &sample(i as i64))?;
+        pinger.publish("BENCH_PING", &sample_with(i as i64, text))?;
         loop {
             if pinger.take_message().is_some() {
                 break;
@@ -193,16 +196,18 @@ fn ipc_round_trips(addr: &str, n: usize) -> Result<Vec<Duration>, IpcError> {
     Ok(times)
 }
 
-fn ipc_throughput(addr: &str, n: usize) -> Result<f64, IpcError> {
+pub(crate) fn ipc_throughput(addr: &str, n: usize, text: &str) -> Result<f64, IpcError> {
     let mut sub = Module::connect("bench-sink", addr)?;
     sub.define_msg("BENCH_BULK", FORMAT)?;
     sub.subscribe_queued("BENCH_BULK")?;
     let mut blast = Module::connect("bench-blast", addr)?;
     blast.define_msg("BENCH_BULK", FORMAT)?;
+    wait_for_handlers(&mut blast, &["BENCH_BULK"])?;
     let start = Instant::now();
+    let text = text.to_string();
     let sender = std::thread::spawn(move || -> Result<(), IpcError> {
         for i in 0..n {
-            blast.publish("BENCH_BULK", &sample(i as i64))?;
+            blast.publish("BENCH_BULK", &sample_with(i as i64, &text))?;
         }
         blast.disconnect()
     });
@@ -221,7 +226,25 @@ fn ipc_throughput(addr: &str, n: usize) -> Result<f64, IpcError> {
     Ok(n as f64 / secs.max(1e-9))
 }
 
-fn us(d: Option<Duration>) -> String {
+/// Waits (up to 10 s) until central reports a handler for each message.
+fn wait_for_handlers(m: &mut Module, names: &[&str]) -> Result<(), IpcError> {
+    let t = Instant::now();
+    for name in names {
+        while m.num_handlers(name)? == 0 {
+            if t.elapsed() > Duration::from_secs(10) {
+                return Err(IpcError::Unexpected(format!("nobody subscribed to {name} within 10 s")));
+            }
+            m.listen(Duration::from_millis(5))?;
+        }
+    }
+    Ok(())
+}
+
+pub(crate) fn percentile_of(sorted: &[Duration], p: f64) -> Option<Duration> {
+    percentile(sorted, p)
+}
+
+pub(crate) fn us(d: Option<Duration>) -> String {
     d.map_or_else(|| "-".into(), |d| format!("{:.1}", d.as_secs_f64() * 1e6))
 }
 

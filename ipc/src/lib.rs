@@ -10,6 +10,7 @@
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
 pub mod bench;
+pub mod bench_centrals;
 pub mod central;
 pub mod client;
 pub mod embedded;

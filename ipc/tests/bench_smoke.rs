@@ -23,3 +23,20 @@ fn bench_runs_and_reports_every_row() {
     let text = r.to_string();
     assert!(text.contains("IPC routed round trip") && text.contains("raw TCP"), "{text}");
 }
+
+mod common;
+
+#[test]
+fn both_centrals_are_measured_in_one_run() {
+    let Some(dir) = common::cmu::cmu_dir("both_centrals_are_measured_in_one_run") else { return };
+    let cfg =
+        cb3a_ipc::bench_centrals::CompareConfig { round_trips: 50, warmup: 5, throughput_messages: 2000 };
+    let r = cb3a_ipc::bench_centrals::compare(&dir.join("bin/central"), &cfg).unwrap();
+    for c in [&r.ours, &r.real] {
+        assert!(c.rtt_p99.unwrap() >= c.rtt_median.unwrap(), "{}", c.name);
+        assert!(c.msgs_per_sec > 0.0, "{}", c.name);
+        assert!(c.cpu_per_msg.is_some(), "{}: no CPU figure from /proc", c.name);
+    }
+    let text = r.to_string();
+    assert!(text.contains("ours/real: RTT") && text.contains("real "), "{text}");
+}

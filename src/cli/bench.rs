@@ -29,6 +29,11 @@ pub enum BenchCommand {
         /// Timed round trips, for the IPC path and for its raw TCP floor alike.
         #[arg(long, default_value_t = 5000)]
         round_trips: usize,
+        /// Measure our central beside the real CMU IPC `central` binary at this path, in
+        /// the same run (100-byte bodies; RTT, msg/s, central CPU per message, ratios).
+        /// Default: `$CB3A_SHARED/cmu-ipc/bin/central` when it exists.
+        #[arg(long)]
+        real_central: Option<std::path::PathBuf>,
     },
     /// One table comparing the middlewares a CB3A wrapper can use.
     Wrappers,
@@ -46,9 +51,22 @@ pub fn run(cmd: BenchCommand) -> Result<ExitCode, CliError> {
             };
             print!("{}", cb3a_rti::bench::run_hperf(&cfg)?);
         }
-        BenchCommand::Ipc { round_trips } => {
+        BenchCommand::Ipc { round_trips, real_central } => {
             let cfg = cb3a_ipc::bench::BenchConfig { round_trips, ..Default::default() };
             print!("{}", cb3a_ipc::bench::run(&cfg)?);
+            let real = real_central.or_else(|| {
+                let p =
+                    std::path::PathBuf::from(std::env::var_os("CB3A_SHARED")?).join("cmu-ipc/bin/central");
+                p.is_file().then_some(p)
+            });
+            match real {
+                Some(real) => {
+                    let cfg = cb3a_ipc::bench_centrals::CompareConfig { round_trips, ..Default::default() };
+                    println!();
+                    print!("{}", cb3a_ipc::bench_centrals::compare(&real, &cfg)?);
+                }
+                None => println!("\n(no real central: pass --real-central PATH or set CB3A_SHARED)"),
+            }
         }
         BenchCommand::Wrappers => print!("{}", wrappers()?),
     }

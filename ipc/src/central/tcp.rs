@@ -52,6 +52,8 @@ impl CentralConfig {
 #[derive(Debug)]
 pub struct CentralHandle {
     addr: SocketAddr,
+    /// `/proc/<pid>/task/<tid>/stat` of central's thread, for CPU accounting.
+    thread_stat: Arc<std::sync::OnceLock<std::path::PathBuf>>,
     stop: Option<oneshot::Sender<()>>,
     thread: Option<JoinHandle<()>>,
 }
@@ -60,6 +62,20 @@ impl CentralHandle {
     /// The address actually bound.
     pub fn addr(&self) -> SocketAddr {
         self.addr
+    }
+
+    /// `/proc/<pid>/task/<tid>/stat` of central's thread (Linux), to measure its CPU time.
+    pub fn thread_stat(&self) -> Option<std::path::PathBuf> {
+        let t = std::time::Instant::now();
+        loop {
+            if let Some(p) = self.thread_stat.get() {
+                return Some(p.clone());
+            }
+            if t.elapsed() > std::time::Duration::from_secs(1) || self.thread.is_none() {
+                return None;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(1));
+        }
     }
 
     /// Stops central and waits for its thread.
@@ -99,9 +115,14 @@ pub fn start(config: &CentralConfig) -> std::io::Result<CentralHandle> {
     let addr = std_listener.local_addr()?;
     let runtime = tokio::runtime::Builder::new_current_thread().enable_io().build()?;
     let (stop_tx, stop_rx) = oneshot::channel();
+    let thread_stat = Arc::new(std::sync::OnceLock::new());
+    let stat_slot = thread_stat.clone();
     let (max_section, max_queued) = (config.max_section, config.max_queued_bytes);
     let thread =
         std::thread::Builder::new().name(format!("ipc-central-{}", addr.port())).spawn(move || {
+            if let Ok(me) = std::fs::read_link("/proc/thread-self") {
+                let _ = stat_slot.set(std::path::Path::new("/proc").join(me).join("stat"));
+            }
             runtime.block_on(async move {
                 let listener = match TcpListener::from_std(std_listener) {
                     Ok(l) => l,
@@ -120,7 +141,7 @@ pub fn start(config: &CentralConfig) -> std::io::Result<CentralHandle> {
                 info!(%addr, "IPC central stopped");
             });
         })?;
-    Ok(CentralHandle { addr, stop: Some(stop_tx), thread: Some(thread) })
+    Ok(CentralHandle { addr, thread_stat, stop: Some(stop_tx), thread: Some(thread) })
 }
 
 struct Shared {
