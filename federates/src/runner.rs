@@ -292,8 +292,15 @@ fn deliver_all(
             return Ok(Tick::Ready);
         }
         if last_progress.elapsed() > STALL_TIMEOUT {
-            let waiting: Vec<&str> =
-                members.iter().filter(|m| !m.ready).map(|m| m.component.name()).collect();
+            // A wrapper that knows whom it waits for names them; else the member itself.
+            let waiting: Vec<String> = members
+                .iter()
+                .filter(|m| !m.ready)
+                .map(|m| match m.wrapper.waiting_for() {
+                    w if w.is_empty() => m.component.name().to_string(),
+                    w => format!("{} waiting for {}", m.component.name(), w.join(", ")),
+                })
+                .collect();
             return Err(RunError::Stalled { at: now, waiting: waiting.join(", "), timeout: STALL_TIMEOUT });
         }
         // Over IPC the messages are on their way through central: let its thread run.

@@ -1,53 +1,80 @@
-//! The IPC wrapper: each message kind is a named IPC message (thesis §5.3, IPC wrapper).
+//! The IPC wrapper: each message kind is its own IPC message with a native format
+//! (thesis §5.3, IPC wrapper), generated from the FOM by `cb3a_codegen::ipc`: a C module
+//! can `IPC_subscribeData("positionUpdate", ...)` and read a struct (`cb3a fom gen --ipc`
+//! prints the formats and a C header).
+//!
+//! Every message starts with `{int step, int sender, int sequence}`, then the class's
+//! attributes or parameters. Values pass through the FOM codec on each side
+//! (generated struct → HLA bytes → typed IPC value and back), so the IPC wrapper needs no
+//! generated code of its own.
 //!
 //! IPC has no time management, so lock step is built from its ordering guarantee (one
-//! publisher's messages reach a subscriber in order): in a stepped run every component
-//! publishes, once per step, one envelope for *each* kind it declares, even when it has
-//! nothing of that kind to say. A subscriber knows from the federation's declarations how
-//! many envelopes a step brings, waits for all of them, and delivers their messages sorted
-//! by (step, sender index, sender sequence): the order the RTI gives timestamped messages.
-//!
-//! Envelopes are marshalled with real IPC format strings, so a C module can read them:
-//! `{int sender, int step, int count, <cb3aMsg:3>}` with
-//! `cb3aMsg = {int seq, int count, <cb3aField:2>}` and
-//! `cb3aField = {int index, int length, <ubyte:2>}` (the field's HLA-encoded value).
+//! module's messages reach a subscriber in the order sent): in a stepped run every
+//! component publishes its messages of a step and then the small step message
+//! `cb3aStep {int step, int sender}`. A subscriber knows from the federation's declarations
+//! which members publish something it subscribes to, waits for their step messages, and
+//! delivers the step's messages sorted by (step, sender index, sender sequence): the
+//! order the RTI gives timestamped messages. A message with step -1 (published outside
+//! the step protocol, e.g. by a C operator console) is delivered at once.
 
-use std::collections::BTreeMap;
-use std::time::Duration;
+use std::collections::{BTreeMap, BTreeSet};
+use std::time::{Duration, Instant};
 
+use cb3a_codegen::ipc::{IpcMessage, IpcSchema};
+use cb3a_fom::codec::TypeCodec;
 use cb3a_ipc::{IpcError, Module, Value};
 
-use super::{Declaration, FederationInfo, Tick, Wrapper, WrapperError};
+use super::{Declaration, EndReason, FederationInfo, Tick, Wrapper, WrapperError};
 use crate::component::SimTime;
 use crate::messages::{Message, MessageKind};
 
-const FIELD_FORMAT: &str = "{int, int, <ubyte:2>}";
-const MSG_FORMAT: &str = "{int, int, <cb3aField:2>}";
-const ENVELOPE_FORMAT: &str = "{int, int, int, <cb3aMsg:3>}";
-/// Step number of an envelope published outside the step protocol: delivered at once.
+/// The lock-step marker every member publishes after its messages of a step.
+pub const STEP_MSG: &str = "cb3aStep";
+const STEP_FORMAT: &str = "{int, int}";
+/// Step number of a message published outside the step protocol: delivered at once.
 const UNSTEPPED: i64 = -1;
+/// Separate processes: how long `connect` waits for every member to be there.
+const JOIN_TIMEOUT: Duration = Duration::from_secs(120);
+/// Separate processes: how long one `tick` may wait in the socket for the step's messages.
+const BLOCK_IN_TICK: Duration = Duration::from_millis(20);
+/// How often a waiting member says whom it waits for, and checks who is still there.
+const MEMBERSHIP_PERIOD: Duration = Duration::from_secs(2);
 
 #[derive(Debug, Default)]
 struct StepInbox {
-    envelopes: usize,
+    markers: BTreeSet<u32>,
     messages: Vec<(u32, i64, Message)>,
+}
+
+/// One kind's IPC message and the FOM codec of each of its fields.
+struct KindIo {
+    msg: IpcMessage,
+    codecs: Vec<TypeCodec>,
 }
 
 struct Connected {
     module: Module,
     me: Declaration,
     step: i64,
-    names: BTreeMap<MessageKind, String>,
+    kinds: BTreeMap<MessageKind, KindIo>,
     by_name: BTreeMap<String, MessageKind>,
-    /// Envelopes a step brings: one per (subscribed kind, other publisher of it).
-    expected_per_step: usize,
+    /// Members whose step message this component waits for.
+    waits_for: BTreeSet<u32>,
     inbox: BTreeMap<i64, StepInbox>,
     sequence: i64,
     scratch: Vec<(usize, Vec<u8>)>,
+    /// Separate processes: the other members by index, to notice one that leaves.
+    peers: Option<BTreeMap<u32, String>>,
+    /// Separate processes: the step in which a MissionEvent ended the mission (sent or
+    /// received): the run ends once that step is delivered.
+    mission_end: Option<i64>,
+    last_membership_check: Instant,
+    /// The step being waited for and since when, for `waiting_for`.
+    pending_since: Option<(Instant, i64)>,
 }
 
 /// A wrapper over the CMU-IPC-compatible middleware: `inproc` (embedded central) or
-/// `HOST:PORT` of a running central.
+/// `HOST:PORT` of a running central (ours or the real one).
 pub struct IpcWrapper {
     central: String,
     name: String,
@@ -75,6 +102,14 @@ impl IpcWrapper {
     }
 }
 
+/// The IPC messages of the federation's FOM.
+pub fn ipc_schema(federation: &FederationInfo) -> Result<(cb3a_fom::ObjectModel, IpcSchema), String> {
+    let module = cb3a_fom::parse_str(&federation.fom_xml, &federation.fom_name).map_err(|e| e.to_string())?;
+    let model = cb3a_fom::merge(&[cb3a_fom::standard_mim(), module]).map_err(|e| e.to_string())?;
+    let schema = cb3a_codegen::ipc::schema(&model);
+    Ok((model, schema))
+}
+
 impl Wrapper for IpcWrapper {
     fn middleware(&self) -> &'static str {
         "ipc"
@@ -82,39 +117,81 @@ impl Wrapper for IpcWrapper {
 
     fn connect(&mut self, me: &Declaration, federation: &FederationInfo) -> Result<(), WrapperError> {
         self.name = me.component.clone();
+        let bad_fom = |what: String| WrapperError::Fom { component: me.component.clone(), what };
+        let (model, schema) = ipc_schema(federation).map_err(bad_fom)?;
         let mut module = Module::connect(&me.component, &self.central).map_err(|e| self.err(e))?;
-        module.define_format("cb3aField", FIELD_FORMAT).map_err(|e| self.err(e))?;
-        module.define_format("cb3aMsg", MSG_FORMAT).map_err(|e| self.err(e))?;
-        let mut names = BTreeMap::new();
+        module.define_msg(STEP_MSG, STEP_FORMAT).map_err(|e| self.err(e))?;
+        let mut kinds = BTreeMap::new();
         let mut by_name = BTreeMap::new();
-        for &kind in me.publishes.iter().chain(&me.subscribes) {
-            let name = format!("{}.{}", federation.name, kind.name());
-            module.define_msg(&name, ENVELOPE_FORMAT).map_err(|e| self.err(e))?;
-            names.insert(kind, name.clone());
-            by_name.insert(name, kind);
+        // In separate processes every member watches MissionEvent to stop with the mission.
+        let watch = federation.separate_processes.then_some(MessageKind::MissionEvent);
+        let subscribes: Vec<MessageKind> =
+            me.subscribes.iter().copied().chain(watch.filter(|k| !me.subscribes.contains(k))).collect();
+        for &kind in me.publishes.iter().chain(&subscribes) {
+            if kinds.contains_key(&kind) {
+                continue;
+            }
+            let msg = schema
+                .message(kind.fom_class())
+                .cloned()
+                .ok_or_else(|| bad_fom(format!("{} has no IPC message", kind.fom_class())))?;
+            let codecs = msg
+                .fields
+                .iter()
+                .map(|f| TypeCodec::new(&model, &f.datatype).map_err(|e| bad_fom(format!("{}: {e}", f.name))))
+                .collect::<Result<Vec<_>, _>>()?;
+            module.define_msg(&msg.name, &msg.format()).map_err(|e| self.err(e))?;
+            by_name.insert(msg.name.clone(), kind);
+            kinds.insert(kind, KindIo { msg, codecs });
         }
-        for &kind in &me.subscribes {
-            if let Some(name) = names.get(&kind) {
-                module.subscribe_queued(name).map_err(|e| self.err(e))?;
+        for &kind in &subscribes {
+            if let Some(io) = kinds.get(&kind) {
+                module.subscribe_queued(&io.msg.name).map_err(|e| self.err(e))?;
             }
         }
-        let expected_per_step = me
-            .subscribes
+        let waits_for: BTreeSet<u32> = federation
+            .members
             .iter()
-            .map(|&k| {
-                federation.members.iter().filter(|m| m.index != me.index && m.publishes.contains(&k)).count()
-            })
-            .sum();
+            .filter(|m| m.index != me.index && m.publishes.iter().any(|k| me.subscribes.contains(k)))
+            .map(|m| m.index)
+            .collect();
+        // Subscribing to the step message comes last: once central lists a member as its
+        // handler, every subscription of that member is in place.
+        if !waits_for.is_empty() || federation.separate_processes {
+            module.subscribe_queued(STEP_MSG).map_err(|e| self.err(e))?;
+        }
+        let peers = federation.separate_processes.then(|| {
+            federation
+                .members
+                .iter()
+                .filter(|m| m.index != me.index)
+                .map(|m| (m.index, m.component.clone()))
+                .collect::<BTreeMap<_, _>>()
+        });
+        if let Some(peers) = &peers {
+            start_barrier(&mut module, &me.component, peers).map_err(|e| match e {
+                Barrier::Ipc(e) => self.err(e),
+                Barrier::Timeout(missing) => WrapperError::PeersMissing {
+                    component: me.component.clone(),
+                    missing,
+                    after: JOIN_TIMEOUT,
+                },
+            })?;
+        }
         self.conn = Some(Connected {
             module,
             me: me.clone(),
             step: federation.step.micros().max(1),
-            names,
+            kinds,
             by_name,
-            expected_per_step,
+            waits_for,
             inbox: BTreeMap::new(),
             sequence: 0,
             scratch: Vec::new(),
+            peers,
+            mission_end: None,
+            last_membership_check: Instant::now(),
+            pending_since: None,
         });
         Ok(())
     }
@@ -128,7 +205,7 @@ impl Wrapper for IpcWrapper {
         let c = self.conn()?;
         c.sequence += 1;
         let seq = c.sequence;
-        c.send(msg.kind(), UNSTEPPED, &[(seq, msg)])
+        c.send(UNSTEPPED, seq, msg)
     }
 
     fn publish_all(&mut self, now: SimTime, msgs: &[Message]) -> Result<(), WrapperError> {
@@ -138,80 +215,180 @@ impl Wrapper for IpcWrapper {
             return Err(WrapperError::NotDeclared { component: c.me.component.clone(), kind: m.kind() });
         }
         let step = now.micros() / c.step;
-        // Sequence numbers follow the order of `msgs`, not the kind of each envelope, so the
-        // subscriber's (sender, sequence) sort restores the publication order the RTI keeps.
-        let base = c.sequence;
-        c.sequence += msgs.len() as i64;
-        for i in 0..c.me.publishes.len() {
-            let kind = c.me.publishes[i];
-            let of_kind: Vec<(i64, &Message)> =
-                (base + 1..).zip(msgs).filter(|(_, m)| m.kind() == kind).collect();
-            c.send(kind, step, &of_kind)?;
+        for msg in msgs {
+            c.sequence += 1;
+            let seq = c.sequence;
+            c.send(step, seq, msg)?;
         }
-        Ok(())
+        let marker = Value::Struct(vec![Value::Int(step), Value::Int(i64::from(c.me.index))]);
+        c.module.publish(STEP_MSG, &marker).map_err(|e| c.component_err(e))
     }
 
     fn tick(&mut self, until: SimTime, deliver: &mut dyn FnMut(Message)) -> Result<Tick, WrapperError> {
         let c = self.conn()?;
-        c.receive()?;
         // Messages published in the step before `until` are due now.
         let due = until.micros() / c.step - 1;
-        if due >= 0 && c.expected_per_step > 0 {
-            let have = c.inbox.get(&due).map_or(0, |s| s.envelopes);
-            if have < c.expected_per_step {
-                return Ok(Tick::Pending);
+        // Alone in its process, a member waits in the socket for a little while instead of
+        // returning to the runner's spin: eight spinning processes starve the machine.
+        let block_until = c.peers.is_some().then(|| Instant::now() + BLOCK_IN_TICK);
+        loop {
+            c.receive()?;
+            if due < 0 || c.waits_for.is_empty() || c.step_complete(due) {
+                break;
+            }
+            match block_until {
+                Some(t) if Instant::now() < t => {
+                    c.module.listen(Duration::from_millis(1)).map_err(|e| c.component_err(e))?;
+                }
+                _ => {
+                    if c.pending_since.is_none_or(|(_, step)| step != due) {
+                        c.pending_since = Some((Instant::now(), due));
+                    }
+                    return c.check_members();
+                }
             }
         }
+        c.pending_since = None;
         let later = c.inbox.split_off(&(due + 1));
         let ready = std::mem::replace(&mut c.inbox, later);
         for (_, mut inbox) in ready {
             inbox.messages.sort_by_key(|(sender, seq, _)| (*sender, *seq));
             for (_, _, msg) in inbox.messages {
-                deliver(msg);
+                // MissionEvent may be watched only (separate processes), not subscribed.
+                if c.me.subscribes.contains(&msg.kind()) {
+                    deliver(msg);
+                }
             }
         }
+        if c.mission_end.is_some_and(|s| s <= due) {
+            return Ok(Tick::Ended(EndReason::MissionOver));
+        }
+        if c.peers.is_some() && c.last_membership_check.elapsed() >= MEMBERSHIP_PERIOD {
+            return c.check_members().map(|t| if t == Tick::Pending { Tick::Ready } else { t });
+        }
         Ok(Tick::Ready)
+    }
+
+    fn waiting_for(&self) -> Vec<String> {
+        let Some(c) = &self.conn else { return Vec::new() };
+        let Some((since, due)) = c.pending_since else { return Vec::new() };
+        let have = c.inbox.get(&due).map(|s| s.markers.clone()).unwrap_or_default();
+        let names: Vec<String> = c
+            .waits_for
+            .iter()
+            .filter(|i| !have.contains(i))
+            .map(|i| {
+                c.peers.as_ref().and_then(|p| p.get(i).cloned()).unwrap_or_else(|| format!("member {i}"))
+            })
+            .collect();
+        if names.is_empty() {
+            return names;
+        }
+        vec![format!("{} (for {:.1} s)", names.join(", "), since.elapsed().as_secs_f64())]
+    }
+}
+
+enum Barrier {
+    Ipc(IpcError),
+    Timeout(Vec<String>),
+}
+
+/// Waits until central lists every peer as a handler of the step message: only then may
+/// step 0 be published, or a peer that subscribes late would miss it. Says whom it waits
+/// for, by name, every couple of seconds.
+fn start_barrier(module: &mut Module, me: &str, peers: &BTreeMap<u32, String>) -> Result<(), Barrier> {
+    let start = Instant::now();
+    let mut last_said = start;
+    loop {
+        let present = module.handlers(STEP_MSG).map_err(Barrier::Ipc)?;
+        let missing: Vec<String> = peers.values().filter(|p| !present.contains(p)).cloned().collect();
+        if missing.is_empty() {
+            tracing::info!(component = %me, after = ?start.elapsed(), "every member is there");
+            return Ok(());
+        }
+        if start.elapsed() > JOIN_TIMEOUT {
+            return Err(Barrier::Timeout(missing));
+        }
+        if last_said.elapsed() >= MEMBERSHIP_PERIOD {
+            last_said = Instant::now();
+            tracing::info!(
+                component = %me,
+                "waiting for {} to join ({:.1} s)",
+                missing.join(", "),
+                start.elapsed().as_secs_f64()
+            );
+        }
+        module.listen(Duration::from_millis(50)).map_err(Barrier::Ipc)?;
     }
 }
 
 impl Connected {
+    /// True once every member this one waits for has sent its step message for `step`.
+    fn step_complete(&self, step: i64) -> bool {
+        self.inbox.get(&step).is_some_and(|s| s.markers.is_superset(&self.waits_for))
+    }
+
+    /// Separate processes: ends the run when a peer has left (or the mission is over).
+    fn check_members(&mut self) -> Result<Tick, WrapperError> {
+        let Some(peers) = &self.peers else { return Ok(Tick::Pending) };
+        if self.last_membership_check.elapsed() < MEMBERSHIP_PERIOD {
+            return Ok(Tick::Pending);
+        }
+        self.last_membership_check = Instant::now();
+        let present = self.module.handlers(STEP_MSG).map_err(|e| self.component_err(e))?;
+        let gone: Vec<&String> = peers.values().filter(|p| !present.contains(p)).collect();
+        if gone.is_empty() {
+            return Ok(Tick::Pending);
+        }
+        // A member that leaves once the mission is over did its job.
+        if self.mission_end.is_some() {
+            return Ok(Tick::Pending);
+        }
+        tracing::warn!(component = %self.me.component, "{} left the federation", gone.iter().map(|s| s.as_str()).collect::<Vec<_>>().join(", "));
+        Ok(Tick::Ended(EndReason::MemberLeft))
+    }
+
+    fn note_mission_end(&mut self, step: i64, msg: &Message) {
+        use crate::messages::types::MissionEventEnum as K;
+        if self.peers.is_some()
+            && let Message::MissionEvent(e) = msg
+            && matches!(e.kind, K::Shutdown | K::Crashed)
+        {
+            let step = step.max(0);
+            self.mission_end = Some(self.mission_end.map_or(step, |s| s.min(step)));
+        }
+    }
+
     fn component_err(&self, source: IpcError) -> WrapperError {
         WrapperError::Ipc { component: self.me.component.clone(), source }
     }
 
-    /// Publishes one envelope of `kind` holding `msgs`, each with its sender sequence number.
-    fn send(&mut self, kind: MessageKind, step: i64, msgs: &[(i64, &Message)]) -> Result<(), WrapperError> {
-        let Some(name) = self.names.get(&kind).cloned() else {
+    /// Publishes `msg` as its native IPC message.
+    fn send(&mut self, step: i64, seq: i64, msg: &Message) -> Result<(), WrapperError> {
+        self.note_mission_end(step, msg);
+        let kind = msg.kind();
+        let Some(io) = self.kinds.get(&kind) else {
             return Err(WrapperError::NotDeclared { component: self.me.component.clone(), kind });
         };
-        let mut encoded = Vec::with_capacity(msgs.len());
-        for &(seq, msg) in msgs {
-            self.scratch.clear();
-            msg.encode(&mut self.scratch);
-            let fields: Vec<Value> = self
-                .scratch
-                .iter()
-                .map(|(index, bytes)| {
-                    Value::Struct(vec![
-                        Value::Int(*index as i64),
-                        Value::Int(bytes.len() as i64),
-                        Value::Array(bytes.iter().map(|b| Value::UInt(u64::from(*b))).collect()),
-                    ])
-                })
-                .collect();
-            encoded.push(Value::Struct(vec![
-                Value::Int(seq),
-                Value::Int(fields.len() as i64),
-                Value::Array(fields),
-            ]));
+        self.scratch.clear();
+        msg.encode(&mut self.scratch);
+        let mut values = Vec::with_capacity(io.msg.fields.len());
+        for (f, codec) in io.msg.fields.iter().zip(&io.codecs) {
+            let v = match self.scratch.iter().find(|(i, _)| *i == f.index) {
+                Some((_, bytes)) => codec.decode(bytes).map_err(|e| WrapperError::Fom {
+                    component: self.me.component.clone(),
+                    what: format!("{}.{}: own value does not decode: {e}", io.msg.name, f.name),
+                })?,
+                None => codec.default_value(),
+            };
+            values.push(v);
         }
-        let envelope = Value::Struct(vec![
-            Value::Int(i64::from(self.me.index)),
-            Value::Int(step),
-            Value::Int(encoded.len() as i64),
-            Value::Array(encoded),
-        ]);
-        self.module.publish(&name, &envelope).map_err(|e| self.component_err(e))
+        let value = io
+            .msg
+            .to_ipc(step, i64::from(self.me.index), seq, &values)
+            .map_err(|e| WrapperError::Fom { component: self.me.component.clone(), what: e.to_string() })?;
+        let name = io.msg.name.clone();
+        self.module.publish(&name, &value).map_err(|e| self.component_err(e))
     }
 
     /// Moves every waiting IPC message into the inbox.
@@ -221,10 +398,13 @@ impl Connected {
             let mut got = false;
             while let Some(raw) = self.module.take_message() {
                 got = true;
-                let Some(&kind) = self.by_name.get(&raw.name) else { continue };
                 let filed = match raw.value() {
-                    Ok(value) => self.file_envelope(kind, &value),
-                    Err(e) => Err(format!("{kind:?} envelope does not unmarshal: {e}")),
+                    Ok(value) if raw.name == STEP_MSG => self.file_marker(&value),
+                    Ok(value) => match self.by_name.get(&raw.name) {
+                        Some(&kind) => self.file_message(kind, &value),
+                        None => Ok(()),
+                    },
+                    Err(e) => Err(format!("{} does not unmarshal: {e}", raw.name)),
                 };
                 if let Err(what) = filed {
                     tracing::warn!(component = %self.me.component, "dropped {what}");
@@ -236,67 +416,35 @@ impl Connected {
         }
     }
 
-    /// Files one envelope; an envelope or message that does not parse is dropped with a
-    /// warning (a peer's bad message costs that message, not the mission).
-    fn file_envelope(&mut self, kind: MessageKind, value: &Value) -> Result<(), String> {
-        let bad = |what: &str| format!("{kind:?} envelope: {what}");
-        let Value::Struct(parts) = value else { return Err(bad("not a struct")) };
-        let (Some(sender), Some(step), Some(Value::Array(msgs))) =
-            (parts.first().and_then(int), parts.get(1).and_then(int), parts.get(3))
-        else {
-            return Err(bad("missing sender, step or messages"));
+    fn file_marker(&mut self, value: &Value) -> Result<(), String> {
+        let Value::Struct(f) = value else { return Err("step message not a struct".into()) };
+        let (Some(Value::Int(step)), Some(Value::Int(sender))) = (f.first(), f.get(1)) else {
+            return Err("step message without step and sender".into());
         };
-        let sender = u32::try_from(sender).map_err(|_| bad("negative sender"))?;
+        let sender = u32::try_from(*sender).map_err(|_| format!("step message from sender {sender}"))?;
+        self.inbox.entry(*step).or_default().markers.insert(sender);
+        Ok(())
+    }
+
+    /// Files one message; one that does not convert or decode is dropped with a warning
+    /// (a peer's bad message costs that message, not the mission).
+    fn file_message(&mut self, kind: MessageKind, value: &Value) -> Result<(), String> {
+        let Some(io) = self.kinds.get(&kind) else { return Ok(()) };
+        let ([step, sender, seq], values) = io.msg.from_ipc(value).map_err(|e| e.to_string())?;
+        let sender = u32::try_from(sender).map_err(|_| format!("{} from sender {sender}", io.msg.name))?;
         if sender == self.me.index {
             return Ok(()); // our own publication (IPC delivers to every subscriber)
         }
-        let mut decoded = Vec::with_capacity(msgs.len());
-        for m in msgs {
-            let Value::Struct(mp) = m else { return Err(bad("message not a struct")) };
-            let (Some(seq), Some(Value::Array(fields))) = (mp.first().and_then(int), mp.get(2)) else {
-                return Err(bad("message without sequence or fields"));
-            };
-            let mut owned: Vec<(usize, Vec<u8>)> = Vec::with_capacity(fields.len());
-            for f in fields {
-                let Value::Struct(fp) = f else { return Err(bad("field not a struct")) };
-                let (Some(index), Some(Value::Array(bytes))) = (fp.first().and_then(int), fp.get(2)) else {
-                    return Err(bad("field without index or bytes"));
-                };
-                let index = usize::try_from(index).map_err(|_| bad("negative field index"))?;
-                let bytes: Option<Vec<u8>> = bytes.iter().map(byte).collect();
-                owned.push((index, bytes.ok_or_else(|| bad("field byte out of range"))?));
-            }
-            let pairs: Vec<(usize, &[u8])> = owned.iter().map(|(i, b)| (*i, b.as_slice())).collect();
-            match kind.decode(&pairs, None) {
-                Ok(msg) => decoded.push((sender, seq, msg)),
-                Err(error) => tracing::warn!(
-                    component = %self.me.component, ?kind, sender, %error,
-                    "dropped a message that does not decode"
-                ),
-            }
+        let mut owned = Vec::with_capacity(values.len());
+        for ((f, codec), v) in io.msg.fields.iter().zip(&io.codecs).zip(&values) {
+            let bytes = codec.encode(v).map_err(|e| format!("{}.{}: {e}", io.msg.name, f.name))?;
+            owned.push((f.index, bytes));
         }
-        // The envelope counts once it parsed, so the step completes even if a message in
-        // it was dropped.
-        let inbox = self.inbox.entry(if step == UNSTEPPED { i64::MIN } else { step }).or_default();
-        inbox.envelopes += 1;
-        inbox.messages.extend(decoded);
+        let pairs: Vec<(usize, &[u8])> = owned.iter().map(|(i, b)| (*i, b.as_slice())).collect();
+        let msg = kind.decode(&pairs, None).map_err(|e| format!("{}: {e}", io.msg.name))?;
+        self.note_mission_end(step, &msg);
+        let key = if step == UNSTEPPED { i64::MIN } else { step };
+        self.inbox.entry(key).or_default().messages.push((sender, seq, msg));
         Ok(())
-    }
-}
-
-fn int(v: &Value) -> Option<i64> {
-    match v {
-        Value::Int(i) => Some(*i),
-        Value::UInt(u) => i64::try_from(*u).ok(),
-        _ => None,
-    }
-}
-
-fn byte(v: &Value) -> Option<u8> {
-    match v {
-        Value::UInt(u) => u8::try_from(*u).ok(),
-        Value::Int(i) => u8::try_from(*i).ok(),
-        Value::Char(c) => Some(*c),
-        _ => None,
     }
 }

@@ -16,7 +16,7 @@
 mod ipc;
 mod rti;
 
-pub use ipc::IpcWrapper;
+pub use ipc::{IpcWrapper, STEP_MSG, ipc_schema};
 pub use rti::RtiWrapper;
 
 use crate::component::SimTime;
@@ -88,6 +88,12 @@ pub enum WrapperError {
     /// A call made before `connect` or after `disconnect`.
     #[error("{component}: not connected")]
     NotConnected { component: String },
+    /// The federation's FOM cannot be carried (no IPC message for a class, a codec error).
+    #[error("{component}: FOM: {what}")]
+    Fom { component: String, what: String },
+    /// Separate processes: peers that never joined.
+    #[error("{component}: {} did not join within {after:?}", missing.join(", "))]
+    PeersMissing { component: String, missing: Vec<String>, after: std::time::Duration },
     /// Publishing a kind not declared in `connect`.
     #[error("{component}: publishes {kind:?} without declaring it")]
     NotDeclared { component: String, kind: MessageKind },
@@ -112,4 +118,10 @@ pub trait Wrapper {
 
     /// Lets the middleware deliver what is due at `until` to `deliver`, in order.
     fn tick(&mut self, until: SimTime, deliver: &mut dyn FnMut(Message)) -> Result<Tick, WrapperError>;
+
+    /// While `tick` returns `Pending`: the members it waits for, by name, and since when
+    /// (for the runner's stall message). Empty when the wrapper cannot tell.
+    fn waiting_for(&self) -> Vec<String> {
+        Vec::new()
+    }
 }

@@ -156,7 +156,7 @@ pub fn spawn_role(modules: &Path, central: &str, args: &[&str]) -> Role {
     let mut child = Command::new(modules)
         .args(args)
         .env("CENTRALHOST", central)
-        .env("MODULES_TIMEOUT", std::env::var("MODULES_TIMEOUT").unwrap_or_else(|_| "20".into()))
+        .env("MODULES_TIMEOUT", std::env::var("MODULES_TIMEOUT").unwrap_or_else(|_| "300".into()))
         .stdin(Stdio::null())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
