@@ -156,6 +156,13 @@ impl FlightPlan {
         Ok(())
     }
 
+    /// True when a home or recovery waypoint is still ahead ([`FlightPlan::return_home`]
+    /// would go somewhere).
+    pub fn has_home_ahead(&self) -> bool {
+        let ahead = self.current.min(self.waypoints.len());
+        self.waypoints[ahead..].iter().any(|w| matches!(w.leg, LegKind::Home | LegKind::Recovery))
+    }
+
     /// Drops every waypoint still ahead and continues with the recovery part of the plan
     /// (operator "return home"). Returns false when the plan has no home or recovery part.
     pub fn return_home(&mut self) -> bool {

@@ -101,6 +101,9 @@ pub struct RunArgs {
     /// Stop at this simulated time (s) whatever the state (overrides `run.max_time`).
     #[arg(long, value_name = "SECONDS")]
     pub max_time: Option<f64>,
+    /// Fly even when the load-time checks find errors (to study what goes wrong).
+    #[arg(long)]
+    pub force: bool,
     /// No progress bar (there is one on standard error only when it is a terminal).
     #[arg(long)]
     pub no_progress: bool,
@@ -160,9 +163,9 @@ pub fn run(args: RunArgs) -> Result<ExitCode, CliError> {
     for c in &checks {
         eprintln!("{c}");
     }
-    if checks.iter().any(|c| c.is_error()) {
+    if !args.force && checks.iter().any(|c| c.is_error()) {
         return Err(CliError::Other(format!(
-            "{}: the mission cannot work as planned (errors above)",
+            "{}: the mission cannot work as planned (errors above; --force flies it anyway)",
             scenario.path.display()
         )));
     }

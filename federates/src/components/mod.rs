@@ -43,7 +43,7 @@ pub enum BuildError {
     #[error("component {component}: {reason}")]
     Invalid { component: &'static str, reason: String },
     /// The SBED behaviour file did not load (the message carries file:line:col).
-    #[error("component sbed: behaviour {0}")]
+    #[error("component sbed: behaviour (sbed.chart, relative to the scenario file) {0}")]
     Chart(#[from] cb3a_sbed::LoadError),
     /// `build_one` was asked for a name no component has.
     #[error("no component is called {name:?}; the components are {}", NAMES.join(", "))]

@@ -26,6 +26,25 @@ const NAME: &str = "sbed";
 /// Time the self tests take before `systemReady` (s of logical time after start).
 pub const SELF_TEST_S: f64 = 0.5;
 
+/// Progress to the waypoint is judged over windows of this length (s) ...
+pub const PROGRESS_WINDOW_S: f64 = 30.0;
+/// ... and less than this mean speed towards it (m/s) is no progress (`noProgress`).
+pub const MIN_PROGRESS_SPEED: f64 = 3.0;
+
+/// States in which the aircraft flies straight for its waypoint (on the release pass: first
+/// the run-in start, then the release point), so getting no nearer means the wind is
+/// winning. Orbits and the launch climb are not judged.
+const PROGRESS_STATES: &[&str] = &["FlyRoute", "FlySurvey", "WindEstimationPass", "ReleasePass"];
+
+/// Where a progress window started.
+#[derive(Debug, Clone, PartialEq)]
+struct ProgressWindow {
+    waypoint: i32,
+    state: String,
+    since: SimTime,
+    distance: f64,
+}
+
 /// Sequencer component hosting the statechart.
 pub struct SbedComponent {
     interp: Interpreter,
@@ -50,6 +69,11 @@ pub struct SbedComponent {
     obstacle_side: f64,
     state_log: Vec<TransitionRecord>,
     log: Vec<LogLine>,
+    /// The engine was running at the last aircraft state.
+    engine_running: bool,
+    /// The chart commanded the engine off: a stop after that is no failure.
+    engine_off_commanded: bool,
+    progress: Option<ProgressWindow>,
 }
 
 impl SbedComponent {
@@ -123,6 +147,9 @@ impl SbedComponent {
             obstacle_side: 0.0,
             state_log: Vec::new(),
             log: Vec::new(),
+            engine_running: true,
+            engine_off_commanded: false,
+            progress: None,
         })
     }
 
@@ -287,7 +314,10 @@ impl SbedComponent {
                 climb_rate: num("climbRate").unwrap_or(0.0),
                 target_altitude: num("targetAltitude").unwrap_or(self.position.altitude),
             }),
-            "engineOff" => Message::EngineCommand(interactions::EngineCommand { on: false }),
+            "engineOff" => {
+                self.engine_off_commanded = true;
+                Message::EngineCommand(interactions::EngineCommand { on: false })
+            }
             "deployParachute" => Message::ParachuteCommand(interactions::ParachuteCommand { deploy: true }),
             "gatherData" | "obstacleSensors" => Message::SensorCommand(interactions::SensorCommand {
                 sensor: if event == "gatherData" {
@@ -303,6 +333,45 @@ impl SbedComponent {
             }
         };
         out.push(msg);
+    }
+
+    /// Ends a progress window when it is over; `noProgress` if the aircraft got less than
+    /// [`MIN_PROGRESS_SPEED`] nearer its waypoint on average.
+    fn watch_progress(&mut self, now: SimTime, out: &mut Vec<Message>) {
+        let host = self.host.borrow();
+        let target = match (self.leaf.as_str(), self.release_leg.is_some(), host.run_in) {
+            ("ReleasePass", true, Some((_, (e, n)))) => Some((RUN_IN_ID, e, n)),
+            _ => host.plan.current().map(|w| (w.id, w.east, w.north)),
+        };
+        drop(host);
+        let (Some((id, e, n)), true) = (target, PROGRESS_STATES.contains(&self.leaf.as_str())) else {
+            self.progress = None;
+            return;
+        };
+        let distance = (e - self.position.east).hypot(n - self.position.north);
+        let fresh = ProgressWindow { waypoint: id, state: self.leaf.clone(), since: now, distance };
+        let Some(w) = &self.progress else {
+            self.progress = Some(fresh);
+            return;
+        };
+        if w.waypoint != id || w.state != self.leaf {
+            self.progress = Some(fresh);
+            return;
+        }
+        let elapsed = now.as_secs_f64() - w.since.as_secs_f64();
+        if elapsed < PROGRESS_WINDOW_S {
+            return;
+        }
+        let progress = w.distance - distance;
+        self.progress = Some(fresh);
+        if progress < MIN_PROGRESS_SPEED * elapsed {
+            let data = Value::object([
+                ("waypointID", Value::from(f64::from(id))),
+                ("progress", Value::from(progress)),
+            ]);
+            self.note(now, format!("no progress: {progress:.0} m nearer waypoint {id} in {elapsed:.0} s"));
+            self.deliver("noProgress", data, now, out);
+        }
     }
 
     fn status(&self) -> objects::UavStatus {
@@ -393,10 +462,20 @@ impl Component for SbedComponent {
                 }
                 let data = Value::object(fields.iter().map(|(k, v)| (*k, Value::from(*v))));
                 self.deliver("positionUpdate", data, now, out);
+                self.watch_progress(now, out);
             }
             Message::AircraftState(s) => {
                 if s.fuel.is_finite() {
                     self.fuel = s.fuel;
+                }
+                let stopped = self.engine_running && !s.engine_on;
+                self.engine_running = s.engine_on;
+                // On the ground (landed, crashed) a stopped engine is no news.
+                if stopped && !self.engine_off_commanded && s.phase == types::FlightPhaseEnum::Flying {
+                    let reason = if s.fuel <= 0.0 { "fuel exhausted" } else { "engine out" };
+                    self.health = types::HealthEnum::Critical;
+                    self.note(now, format!("{reason}: the engine stopped without a command"));
+                    self.deliver("engineOut", Value::object([("reason", Value::from(reason))]), now, out);
                 }
                 if s.airspeed.is_finite() && s.airspeed > 0.0 {
                     self.host.borrow_mut().airspeed = s.airspeed;

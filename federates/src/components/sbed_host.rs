@@ -129,6 +129,19 @@ pub(super) fn register(interp: &mut Interpreter, host: &Rc<RefCell<Host>>) {
     );
     let h = Rc::clone(host);
     interp.register_function(
+        "plan.hasHome",
+        Box::new(move |_| Ok(Value::from(h.borrow().plan.has_home_ahead()))),
+    );
+    let h = Rc::clone(host);
+    interp.register_function(
+        "plan.lastId",
+        Box::new(move |_| {
+            let host = h.borrow();
+            Ok(Value::from(host.plan.waypoints().last().map_or(-1.0, |w| f64::from(w.id))))
+        }),
+    );
+    let h = Rc::clone(host);
+    interp.register_function(
         "plan.returnHome",
         Box::new(move |_| {
             let mut host = h.borrow_mut();

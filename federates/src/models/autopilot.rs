@@ -30,8 +30,11 @@ pub struct AutopilotParams {
     pub line_gain: f64,
     /// Orbit vector-field gain (dimensionless, per radius of radial error).
     pub orbit_gain: f64,
-    /// A waypoint counts as reached within this horizontal distance (m).
+    /// A waypoint counts as reached within this horizontal distance (m) ...
     pub acceptance_radius: f64,
+    /// ... and this far above or below its altitude (m): a waypoint at 6,000 m is not
+    /// reached by passing under it at 300 m.
+    pub acceptance_height: f64,
 }
 
 impl Default for AutopilotParams {
@@ -44,6 +47,7 @@ impl Default for AutopilotParams {
             line_gain: 0.006,
             orbit_gain: 1.0,
             acceptance_radius: 30.0,
+            acceptance_height: 20.0,
         }
     }
 }
@@ -179,6 +183,7 @@ impl Autopilot {
         bad("line_gain", params.line_gain, params.line_gain > 0.0, "must be > 0")?;
         bad("orbit_gain", params.orbit_gain, params.orbit_gain > 0.0, "must be > 0")?;
         bad("acceptance_radius", params.acceptance_radius, params.acceptance_radius > 0.0, "must be > 0")?;
+        bad("acceptance_height", params.acceptance_height, params.acceptance_height > 0.0, "must be > 0")?;
         Ok(Self {
             bank_max: params.bank_max_deg.to_radians(),
             airspeed: params.cruise_airspeed,
@@ -244,6 +249,8 @@ impl Autopilot {
 
     /// Guidance for the current state.
     pub fn update(&mut self, state: &AircraftState) -> AutopilotOutput {
+        let tolerance = self.params.acceptance_height;
+        let at_height = |w: &Waypoint| (state.position.z - w.position.z).abs() <= tolerance;
         let p = state.position.xy().coords;
         let course = state.course();
         let vg = state.ground_speed().max(1.0);
@@ -277,7 +284,12 @@ impl Autopilot {
                 let cross = (p - a).dot(&right);
                 arrived = along >= len || (b - p).norm() < self.params.acceptance_radius;
                 let chi_inf = self.params.line_approach_deg.to_radians();
-                let c = course_to(q) - chi_inf * (2.0 / PI) * (self.params.line_gain * cross).atan();
+                let c = if along >= len && !self.reached && !at_height(&end) {
+                    // Past the end without its altitude: circle back to it rather than fly on.
+                    course_to(b - p)
+                } else {
+                    course_to(q) - chi_inf * (2.0 / PI) * (self.params.line_gain * cross).atan()
+                };
                 (c, Vertical::Altitude(end.position.z))
             }
             Mode::FlyOrbit { centre, radius, direction, vertical } => {
@@ -295,8 +307,10 @@ impl Autopilot {
         };
         let bank = self.bank_for(wrap_pi(course_cmd - course), vg, feed_forward);
         let reached = match self.mode {
-            Mode::FlyDirect { waypoint } if arrived && !self.reached => Some(waypoint.id),
-            Mode::FlyLeg { end, .. } if arrived && !self.reached => Some(end.id),
+            Mode::FlyDirect { waypoint } if arrived && !self.reached && at_height(&waypoint) => {
+                Some(waypoint.id)
+            }
+            Mode::FlyLeg { end, .. } if arrived && !self.reached && at_height(&end) => Some(end.id),
             _ => None,
         };
         if reached.is_some() {
