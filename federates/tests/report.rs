@@ -289,6 +289,8 @@ fn the_overview_svg_renders_with_the_track_in_its_state_colours() {
     let mut options = resvg::usvg::Options::default();
     // Labels need a font; the track and the shapes do not, and the checks below hold without.
     options.fontdb_mut().load_system_fonts();
+    // Debian's fonts-dejavu has no "Arial", fontdb's default for sans-serif.
+    options.fontdb_mut().set_sans_serif_family("DejaVu Sans");
     let tree = resvg::usvg::Tree::from_str(&svg, &options).unwrap();
     let size = tree.size().to_int_size();
     let mut pixmap = resvg::tiny_skia::Pixmap::new(size.width(), size.height()).unwrap();

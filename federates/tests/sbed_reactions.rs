@@ -60,7 +60,10 @@ fn fuel_exhausted_in_flight_ends_in_emergency_recovery_with_the_parachute() {
 #[test]
 fn a_plan_without_a_recovery_waypoint_ends_in_emergency_recovery_not_a_flyaway() {
     let r = run("check-no-recovery.toml");
-    assert_eq!(emergency_cause(&r).as_deref(), Some("waypointReached"), "at the end of the plan");
+    // The junction on the next waypoint finds none after the last one reached.
+    assert_eq!(emergency_cause(&r).as_deref(), Some("(eventless)"));
+    let into = sbed(&r).state_log().iter().find(|t| t.entered.iter().any(|s| s == "EmergencyRecovery"));
+    assert_eq!(into.map(|t| t.source.as_str()), Some("Dispatch"));
     aborted_under_the_parachute(&r, "no recovery waypoint");
     // The last waypoint is 825 m from home: the aircraft came down near it.
     assert!(farthest(&r) < 1700.0, "{}", farthest(&r));
