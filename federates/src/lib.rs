@@ -8,6 +8,7 @@ pub mod fields;
 pub mod flight_plan;
 pub mod messages;
 pub mod models;
+pub mod record;
 pub mod report;
 pub mod runner;
 pub mod scenario;

@@ -115,18 +115,35 @@ pub struct StepView<'a> {
     pub time: SimTime,
     /// Length of a step: the states read here hold at `time + step`.
     pub step: SimTime,
-    members: &'a [Member],
+    members: Members<'a>,
+}
+
+/// Where a view's components live: in the runner's members, or in a plain list (replays).
+#[derive(Clone, Copy)]
+enum Members<'a> {
+    Run(&'a [Member]),
+    List(&'a [Box<dyn Component>]),
 }
 
 impl<'a> StepView<'a> {
+    /// A view of `components` (in build order) at the end of the step at `time`: how a
+    /// replay, which steps components without the runner, shows them to an [`Observer`].
+    pub fn of_components(time: SimTime, step: SimTime, components: &'a [Box<dyn Component>]) -> Self {
+        StepView { time, step, members: Members::List(components) }
+    }
+
     /// Every component run in this process, in build order.
     pub fn components(&self) -> impl Iterator<Item = &'a dyn Component> + 'a {
-        self.members.iter().map(|m| m.component.as_ref())
+        let (run, list) = match self.members {
+            Members::Run(m) => (m, &[][..]),
+            Members::List(l) => (&[][..], l),
+        };
+        run.iter().map(|m| m.component.as_ref()).chain(list.iter().map(|c| c.as_ref()))
     }
 
     /// The first component of type `T`, e.g. `view.component::<PlannerComponent>()`.
     pub fn component<T: 'static>(&self) -> Option<&'a T> {
-        self.members.iter().find_map(|m| m.component.as_any().downcast_ref::<T>())
+        self.components().find_map(|c| c.as_any().downcast_ref::<T>())
     }
 
     /// The true aircraft state (the testbed's airframe model).
@@ -285,7 +302,7 @@ fn run_with(
             }
         }
         if let Some(obs) = options.observer.as_deref_mut() {
-            obs.on_step(&StepView { time: now, step, members: &members });
+            obs.on_step(&StepView { time: now, step, members: Members::Run(&members) });
         }
         if let Some(o) = members.iter().find_map(|m| m.component.outcome()) {
             outcome = Some(o);
