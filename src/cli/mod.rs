@@ -4,6 +4,7 @@ mod batch;
 mod bench;
 mod fom;
 mod progress;
+mod replay;
 mod run;
 mod sbed;
 mod servers;
@@ -36,6 +37,8 @@ pub enum Command {
     /// The CMU-IPC-compatible middleware.
     #[command(subcommand)]
     Ipc(servers::IpcCommand),
+    /// Replay a run recorded with `cb3a run --record FILE`, without the middleware.
+    Replay(replay::ReplayArgs),
     /// A study: one scenario over a seed range and a parameter grid, in parallel.
     Batch(batch::BatchArgs),
     /// Benchmarks of the middleware (each prints its baseline from the same run).
@@ -90,6 +93,7 @@ pub fn run(cli: Cli) -> Result<ExitCode, CliError> {
         Command::Rti(args) => servers::run_rti(args),
         Command::Ipc(cmd) => servers::run_ipc(cmd),
         Command::Batch(args) => batch::run(args),
+        Command::Replay(args) => replay::run(args),
         Command::Bench(cmd) => bench::run(cmd),
         Command::Fom(cmd) => fom::run(cmd),
         Command::Sbed(cmd) => sbed::run(cmd),

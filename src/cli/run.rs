@@ -104,6 +104,9 @@ pub struct RunArgs {
     /// No progress bar (there is one on standard error only when it is a terminal).
     #[arg(long)]
     pub no_progress: bool,
+    /// Record every message with its logical time into FILE, for `cb3a replay FILE`.
+    #[arg(long, value_name = "FILE")]
+    pub record: Option<PathBuf>,
 }
 
 fn load(path: &PathBuf, o: &Overrides) -> Result<Scenario, CliError> {
@@ -201,14 +204,36 @@ pub fn run(args: RunArgs) -> Result<ExitCode, CliError> {
     println!("scenario {} ({}), seed {}", scenario.name, scenario.path.display(), scenario.seed);
     let mut recorder = cb3a_federates::report::Recorder::new(&scenario, args.out.is_some())
         .map_err(|e| CliError::Other(e.to_string()))?;
-    let mut observer = super::progress::Watch { recorder: &mut recorder, progress: &progress };
+    let mut watch = super::progress::Watch { recorder: &mut recorder, progress: &progress };
+    let mut messages = match &args.record {
+        Some(_) => Some(
+            cb3a_federates::record::MessageRecorder::new(&scenario, cb3a_federates::components::NAMES)
+                .map_err(|e| CliError::Other(e.to_string()))?,
+        ),
+        None => None,
+    };
+    let mut tee;
+    let observer: &mut dyn runner::Observer = match messages.as_mut() {
+        Some(m) => {
+            tee = cb3a_federates::record::Tee(&mut watch, m);
+            &mut tee
+        }
+        None => &mut watch,
+    };
     let options = RunOptions {
         on_log: Some(&mut print),
         inject: Some(&mut inject),
-        observer: Some(&mut observer),
+        observer: Some(observer),
         ..Default::default()
     };
     let report = runner::run(&scenario, components, options)?;
+    if let (Some(path), Some(m)) = (&args.record, messages) {
+        let bytes = m
+            .finish(report.outcome.as_ref(), report.end_time, &report.log)
+            .map_err(|e| CliError::Other(e.to_string()))?;
+        std::fs::write(path, &bytes).map_err(|e| CliError::Other(format!("{}: {e}", path.display())))?;
+        println!("recorded {} bytes to {}", bytes.len(), path.display());
+    }
     progress.finish();
     if let (Some(path), Some(w)) = (&args.log_json, json.as_mut()) {
         if let Some(e) = json_error.take().or_else(|| w.flush().err()) {
