@@ -32,6 +32,9 @@ pub enum BenchCommand {
     },
     /// One table comparing the middlewares a CB3A wrapper can use.
     Wrappers,
+    /// The whole mission: real-time factor, cost of a large obstacle field, IPC against the
+    /// RTI in one process, and a batch on one thread against two.
+    Mission(super::bench_mission::MissionArgs),
 }
 
 pub fn run(cmd: BenchCommand) -> Result<ExitCode, CliError> {
@@ -51,6 +54,7 @@ pub fn run(cmd: BenchCommand) -> Result<ExitCode, CliError> {
             print!("{}", cb3a_ipc::bench::run(&cfg)?);
         }
         BenchCommand::Wrappers => print!("{}", wrappers()?),
+        BenchCommand::Mission(args) => super::bench_mission::run(&args)?,
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -2,6 +2,7 @@
 
 mod batch;
 mod bench;
+mod bench_mission;
 mod fom;
 mod progress;
 mod replay;
