@@ -24,6 +24,13 @@ pub const UAVSIM_FOM: &str = include_str!("../../federations/uavsim/UAVSim.xml")
 /// federation stuck (a federate that died, a central that went away).
 const STALL_TIMEOUT: Duration = Duration::from_secs(30);
 
+/// Rounds of ticks in which no wrapper made progress before the runner sleeps between rounds
+/// instead of yielding.
+const IDLE_ROUNDS_BEFORE_SLEEP: u32 = 32;
+/// The sleep between idle rounds after that: far below a step's worth of wall time at the
+/// speeds IPC reaches, long enough to leave the core to the thread being waited for.
+const IDLE_SLEEP: Duration = Duration::from_micros(20);
+
 /// A run could not go on.
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
@@ -351,8 +358,10 @@ fn deliver_all<'o>(
         m.ready = false;
     }
     let mut last_progress = Instant::now();
+    let mut idle_rounds: u32 = 0;
     loop {
         let mut all_ready = true;
+        let mut progressed = false;
         for m in members.iter_mut().filter(|m| !m.ready) {
             let inbox = &mut m.inbox;
             let before = inbox.len();
@@ -367,13 +376,11 @@ fn deliver_all<'o>(
                     obs.on_deliver(now, m.component.name(), msg);
                 }
             }
-            if inbox.len() > before {
-                last_progress = Instant::now();
-            }
+            progressed |= inbox.len() > before;
             match tick {
                 Tick::Ready => {
                     m.ready = true;
-                    last_progress = Instant::now();
+                    progressed = true;
                 }
                 Tick::Pending => all_ready = false,
                 Tick::Ended(reason) => return Ok(Tick::Ended(reason)),
@@ -382,12 +389,26 @@ fn deliver_all<'o>(
         if all_ready {
             return Ok(Tick::Ready);
         }
+        if progressed {
+            // Someone moved: the next round may already find the rest ready (in process,
+            // the last member's request completes everyone's grant), so go again at once.
+            last_progress = Instant::now();
+            idle_rounds = 0;
+            continue;
+        }
         if last_progress.elapsed() > STALL_TIMEOUT {
             let waiting: Vec<&str> =
                 members.iter().filter(|m| !m.ready).map(|m| m.component.name()).collect();
             return Err(RunError::Stalled { at: now, waiting: waiting.join(", "), timeout: STALL_TIMEOUT });
         }
-        // Over IPC the messages are on their way through central: let its thread run.
-        std::thread::yield_now();
+        // Nothing moved: the messages are on their way through another thread (IPC's
+        // central). Give it the core, first by yielding, then by sleeping a little so a long
+        // wait does not burn a core that thread needs.
+        idle_rounds = idle_rounds.saturating_add(1);
+        if idle_rounds < IDLE_ROUNDS_BEFORE_SLEEP {
+            std::thread::yield_now();
+        } else {
+            std::thread::sleep(IDLE_SLEEP);
+        }
     }
 }
