@@ -7,7 +7,10 @@ use crate::callback::Callback;
 use crate::types::FederationExecutionInformation;
 
 /// The `CallbackRequest` for `cb`; `time` encodes times of the federate's federation.
-pub fn to_pb(cb: Callback, time: TimeImpl) -> pb::CallbackRequest {
+/// `None` for the ownership callbacks, which this server does not carry yet: a Federate
+/// Protocol federate cannot ask for ownership services here, and an assumption request
+/// it does not see is one it declines.
+pub fn to_pb(cb: Callback, time: TimeImpl) -> Option<pb::CallbackRequest> {
     let fed = |h| Some(enc::federate_to_pb(h));
     let c = match cb {
         Callback::SynchronizationPointRegistrationSucceeded { label } => {
@@ -142,8 +145,12 @@ pub fn to_pb(cb: Callback, time: TimeImpl) -> pb::CallbackRequest {
         Callback::TimeAdvanceGrant { time: t } => {
             C::TimeAdvanceGrant(pb::TimeAdvanceGrant { time: Some(time.time_to_pb(t)) })
         }
+        other => {
+            tracing::debug!(callback = ?other, "not carried over the Federate Protocol; dropped");
+            return None;
+        }
     };
-    pb::CallbackRequest { callback_request: Some(c) }
+    Some(pb::CallbackRequest { callback_request: Some(c) })
 }
 
 /// The `reportFederationExecutions` callback that answers `listFederationExecutions`;

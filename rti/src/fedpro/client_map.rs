@@ -317,6 +317,13 @@ pub fn request_to_pb(req: Request, time: TimeImpl) -> Result<pb::CallRequest, Rt
                 "{service} is a cb3a extension the Federate Protocol does not carry"
             )));
         }
+        // Ownership and the newer declaration services are not mapped onto the Federate
+        // Protocol by this client yet (docs/fedpro.md); they work over inproc and tcp.
+        _ => {
+            return Err(RtiError::RTIinternalError(format!(
+                "{service} is not carried over the Federate Protocol by cb3a's client yet"
+            )));
+        }
     };
     Ok(pb::CallRequest { call_request: Some(q) })
 }

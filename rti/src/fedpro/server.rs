@@ -200,7 +200,9 @@ impl Hub {
             };
             if let Some(conn) = slot.conn {
                 while let Some(cb) = core.pop_callback(conn) {
-                    slot.session.send_callback(&callbacks::to_pb(cb, slot.time), &mut slot.out);
+                    if let Some(pb) = callbacks::to_pb(cb, slot.time) {
+                        slot.session.send_callback(&pb, &mut slot.out);
+                    }
                 }
             }
             if !slot.out.is_empty() {
