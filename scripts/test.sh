@@ -12,6 +12,11 @@ export CB3A_SHARED="${CB3A_SHARED:-../shared}"
 export CB3A_CONFORMANCE_LOG="$PWD/target/conformance.log"
 mkdir -p target
 : > "$CB3A_CONFORMANCE_LOG"
+# The Python client package (this checkout's) and protoc (grpcio-tools) for
+# tests/python_client.rs.
+if command -v python3 >/dev/null; then
+  python3 -m pip install --quiet --disable-pip-version-check --root-user-action=ignore ./clients/python grpcio-tools
+fi
 status=0
 cargo test --workspace --locked "$@" || status=$?
 echo
