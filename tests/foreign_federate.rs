@@ -71,6 +71,8 @@ fn expected(i: usize) -> (f64, f64, f64) {
 #[test]
 fn a_python_federate_publishes_gps_updates_that_rust_decodes() {
     if !python_available() {
+        // Under CI a missing interpreter is a failure, never a pass by skipping.
+        assert!(std::env::var("CI").as_deref() != Ok("true"), "python3 is not on PATH (CI=true)");
         eprintln!("python3 not on PATH: skipping the foreign-federate test");
         return;
     }
