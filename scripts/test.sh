@@ -5,9 +5,13 @@
 # conformance suite ran.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-export FOM_CORPUS="${FOM_CORPUS:-../shared/foms}"
-export SCXML_W3C="${SCXML_W3C:-../shared/scxml-w3c}"
-export CB3A_SHARED="${CB3A_SHARED:-../shared}"
+# Absolute paths: cargo runs each crate's tests from that crate's folder, where a relative
+# ../shared would name nothing. A path that does not exist is passed on as given, so the
+# suites fail naming it.
+absolute() { if [ -d "$1" ]; then (cd "$1" && pwd); else echo "$1"; fi; }
+export FOM_CORPUS="$(absolute "${FOM_CORPUS:-../shared/foms}")"
+export SCXML_W3C="$(absolute "${SCXML_W3C:-../shared/scxml-w3c}")"
+export CB3A_SHARED="$(absolute "${CB3A_SHARED:-../shared}")"
 # Each suite appends "<suite>: ran N <unit>" here (cb3a_test_support::fixtures::ran).
 export CB3A_CONFORMANCE_LOG="$PWD/target/conformance.log"
 mkdir -p target

@@ -99,13 +99,17 @@ pub fn run_rti(args: RtiArgs) -> Result<ExitCode, CliError> {
             }
         }
     };
-    // The first stdout line is the bound address, so scripts can listen on port 0.
-    println!("cb3a RTI listening on tcp://{}", server.local_addr());
+    // The first stdout line is the bound address, so scripts can listen on port 0. Both
+    // lines go out in one write, and a closed stdout is ignored: a reader that takes the
+    // first line and hangs up must not stop the server (println! would panic on EPIPE).
+    let mut banner = format!("cb3a RTI listening on tcp://{}\n", server.local_addr());
     if let Some(f) = &fedpro {
-        println!("cb3a RTI Federate Protocol on fedpro://{}", f.local_addr());
+        banner.push_str(&format!("cb3a RTI Federate Protocol on fedpro://{}\n", f.local_addr()));
     }
     use std::io::Write;
-    let _ = std::io::stdout().flush();
+    let mut out = std::io::stdout().lock();
+    let _ = out.write_all(banner.as_bytes()).and_then(|()| out.flush());
+    drop(out);
     // The server runs on its own thread until the process is stopped, or until it can no
     // longer serve: then the process exits non-zero.
     server.wait()?;
