@@ -55,23 +55,27 @@ fn failed(reason: impl Into<String>) -> RtiError {
     RtiError::ConnectionFailed { reason: reason.into() }
 }
 
+/// A TCP connection to the first address of `addr` that answers, with Nagle off: the
+/// native and the Federate Protocol clients both start from it.
+pub(crate) fn open_stream(addr: &str) -> Result<TcpStream, RtiError> {
+    let addrs: Vec<_> =
+        addr.to_socket_addrs().map_err(|e| failed(format!("cannot resolve {addr}: {e}")))?.collect();
+    let mut last = format!("no address for {addr}");
+    for a in addrs {
+        match TcpStream::connect_timeout(&a, Duration::from_secs(10)) {
+            Ok(stream) => {
+                stream.set_nodelay(true).map_err(|e| failed(format!("TCP_NODELAY: {e}")))?;
+                return Ok(stream);
+            }
+            Err(e) => last = format!("connect to {a}: {e}"),
+        }
+    }
+    Err(failed(last))
+}
+
 impl TcpLink {
     pub fn connect(addr: &str) -> Result<TcpLink, RtiError> {
-        let addrs: Vec<_> =
-            addr.to_socket_addrs().map_err(|e| failed(format!("cannot resolve {addr}: {e}")))?.collect();
-        let mut last = format!("no address for {addr}");
-        let mut stream = None;
-        for a in addrs {
-            match TcpStream::connect_timeout(&a, Duration::from_secs(10)) {
-                Ok(s) => {
-                    stream = Some(s);
-                    break;
-                }
-                Err(e) => last = format!("connect to {a}: {e}"),
-            }
-        }
-        let stream = stream.ok_or_else(|| failed(last))?;
-        stream.set_nodelay(true).map_err(|e| failed(format!("TCP_NODELAY: {e}")))?;
+        let stream = open_stream(addr)?;
         let mut link = TcpLink {
             stream,
             mode: Mode::Blocking(Duration::ZERO),

@@ -6,7 +6,7 @@
 
 use std::collections::VecDeque;
 use std::io::{ErrorKind, Read, Write};
-use std::net::{Shutdown, TcpStream, ToSocketAddrs};
+use std::net::{Shutdown, TcpStream};
 use std::time::{Duration, Instant};
 
 use prost::Message;
@@ -56,21 +56,7 @@ pub(crate) struct FedproLink {
 impl FedproLink {
     /// Opens a session at `addr` and connects (`connectWithConfiguration`).
     pub fn connect(addr: &str) -> Result<FedproLink, RtiError> {
-        let addrs: Vec<_> =
-            addr.to_socket_addrs().map_err(|e| failed(format!("cannot resolve {addr}: {e}")))?.collect();
-        let mut last = format!("no address for {addr}");
-        let mut stream = None;
-        for a in addrs {
-            match TcpStream::connect_timeout(&a, Duration::from_secs(10)) {
-                Ok(s) => {
-                    stream = Some(s);
-                    break;
-                }
-                Err(e) => last = format!("connect to {a}: {e}"),
-            }
-        }
-        let stream = stream.ok_or_else(|| failed(last))?;
-        stream.set_nodelay(true).map_err(|e| failed(format!("TCP_NODELAY: {e}")))?;
+        let stream = crate::client::open_stream(addr)?;
         let mut link = FedproLink {
             stream,
             nonblocking: false,
