@@ -6,29 +6,21 @@
 #![allow(clippy::unwrap_used)]
 
 use std::collections::HashMap;
-use std::io::{BufRead, BufReader};
 use std::path::Path;
-use std::process::{Child, Command, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 use cb3a_federates::messages::{Message, MessageKind};
 use cb3a_rti::{AttributeHandle, Callback, FomModule, ResignAction, RtiAmbassador};
 
-const BIN: &str = env!("CARGO_BIN_EXE_cb3a");
+mod common;
+
+use common::{Guard, start_rti};
+
 const SCRIPT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/foreign/gps_federate.py");
 const FOM: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/federations/uavsim/UAVSim.xml");
 const FEDERATION: &str = "foreign";
 const UPDATES: usize = 20;
-
-/// Kills the child when the test ends, passed or not.
-struct Guard(Child);
-
-impl Drop for Guard {
-    fn drop(&mut self) {
-        let _ = self.0.kill();
-        let _ = self.0.wait();
-    }
-}
 
 fn python_available() -> bool {
     Command::new("python3")
@@ -37,23 +29,6 @@ fn python_available() -> bool {
         .stderr(Stdio::null())
         .status()
         .is_ok_and(|s| s.success())
-}
-
-/// Starts `cb3a rti` on an ephemeral port and returns it with its `tcp://` address.
-fn start_rti() -> (Guard, String) {
-    let mut rti = Guard(
-        Command::new(BIN)
-            .args(["rti", "--listen", "127.0.0.1:0"])
-            .stdout(Stdio::piped())
-            .stderr(Stdio::null())
-            .spawn()
-            .unwrap(),
-    );
-    let mut first = String::new();
-    BufReader::new(rti.0.stdout.take().unwrap()).read_line(&mut first).unwrap();
-    let addr = first.trim().rsplit(' ').next().unwrap().to_string();
-    assert!(addr.starts_with("tcp://127.0.0.1:"), "unexpected first line {first:?}");
-    (rti, addr)
 }
 
 /// The Python federate's stdout and stderr, for failure messages.
@@ -76,7 +51,7 @@ fn a_python_federate_publishes_gps_updates_that_rust_decodes() {
         eprintln!("python3 not on PATH: skipping the foreign-federate test");
         return;
     }
-    let (_rti, addr) = start_rti();
+    let (_rti, addr) = start_rti(&[]);
     let fom_text = std::fs::read_to_string(FOM).unwrap();
 
     let mut amb = RtiAmbassador::connect_str(&addr).unwrap();

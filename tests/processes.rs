@@ -2,24 +2,12 @@
 //! the mission ends as it does in one process, to the same landing point.
 #![allow(clippy::unwrap_used)]
 
-use std::io::{BufRead, BufReader};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-const BIN: &str = env!("CARGO_BIN_EXE_cb3a");
-const MISSION: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/federations/geosurv2/mission.toml");
-const COMPONENTS: &[&str] =
-    &["gcs", "sbed", "planner", "autopilot", "recovery", "gps", "detector", "aircraft"];
+mod common;
 
-/// Kills the child when the test ends, passed or not.
-struct Guard(Child);
-
-impl Drop for Guard {
-    fn drop(&mut self) {
-        let _ = self.0.kill();
-        let _ = self.0.wait();
-    }
-}
+use common::{BIN, COMPONENTS, Guard, MISSION, in_process_landing_line, start_rti};
 
 fn wait_with_timeout(child: &mut Child, timeout: Duration) -> bool {
     let deadline = Instant::now() + timeout;
@@ -30,30 +18,6 @@ fn wait_with_timeout(child: &mut Child, timeout: Duration) -> bool {
         std::thread::sleep(Duration::from_millis(50));
     }
     false
-}
-
-fn in_process_landing_line() -> String {
-    let out = Command::new(BIN).args(["run", MISSION]).output().unwrap();
-    assert!(out.status.success(), "in-process run failed: {}", String::from_utf8_lossy(&out.stderr));
-    let text = String::from_utf8_lossy(&out.stdout).to_string();
-    text.lines().find(|l| l.contains("landed under the parachute")).unwrap().trim().to_string()
-}
-
-/// Starts `cb3a rti` on an ephemeral port and returns it with its `tcp://` address.
-fn start_rti() -> (Guard, String) {
-    let mut rti = Guard(
-        Command::new(BIN)
-            .args(["rti", "--listen", "127.0.0.1:0"])
-            .stdout(Stdio::piped())
-            .stderr(Stdio::null())
-            .spawn()
-            .unwrap(),
-    );
-    let mut first = String::new();
-    BufReader::new(rti.0.stdout.take().unwrap()).read_line(&mut first).unwrap();
-    let addr = first.trim().rsplit(' ').next().unwrap().to_string();
-    assert!(addr.starts_with("tcp://127.0.0.1:"), "unexpected first line {first:?}");
-    (rti, addr)
 }
 
 /// Starts one `cb3a federate` process per component, logging to files in `dir`.
@@ -75,7 +39,7 @@ fn start_federates(addr: &str, dir: &std::path::Path) -> Vec<(String, Guard)> {
 
 #[test]
 fn the_mission_runs_with_every_federate_in_its_own_process() {
-    let (_rti, addr) = start_rti();
+    let (_rti, addr) = start_rti(&[]);
     let dir = tempfile::tempdir().unwrap();
     let mut feds = start_federates(&addr, dir.path());
     let read = |name: &str| std::fs::read_to_string(dir.path().join(format!("{name}.out"))).unwrap();
@@ -104,7 +68,7 @@ fn the_mission_runs_with_every_federate_in_its_own_process() {
 
 #[test]
 fn a_federate_that_dies_stops_the_others_with_an_error_not_silently() {
-    let (_rti, addr) = start_rti();
+    let (_rti, addr) = start_rti(&[]);
     let dir = tempfile::tempdir().unwrap();
     let mut feds = start_federates(&addr, dir.path());
     // Let the federation get going, then kill the autopilot mid-mission.

@@ -5,32 +5,13 @@
 
 #[path = "../ipc/tests/common/cmu.rs"]
 mod cmu;
+mod common;
 
 use std::io::{BufRead, BufReader};
-use std::process::{Child, Command, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-const BIN: &str = env!("CARGO_BIN_EXE_cb3a");
-const MISSION: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/federations/geosurv2/mission.toml");
-const COMPONENTS: &[&str] =
-    &["gcs", "sbed", "planner", "autopilot", "recovery", "gps", "detector", "aircraft"];
-
-/// Kills the child when the test ends, passed or not.
-struct Guard(Child);
-
-impl Drop for Guard {
-    fn drop(&mut self) {
-        let _ = self.0.kill();
-        let _ = self.0.wait();
-    }
-}
-
-fn in_process_landing_line() -> String {
-    let out = Command::new(BIN).args(["run", MISSION]).output().unwrap();
-    assert!(out.status.success(), "in-process run failed: {}", String::from_utf8_lossy(&out.stderr));
-    let text = String::from_utf8_lossy(&out.stdout).to_string();
-    text.lines().find(|l| l.contains("landed under the parachute")).unwrap().trim().to_string()
-}
+use common::{BIN, COMPONENTS, Guard, MISSION, in_process_landing_line};
 
 /// `cb3a ipc central` on a free port, and its address.
 fn our_central() -> (Guard, String) {

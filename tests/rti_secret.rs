@@ -3,23 +3,14 @@
 //! `CB3A_RTI_SECRET`.
 #![allow(clippy::unwrap_used)]
 
-use std::io::{BufRead, BufReader};
-use std::process::{Child, Command, Output, Stdio};
+use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-const BIN: &str = env!("CARGO_BIN_EXE_cb3a");
-const MISSION: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/federations/geosurv2/mission.toml");
+mod common;
+
+use common::{BIN, Guard, MISSION};
+
 const SECRET: &str = "s3cret-for-tests";
-
-/// Kills the child when the test ends, passed or not.
-struct Guard(Child);
-
-impl Drop for Guard {
-    fn drop(&mut self) {
-        let _ = self.0.kill();
-        let _ = self.0.wait();
-    }
-}
 
 fn cb3a(args: &[&str]) -> Command {
     let mut c = Command::new(BIN);
@@ -45,18 +36,7 @@ fn finish(mut c: Command, limit: Duration) -> Output {
 }
 
 fn start_rti(secret: &str) -> (Guard, String) {
-    let mut rti = Guard(
-        cb3a(&["rti", "--listen", "127.0.0.1:0", "--secret", secret])
-            .stdout(Stdio::piped())
-            .stderr(Stdio::null())
-            .spawn()
-            .unwrap(),
-    );
-    let mut first = String::new();
-    BufReader::new(rti.0.stdout.take().unwrap()).read_line(&mut first).unwrap();
-    let addr = first.trim().rsplit(' ').next().unwrap().to_string();
-    assert!(addr.starts_with("tcp://127.0.0.1:"), "unexpected first line {first:?}");
-    (rti, addr)
+    common::start_rti(&["--secret", secret])
 }
 
 #[test]
