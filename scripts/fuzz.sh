@@ -59,7 +59,14 @@ for crate in $fuzz_dirs; do
       line=$(printf '%s\n' "$log" | grep "^$name: .* executions" || true)
       [ -n "$line" ] || line="$name: died (exit $rc) before reporting: $(printf '%s' "$log" | tail -n 3)"
     else
-      log=$(cd "$crate" && cargo +nightly fuzz run "$name" -- -max_total_time="$secs" 2>&1 | tail -n 20) && rc=0 || rc=$?
+      # libFuzzer grows its corpus in target/fuzz-corpus/NAME, seeded with the samples, so a
+      # later run starts from the coverage an earlier one reached.
+      corpus="$root/target/fuzz-corpus/$(echo "$crate" | tr / _)_$name"
+      mkdir -p "$corpus"
+      for s in $(samples "$crate/$name"); do
+        find "$s" -type f \( -name '*.xml' -o -name '*.scxml' \) -exec cp -t "$corpus" {} + 2>/dev/null || true
+      done
+      log=$(cd "$crate" && cargo +nightly fuzz run "$name" "$corpus" -- -max_total_time="$secs" 2>&1 | tail -n 20) && rc=0 || rc=$?
       line="$name: $(printf '%s\n' "$log" | grep -E '^(Done|#[0-9]+.*DONE)' | tail -n 1) exit $rc"
     fi
     echo "$line"
