@@ -9,11 +9,12 @@ use std::collections::{BTreeMap, HashMap};
 use std::sync::Arc;
 
 use crate::Value;
+use crate::model::Sym;
 
 /// A variable name in a parsed expression or location, with the slot the loader gave it.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub(crate) struct VarRef {
-    pub(crate) name: String,
+    pub(crate) name: Sym,
     pub(crate) slot: u32,
 }
 
@@ -21,8 +22,8 @@ pub(crate) struct VarRef {
 pub(crate) const UNRESOLVED: u32 = u32::MAX;
 
 impl VarRef {
-    pub(crate) fn new(name: String) -> VarRef {
-        VarRef { name, slot: UNRESOLVED }
+    pub(crate) fn new(name: impl Into<Sym>) -> VarRef {
+        VarRef { name: name.into(), slot: UNRESOLVED }
     }
 }
 
@@ -30,7 +31,7 @@ impl VarRef {
 pub(crate) const SYSTEM_VARS: [&str; 4] = ["_event", "_sessionid", "_name", "_ioprocessors"];
 
 /// Names → slots of one chart, shared by all its instances.
-pub(crate) type SlotMap = Arc<HashMap<String, u32>>;
+pub(crate) type SlotMap = Arc<HashMap<Sym, u32>>;
 
 /// The variables of one running instance. `None` in a slot: not declared (reading it is an
 /// error, as reading an undeclared ECMAScript variable is).
@@ -61,14 +62,14 @@ impl Vars {
     pub(crate) fn get(&self, var: &VarRef) -> Option<&Value> {
         match self.index(var) {
             Some(i) => self.values.get(i).and_then(Option::as_ref),
-            None => self.others.get(&var.name),
+            None => self.others.get(&*var.name),
         }
     }
 
     pub(crate) fn get_mut(&mut self, var: &VarRef) -> Option<&mut Value> {
         match self.index(var) {
             Some(i) => self.values.get_mut(i).and_then(Option::as_mut),
-            None => self.others.get_mut(&var.name),
+            None => self.others.get_mut(&*var.name),
         }
     }
 

@@ -10,11 +10,16 @@ use crate::datamodel::SlotMap;
 use crate::expr::{Expr, Location};
 use crate::time::Time;
 
+/// An interned name or label of a chart: the loader shares one allocation among every use of
+/// the same text (a big chart repeats `x`, `report`, `#autopilot` thousands of times).
+pub(crate) type Sym = std::sync::Arc<str>;
+
 /// A position in the source document (1-based line and column).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub(crate) struct Pos {
-    pub(crate) line: usize,
-    pub(crate) col: usize,
+    // u32: a chart past four billion lines is refused long before; every item carries one.
+    pub(crate) line: u32,
+    pub(crate) col: u32,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -32,7 +37,7 @@ pub(crate) enum StateKind {
 
 #[derive(Debug)]
 pub(crate) struct StateNode {
-    pub(crate) id: String,
+    pub(crate) id: Sym,
     pub(crate) kind: StateKind,
     pub(crate) parent: Option<usize>,
     /// Child states (including history pseudo-states) in document order.
@@ -53,7 +58,7 @@ pub(crate) struct StateNode {
 /// The data of a `<send>` or `<donedata>`: `<content>` or `<param>`s (and a namelist).
 #[derive(Debug, Default)]
 pub(crate) struct Payload {
-    pub(crate) params: Vec<(String, Expr)>,
+    pub(crate) params: Vec<(Sym, Expr)>,
     pub(crate) namelist: Vec<Location>,
     pub(crate) content: Option<Expr>,
 }
@@ -73,7 +78,7 @@ pub(crate) enum InvokeSource {
 #[derive(Debug)]
 pub(crate) struct Invoke {
     pub(crate) source: InvokeSource,
-    pub(crate) id: Option<String>,
+    pub(crate) id: Option<Sym>,
     pub(crate) idlocation: Option<Location>,
     pub(crate) autoforward: bool,
     pub(crate) payload: Payload,
@@ -84,7 +89,7 @@ pub(crate) struct Invoke {
 /// Source text kept next to a parsed expression, for logs and diagrams.
 #[derive(Debug, Clone)]
 pub(crate) struct Guard {
-    pub(crate) text: String,
+    pub(crate) text: Box<str>,
     pub(crate) expr: Expr,
 }
 
@@ -92,8 +97,8 @@ pub(crate) struct Guard {
 pub(crate) struct Transition {
     pub(crate) source: usize,
     /// Normalised descriptors (`error.*` → `error`); empty for eventless transitions.
-    pub(crate) events: Vec<String>,
-    pub(crate) event_text: Option<String>,
+    pub(crate) events: Vec<Sym>,
+    pub(crate) event_text: Option<Sym>,
     /// Boxed: most transitions have none, and a big chart has many transitions.
     pub(crate) cond: Option<Box<Guard>>,
     pub(crate) targets: Vec<usize>,
@@ -108,7 +113,7 @@ pub(crate) type Block = Vec<Exec>;
 /// An attribute given either literally (`event="x"`) or as an expression (`eventexpr="v"`).
 #[derive(Debug, Clone)]
 pub(crate) enum Attr {
-    Static(String),
+    Static(Sym),
     Expr(Expr),
 }
 
@@ -124,7 +129,7 @@ pub(crate) struct SendSpec {
     pub(crate) target: Option<Attr>,
     // The rarer attributes are boxed: a big chart has many sends, most without them.
     pub(crate) kind: Option<Box<Attr>>,
-    pub(crate) id: Option<String>,
+    pub(crate) id: Option<Sym>,
     pub(crate) idlocation: Option<Box<Location>>,
     pub(crate) delay: Option<Box<Delay>>,
     pub(crate) payload: Payload,
@@ -132,11 +137,11 @@ pub(crate) struct SendSpec {
 
 #[derive(Debug)]
 pub(crate) enum ExecKind {
-    Raise(String),
+    Raise(Sym),
     Send(Box<SendSpec>),
     Cancel(Attr),
     Log {
-        label: Option<String>,
+        label: Option<Sym>,
         expr: Option<Expr>,
     },
     /// `<if>`/`<elseif>`/`<else>`: the first branch whose condition holds (None = else) runs.
@@ -172,7 +177,7 @@ pub(crate) enum DataInit {
 
 #[derive(Debug)]
 pub(crate) struct DataDecl {
-    pub(crate) id: String,
+    pub(crate) id: Sym,
     pub(crate) init: DataInit,
     pub(crate) pos: Pos,
 }
@@ -185,7 +190,7 @@ pub struct Chart {
     pub(crate) states: Vec<StateNode>,
     pub(crate) transitions: Vec<Transition>,
     pub(crate) late_binding: bool,
-    pub(crate) ids: HashMap<String, usize>,
+    pub(crate) ids: HashMap<Sym, usize>,
     /// The slot of every variable name the chart mentions (system variables first).
     pub(crate) slots: SlotMap,
 }
@@ -203,7 +208,7 @@ impl Chart {
 
     /// Ids of all states (not the `<scxml>` root) in document order.
     pub fn state_ids(&self) -> Vec<&str> {
-        self.states.iter().skip(1).map(|s| s.id.as_str()).collect()
+        self.states.iter().skip(1).map(|s| &*s.id).collect()
     }
 
     /// Every literal `<send target>` of the chart (not `targetexpr`s), sorted, without

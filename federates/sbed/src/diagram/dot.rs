@@ -16,7 +16,7 @@ fn is_cluster(chart: &Chart, s: usize) -> bool {
 
 /// The node an edge to or from state `s` attaches to.
 fn anchor(chart: &Chart, s: usize) -> String {
-    let id = chart.state(s).map_or("", |n| n.id.as_str());
+    let id = chart.state(s).map_or("", |n| &*n.id);
     if is_cluster(chart, s) { format!("__anchor_{id}") } else { id.to_owned() }
 }
 
@@ -60,7 +60,7 @@ pub fn diagram_dot(chart: &Chart) -> String {
 }
 
 fn id_of(chart: &Chart, s: usize) -> String {
-    chart.state(s).map(|n| n.id.clone()).unwrap_or_default()
+    chart.state(s).map(|n| n.id.to_string()).unwrap_or_default()
 }
 
 fn write_state(chart: &Chart, s: usize, depth: usize, out: &mut String) {
@@ -69,7 +69,7 @@ fn write_state(chart: &Chart, s: usize, depth: usize, out: &mut String) {
     let reactions = internal_reactions(chart, s);
     match node.kind {
         StateKind::Atomic => {
-            let mut label = node.id.clone();
+            let mut label = node.id.to_string();
             for r in &reactions {
                 label.push('\n');
                 label.push_str(r);
@@ -105,7 +105,7 @@ fn write_state(chart: &Chart, s: usize, depth: usize, out: &mut String) {
         StateKind::Compound | StateKind::Parallel | StateKind::Root => {
             let inner = "  ".repeat(depth + 1);
             if node.kind != StateKind::Root {
-                let mut label = node.id.clone();
+                let mut label = node.id.to_string();
                 for r in &reactions {
                     label.push('\n');
                     label.push_str(r);

@@ -10,7 +10,7 @@ use crate::model::{Chart, Transition};
 
 /// `event [cond]` as UML writes a transition trigger and guard.
 fn trigger_label(t: &Transition) -> String {
-    let mut label = t.event_text.clone().unwrap_or_default();
+    let mut label = t.event_text.as_deref().unwrap_or_default().to_owned();
     if let Some(c) = &t.cond {
         if !label.is_empty() {
             label.push(' ');

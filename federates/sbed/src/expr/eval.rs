@@ -194,8 +194,8 @@ fn eval_owned(expr: &Expr, cx: &EvalContext<'_>) -> Result<Value, String> {
             }
         }
         Expr::Call(name, args) => {
-            if name == "In" {
-                return match args.as_slice() {
+            if &**name == "In" {
+                return match &args[..] {
                     [arg] => match &*eval_ref(arg, cx)? {
                         Value::String(id) => Ok(Value::Bool((cx.in_state)(id))),
                         _ => Err("In() takes one state id string".into()),
@@ -204,7 +204,7 @@ fn eval_owned(expr: &Expr, cx: &EvalContext<'_>) -> Result<Value, String> {
                 };
             }
             let args: Vec<Value> = args.iter().map(|a| eval(a, cx)).collect::<Result<_, _>>()?;
-            if let Some(f) = cx.functions.get(name) {
+            if let Some(f) = cx.functions.get(&**name) {
                 return f(&args).map_err(|e| format!("{name}(): {e}"));
             }
             match number_fn(name, &args) {

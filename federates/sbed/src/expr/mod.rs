@@ -4,6 +4,7 @@
 //! and evaluated many times at run time against the datamodel.
 
 use crate::datamodel::VarRef;
+use crate::model::Sym;
 
 mod eval;
 mod parse;
@@ -16,13 +17,13 @@ pub(crate) use parse::{parse_expr, parse_location};
 pub(crate) enum Expr {
     Literal(crate::Value),
     Var(VarRef),
-    Field(Box<Expr>, String),
+    Field(Box<Expr>, Sym),
     Index(Box<Expr>, Box<Expr>),
     Array(Vec<Expr>),
     Unary(UnOp, Box<Expr>),
     Binary(BinOp, Box<Expr>, Box<Expr>),
     /// A call of a built-in or host-registered function; `name` may be dotted (`plan.kindOf`).
-    Call(String, Vec<Expr>),
+    Call(Sym, Box<[Expr]>),
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -56,7 +57,7 @@ pub(crate) enum BinOp {
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub(crate) struct Location {
     pub(crate) var: VarRef,
-    pub(crate) fields: Vec<String>,
+    pub(crate) fields: Box<[Sym]>,
 }
 
 impl std::fmt::Display for Location {
@@ -74,8 +75,8 @@ impl std::fmt::Display for Location {
 pub(crate) fn in_literals<'a>(expr: &'a Expr, visit: &mut dyn FnMut(&'a str)) {
     match expr {
         Expr::Call(name, args) => {
-            if name == "In"
-                && let [Expr::Literal(crate::Value::String(s))] = args.as_slice()
+            if &**name == "In"
+                && let [Expr::Literal(crate::Value::String(s))] = &args[..]
             {
                 visit(s);
             }
@@ -97,12 +98,34 @@ pub(crate) fn in_literals<'a>(expr: &'a Expr, visit: &mut dyn FnMut(&'a str)) {
 pub(crate) fn vars_mut(expr: &mut Expr, visit: &mut dyn FnMut(&mut VarRef)) {
     match expr {
         Expr::Var(v) => visit(v),
-        Expr::Call(_, items) | Expr::Array(items) => items.iter_mut().for_each(|i| vars_mut(i, visit)),
+        Expr::Call(_, items) => items.iter_mut().for_each(|i| vars_mut(i, visit)),
+        Expr::Array(items) => items.iter_mut().for_each(|i| vars_mut(i, visit)),
         Expr::Field(e, _) | Expr::Unary(_, e) => vars_mut(e, visit),
         Expr::Index(a, b) | Expr::Binary(_, a, b) => {
             vars_mut(a, visit);
             vars_mut(b, visit);
         }
         Expr::Literal(_) => {}
+    }
+}
+
+/// Calls `visit` on every field and function name, so the loader can share their text.
+pub(crate) fn syms_mut(expr: &mut Expr, visit: &mut dyn FnMut(&mut Sym)) {
+    match expr {
+        Expr::Call(name, items) => {
+            visit(name);
+            items.iter_mut().for_each(|i| syms_mut(i, visit));
+        }
+        Expr::Array(items) => items.iter_mut().for_each(|i| syms_mut(i, visit)),
+        Expr::Field(e, name) => {
+            visit(name);
+            syms_mut(e, visit);
+        }
+        Expr::Unary(_, e) => syms_mut(e, visit),
+        Expr::Index(a, b) | Expr::Binary(_, a, b) => {
+            syms_mut(a, visit);
+            syms_mut(b, visit);
+        }
+        Expr::Literal(_) | Expr::Var(_) => {}
     }
 }

@@ -233,10 +233,10 @@ impl Parser {
                     self.at += 1;
                     let (args, ah) = self.args()?;
                     h = self.grow(h.max(ah) + 1, at)?;
-                    e = Expr::Call(format!("{prefix}.{name}"), args);
+                    e = Expr::Call(format!("{prefix}.{name}").into(), args.into());
                 } else {
                     h = self.grow(h + 1, at)?;
-                    e = Expr::Field(Box::new(e), name);
+                    e = Expr::Field(Box::new(e), name.into());
                 }
             } else if self.eat("[") {
                 let (index, ih) = self.expr_h(0)?;
@@ -289,7 +289,7 @@ impl Parser {
                 "undefined" => (Expr::Literal(Value::Undefined), 1),
                 _ if self.eat("(") => {
                     let (args, h) = self.args()?;
-                    (Expr::Call(name, args), self.grow(h + 1, at)?)
+                    (Expr::Call(name.into(), args.into()), self.grow(h + 1, at)?)
                 }
                 _ => (Expr::Var(VarRef::new(name)), 1),
             }),
@@ -312,7 +312,7 @@ impl Parser {
 
 fn dotted_name(e: &Expr) -> Option<String> {
     match e {
-        Expr::Var(v) => Some(v.name.clone()),
+        Expr::Var(v) => Some(v.name.to_string()),
         Expr::Field(inner, f) => dotted_name(inner).map(|p| format!("{p}.{f}")),
         _ => None,
     }
@@ -338,7 +338,7 @@ pub(crate) fn parse_location(text: &str) -> Result<Location, SyntaxError> {
         match e {
             Expr::Var(v) => {
                 fields.reverse();
-                return Ok(Location { var: v.clone(), fields });
+                return Ok(Location { var: v.clone(), fields: fields.into() });
             }
             Expr::Field(inner, f) => {
                 fields.push(f.clone());
@@ -357,15 +357,16 @@ pub(crate) fn parse_location(text: &str) -> Result<Location, SyntaxError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::Sym;
 
     #[test]
     fn precedence_and_calls() {
         let e = parse_expr("1 + 2 * 3 == 7 && In('s1')").unwrap();
         let Expr::Binary(BinOp::And, lhs, rhs) = e else { panic!("top is &&") };
         assert!(matches!(*lhs, Expr::Binary(BinOp::Eq, _, _)));
-        assert_eq!(*rhs, Expr::Call("In".into(), vec![Expr::Literal(Value::from("s1"))]));
+        assert_eq!(*rhs, Expr::Call("In".into(), vec![Expr::Literal(Value::from("s1"))].into()));
         let call = parse_expr("plan.kindOf(plan.currentId())").unwrap();
-        assert!(matches!(call, Expr::Call(ref n, ref a) if n == "plan.kindOf" && a.len() == 1));
+        assert!(matches!(call, Expr::Call(ref n, ref a) if &**n == "plan.kindOf" && a.len() == 1));
     }
 
     #[test]
@@ -379,6 +380,6 @@ mod tests {
         assert!(parse_expr(&deep).unwrap_err().message.contains("nested"));
         assert!(parse_expr(&"!".repeat(10_000)).is_err());
         assert!(parse_location("a + 1").is_err());
-        assert_eq!(parse_location("a.b").unwrap().fields, vec!["b".to_string()]);
+        assert_eq!(&*parse_location("a.b").unwrap().fields, &[Sym::from("b")]);
     }
 }

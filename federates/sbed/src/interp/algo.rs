@@ -95,7 +95,7 @@ impl Interpreter {
         }
         let Some(state) = chart.state(s) else { return };
         for d in &state.data {
-            if self.preset.contains(&d.id) {
+            if self.preset.contains(&*d.id) {
                 continue;
             }
             let value = match &d.init {
@@ -237,7 +237,7 @@ impl Interpreter {
         self.config
             .iter()
             .filter(|&&s| self.is_atomic(s))
-            .filter_map(|&s| self.chart.state(s).map(|n| n.id.clone()))
+            .filter_map(|&s| self.chart.state(s).map(|n| n.id.to_string()))
             .collect()
     }
 
@@ -250,14 +250,14 @@ impl Interpreter {
         entered: &BTreeSet<usize>,
     ) {
         let Some(tx) = chart.transitions.get(t) else { return };
-        let name = |s: &usize| chart.state(*s).map(|n| n.id.clone()).unwrap_or_default();
+        let name = |s: &usize| chart.state(*s).map(|n| n.id.to_string()).unwrap_or_default();
         self.log.push(TransitionRecord {
             time: self.now,
             event: if tx.is_default && tx.source == 0 { None } else { self.current_event.clone() },
             source: name(&tx.source),
             from: before.to_vec(),
             targets: tx.targets.iter().map(name).collect(),
-            guard: tx.cond.as_ref().map(|c| c.text.clone()),
+            guard: tx.cond.as_ref().map(|c| c.text.to_string()),
             guard_value: tx.cond.as_ref().map(|_| true),
             exited: exited.iter().rev().map(name).collect(),
             entered: entered.iter().map(name).collect(),
@@ -416,7 +416,7 @@ impl Interpreter {
                 self.running = false;
                 continue;
             }
-            let parent_id = chart.state(parent).map(|p| p.id.clone()).unwrap_or_default();
+            let parent_id = chart.state(parent).map(|p| p.id.clone()).unwrap_or_else(|| "".into());
             self.push_done(parent_id, data);
             if let Some(grand) = self.parent(parent)
                 && self.kind(grand) == StateKind::Parallel
@@ -426,13 +426,13 @@ impl Interpreter {
                     .filter(|&&c| !matches!(self.kind(c), StateKind::History { .. }))
                     .all(|&c| self.in_final(c))
             {
-                let grand_id = chart.state(grand).map(|g| g.id.clone()).unwrap_or_default();
+                let grand_id = chart.state(grand).map(|g| g.id.clone()).unwrap_or_else(|| "".into());
                 self.push_done(grand_id, Value::Undefined);
             }
         }
     }
 
-    fn push_done(&mut self, id: String, data: Value) {
+    fn push_done(&mut self, id: crate::model::Sym, data: Value) {
         self.internal.push_back(QueuedEvent::new(format!("done.state.{id}"), data, "platform"));
     }
 

@@ -22,7 +22,7 @@ impl Interpreter {
             let at = |m: String| format!("{}:{}:{}: {m}", origin.origin, item.pos.line, item.pos.col);
             let result = match &item.kind {
                 ExecKind::Raise(name) => {
-                    self.internal.push_back(QueuedEvent::new(name.clone(), Value::Undefined, "internal"));
+                    self.internal.push_back(QueuedEvent::new(name.to_string(), Value::Undefined, "internal"));
                     Ok(())
                 }
                 ExecKind::Send(spec) => self.exec_send(spec),
@@ -34,7 +34,9 @@ impl Interpreter {
                         Some(e) => self.eval(e).map(|v| v.to_string()),
                         None => Ok(String::new()),
                     };
-                    message.map(|message| self.outputs.push(Output::Log { label: label.clone(), message }))
+                    message.map(|message| {
+                        self.outputs.push(Output::Log { label: label.as_deref().map(str::to_owned), message })
+                    })
                 }
                 ExecKind::If(branches) => {
                     let mut chosen = None;
@@ -84,7 +86,7 @@ impl Interpreter {
     }
 
     fn declare(&mut self, var: &Location, value: Value) -> Result<(), String> {
-        if SYSTEM_VARS.contains(&var.var.name.as_str()) {
+        if SYSTEM_VARS.contains(&&*var.var.name) {
             return Err(format!("`{}` is a read-only system variable", var.var.name));
         }
         self.vars.insert(&var.var.name, value);
@@ -93,7 +95,7 @@ impl Interpreter {
 
     fn attr_string(&self, attr: &Attr) -> Result<String, String> {
         match attr {
-            Attr::Static(s) => Ok(s.clone()),
+            Attr::Static(s) => Ok(s.to_string()),
             Attr::Expr(e) => self.eval(e).map(|v| v.to_string()),
         }
     }
@@ -101,7 +103,7 @@ impl Interpreter {
     /// Writes `value` at `location`; the variable must be declared (spec: assigning to an
     /// undeclared location is an error) and system variables are read-only.
     pub(super) fn assign(&mut self, location: &Location, value: Value) -> Result<(), String> {
-        if SYSTEM_VARS.contains(&location.var.name.as_str()) {
+        if SYSTEM_VARS.contains(&&*location.var.name) {
             return Err(format!("`{}` is a read-only system variable", location.var.name));
         }
         let Some(mut slot) = self.vars.get_mut(&location.var) else {
@@ -114,7 +116,7 @@ impl Interpreter {
             let Value::Object(map) = slot else {
                 return Err(format!("cannot set field `{field}` of a {}", slot.type_name()));
             };
-            slot = map.entry(field.clone()).or_insert(Value::Undefined);
+            slot = map.entry(field.to_string()).or_insert(Value::Undefined);
         }
         *slot = value;
         Ok(())
@@ -139,7 +141,7 @@ impl Interpreter {
         };
         let data = self.send_data(spec)?;
         self.send_seq += 1;
-        let sendid = spec.id.clone().unwrap_or_else(|| format!("send.{}", self.send_seq));
+        let sendid = spec.id.as_deref().map_or_else(|| format!("send.{}", self.send_seq), str::to_owned);
         if let Some(loc) = &spec.idlocation {
             self.assign(loc, Value::String(sendid.clone()))?;
         }
@@ -163,7 +165,11 @@ impl Interpreter {
         // `_event.sendid` carries only an id the author gave; generated ids stay internal.
         // `_event.origin`: where a reply to an event from a session goes.
         let origin = (!matches!(dest, Dest::Internal)).then(|| format!("#_scxml_{}", self.session_id));
-        let event = QueuedEvent { sendid: spec.id.clone(), origin, ..QueuedEvent::new(name, data, kind) };
+        let event = QueuedEvent {
+            sendid: spec.id.as_deref().map(str::to_owned),
+            origin,
+            ..QueuedEvent::new(name, data, kind)
+        };
         if delay == Time::ZERO {
             self.deliver(event, dest, &sendid);
         } else {
@@ -202,7 +208,7 @@ impl Interpreter {
             map.insert(loc.to_string(), self.eval(&expr)?);
         }
         for (name, expr) in &payload.params {
-            map.insert(name.clone(), self.eval(expr)?);
+            map.insert(name.to_string(), self.eval(expr)?);
         }
         Ok(if map.is_empty() { Value::Undefined } else { Value::Object(map) })
     }

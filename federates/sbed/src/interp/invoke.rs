@@ -40,9 +40,9 @@ impl Interpreter {
         let at = format!("{}:{}:{}", chart.origin, spec.pos.line, spec.pos.col);
         self.invoke_seq += 1;
         let invokeid = match &spec.id {
-            Some(id) => id.clone(),
+            Some(id) => id.to_string(),
             None => {
-                let state_id = chart.state(state).map_or("", |n| n.id.as_str());
+                let state_id = chart.state(state).map_or("", |n| &*n.id);
                 format!("{state_id}.{}", self.invoke_seq)
             }
         };

@@ -333,7 +333,7 @@ impl Interpreter {
     /// Ids of the active states in document order (compound and parallel ancestors included).
     /// After the chart halts this is the configuration it halted in.
     pub fn configuration(&self) -> Vec<String> {
-        self.config.iter().filter_map(|&s| self.chart.state(s)).map(|s| s.id.clone()).collect()
+        self.config.iter().filter_map(|&s| self.chart.state(s)).map(|s| s.id.to_string()).collect()
     }
 
     /// True if state `id` is active.

@@ -1,26 +1,28 @@
 //! Element tree → validated [`Chart`]: states, transitions, datamodel, and the consistency
 //! checks that must fail at load rather than in flight.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 use super::xml::Element;
 use crate::Value;
 use crate::datamodel::SYSTEM_VARS;
 use crate::error::{LoadError, Problem};
-use crate::expr::{Expr, Location, in_literals, parse_expr, parse_location, vars_mut};
-use crate::model::{Chart, Guard, Pos, StateKind, StateNode, Transition};
+use crate::expr::{Expr, Location, in_literals, parse_expr, parse_location, syms_mut, vars_mut};
+use crate::model::{Chart, Guard, Pos, StateKind, StateNode, Sym, Transition};
 
 pub(super) struct Builder<'a> {
     pub(super) origin: &'a str,
     pub(super) states: Vec<StateNode>,
     pub(super) transitions: Vec<Transition>,
-    pub(super) ids: HashMap<String, usize>,
+    pub(super) ids: HashMap<Sym, usize>,
     /// Target ids of each transition, resolved once every state is known.
     pub(super) pending: Vec<(usize, Vec<String>, Pos, &'static str)>,
     /// Literal `In('id')` arguments, checked once every state is known.
     pub(super) in_refs: Vec<(String, Pos)>,
     /// The slot of every variable name seen so far.
-    pub(super) slots: HashMap<String, u32>,
+    pub(super) slots: HashMap<Sym, u32>,
+    /// Every other name and label seen so far, each stored once (see [`Sym`]).
+    pub(super) syms: HashSet<Sym>,
     /// How many `<invoke>`s deep this chart sits below the first one loaded.
     pub(super) depth: usize,
 }
@@ -37,7 +39,8 @@ pub(super) fn build(root: &mut Element, origin: &str, depth: usize) -> Result<Ch
         ids: HashMap::new(),
         pending: Vec::new(),
         in_refs: Vec::new(),
-        slots: SYSTEM_VARS.iter().zip(0..).map(|(n, i)| ((*n).to_owned(), i)).collect(),
+        slots: SYSTEM_VARS.iter().zip(0..).map(|(n, i)| (Sym::from(*n), i)).collect(),
+        syms: HashSet::new(),
         depth,
     };
     if root.name != "scxml" {
@@ -74,6 +77,8 @@ pub(super) fn build(root: &mut Element, origin: &str, depth: usize) -> Result<Ch
         s.onexit.shrink_to_fit();
         s.data.shrink_to_fit();
     }
+    // Sized for one synthesised initial transition per state; most states have none.
+    b.transitions.shrink_to_fit();
     Ok(Chart {
         origin: origin.to_owned(),
         name,
@@ -113,8 +118,8 @@ impl Builder<'_> {
     pub(super) fn err(&self, pos: Pos, problem: Problem) -> LoadError {
         LoadError::Invalid {
             file: self.origin.to_owned(),
-            line: pos.line,
-            col: pos.col,
+            line: pos.line as usize,
+            col: pos.col as usize,
             problem: Box::new(problem),
         }
     }
@@ -138,22 +143,34 @@ impl Builder<'_> {
             )
         })?;
         let mut expr = expr;
-        vars_mut(&mut expr, &mut |v| v.slot = self.slot(&v.name));
+        vars_mut(&mut expr, &mut |v| (v.name, v.slot) = self.slot(&v.name));
+        syms_mut(&mut expr, &mut |s| *s = self.sym(s));
         let mut found = Vec::new();
         in_literals(&expr, &mut |id| found.push(id.to_owned()));
         self.in_refs.extend(found.into_iter().map(|id| (id, el.pos)));
         Ok(expr)
     }
 
-    /// The slot of a variable name, given out on first sight.
-    pub(super) fn slot(&mut self, name: &str) -> u32 {
-        if let Some(&s) = self.slots.get(name) {
-            return s;
+    /// The slot of a variable name, given out on first sight, with the name's one copy.
+    pub(super) fn slot(&mut self, name: &str) -> (Sym, u32) {
+        if let Some((n, &s)) = self.slots.get_key_value(name) {
+            return (n.clone(), s);
         }
+        let name = Sym::from(name);
         let s = u32::try_from(self.slots.len()).unwrap_or(crate::datamodel::UNRESOLVED);
         if s != crate::datamodel::UNRESOLVED {
-            self.slots.insert(name.to_owned(), s);
+            self.slots.insert(name.clone(), s);
         }
+        (name, s)
+    }
+
+    /// The chart's one copy of `text`.
+    pub(super) fn sym(&mut self, text: &str) -> Sym {
+        if let Some(s) = self.syms.get(text) {
+            return s.clone();
+        }
+        let s = Sym::from(text);
+        self.syms.insert(s.clone());
         s
     }
 
@@ -169,7 +186,10 @@ impl Builder<'_> {
                 },
             )
         })?;
-        loc.var.slot = self.slot(&loc.var.name);
+        (loc.var.name, loc.var.slot) = self.slot(&loc.var.name);
+        for f in loc.fields.iter_mut() {
+            *f = self.sym(f);
+        }
         Ok(loc)
     }
 
@@ -182,12 +202,12 @@ impl Builder<'_> {
         }
     }
 
-    fn register_id(&mut self, id: &str, index: usize, pos: Pos) -> Result<(), LoadError> {
+    fn register_id(&mut self, id: &Sym, index: usize, pos: Pos) -> Result<(), LoadError> {
         if let Some(&first) = self.ids.get(id) {
-            let first_line = self.states.get(first).map_or(0, |s| s.pos.line);
-            return Err(self.err(pos, Problem::DuplicateId { id: id.into(), first_line }));
+            let first_line = self.states.get(first).map_or(0, |s| s.pos.line as usize);
+            return Err(self.err(pos, Problem::DuplicateId { id: id.to_string(), first_line }));
         }
-        self.ids.insert(id.to_owned(), index);
+        self.ids.insert(id.clone(), index);
         Ok(())
     }
 
@@ -223,6 +243,7 @@ impl Builder<'_> {
             }
             _ => format!("_{}_{}", el.name, index),
         };
+        let id = Sym::from(id);
         if kind != StateKind::Root {
             self.register_id(&id, index, el.pos)?;
         }
@@ -407,7 +428,7 @@ impl Builder<'_> {
                         ));
                     };
                     let first_id = self.node(first).id.clone();
-                    let tx = self.synthetic_transition(index, vec![first_id], el.pos, "initial");
+                    let tx = self.synthetic_transition(index, vec![first_id.to_string()], el.pos, "initial");
                     self.node_mut(index).initial = Some(tx);
                 }
             }
@@ -484,7 +505,7 @@ impl Builder<'_> {
     }
 
     fn transition(&mut self, el: &Element, source: usize, is_default: bool) -> Result<usize, LoadError> {
-        let event_text = el.attr("event").map(str::to_owned);
+        let event_text = el.attr("event").map(|e| self.sym(e));
         let mut events = Vec::new();
         for d in event_text.as_deref().unwrap_or("").split_whitespace() {
             let d = d.strip_suffix(".*").unwrap_or(d);
@@ -492,7 +513,12 @@ impl Builder<'_> {
             if d.is_empty() || d.split('.').any(str::is_empty) {
                 return Err(self.err(el.pos, bad_attr("transition", "event", d, "not an event descriptor")));
             }
-            events.push(d.to_owned());
+            // Usually the whole attribute: then the descriptor shares its text.
+            events.push(if *d == *event_text.as_deref().unwrap_or("") {
+                event_text.clone().unwrap_or_else(|| self.sym(d))
+            } else {
+                self.sym(d)
+            });
         }
         if event_text.is_some() && events.is_empty() {
             return Err(self.err(
@@ -506,7 +532,7 @@ impl Builder<'_> {
             ));
         }
         let cond = match el.attr("cond") {
-            Some(text) => Some(Box::new(Guard { text: text.to_owned(), expr: self.expr(el, "cond", text)? })),
+            Some(text) => Some(Box::new(Guard { text: text.into(), expr: self.expr(el, "cond", text)? })),
             None => None,
         };
         let internal = match el.attr("type") {

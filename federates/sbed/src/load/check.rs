@@ -67,7 +67,7 @@ impl Builder<'_> {
         for (tx, ids, pos, attr) in pending {
             let mut targets = Vec::new();
             for id in &ids {
-                let Some(&s) = self.ids.get(id) else {
+                let Some(&s) = self.ids.get(id.as_str()) else {
                     return Err(self.err(pos, Problem::UnknownState { attr: attr.into(), id: id.clone() }));
                 };
                 targets.push(s);
@@ -87,7 +87,7 @@ impl Builder<'_> {
             }
         }
         for (id, pos) in std::mem::take(&mut self.in_refs) {
-            if !self.ids.contains_key(&id) {
+            if !self.ids.contains_key(id.as_str()) {
                 return Err(self.err(pos, Problem::UnknownState { attr: "In()".into(), id }));
             }
         }

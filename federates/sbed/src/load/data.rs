@@ -19,7 +19,8 @@ impl Builder<'_> {
                     Problem::UnexpectedChild { child: d.name.to_string(), parent: "datamodel".into() },
                 ));
             }
-            let id = self.required(d, "id")?.to_owned();
+            let id = self.required(d, "id")?;
+            let id = self.sym(id);
             let body = d.text.trim();
             let init = match (d.attr("expr"), d.attr("src"), body.is_empty()) {
                 (Some(text), None, true) => DataInit::Expr(self.expr(d, "expr", text)?),

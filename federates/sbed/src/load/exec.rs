@@ -21,14 +21,17 @@ impl Builder<'_> {
 
     fn exec(&mut self, el: &Element, parent: &str) -> Result<Exec, LoadError> {
         let kind = match el.name.as_ref() {
-            "raise" => ExecKind::Raise(self.required(el, "event")?.to_owned()),
+            "raise" => ExecKind::Raise({
+                let event = self.required(el, "event")?;
+                self.sym(event)
+            }),
             "send" => ExecKind::Send(Box::new(self.send(el)?)),
             "cancel" => match self.either(el, "sendid", "sendidexpr")? {
                 Some(a) => ExecKind::Cancel(a),
                 None => return Err(self.err(el.pos, missing(el, "sendid"))),
             },
             "log" => ExecKind::Log {
-                label: el.attr("label").map(str::to_owned),
+                label: el.attr("label").map(|l| self.sym(l)),
                 expr: el.attr("expr").map(|t| self.expr(el, "expr", t)).transpose()?,
             },
             "assign" => {
@@ -122,7 +125,12 @@ impl Builder<'_> {
             Some(Attr::Static(text)) => Some(Delay::Static(parse_delay(&text).map_err(|why| {
                 self.err(
                     el.pos,
-                    Problem::BadAttr { element: "send".into(), attr: "delay".into(), value: text, why },
+                    Problem::BadAttr {
+                        element: "send".into(),
+                        attr: "delay".into(),
+                        value: text.to_string(),
+                        why,
+                    },
                 )
             })?)),
         }
@@ -132,7 +140,15 @@ impl Builder<'_> {
             return Err(self.err(el.pos, missing(el, "event")));
         }
         let kind = kind.map(Box::new);
-        Ok(SendSpec { event, target, kind, id: el.attr("id").map(str::to_owned), idlocation, delay, payload })
+        Ok(SendSpec {
+            event,
+            target,
+            kind,
+            id: el.attr("id").map(|i| self.sym(i)),
+            idlocation,
+            delay,
+            payload,
+        })
     }
 
     /// `<foreach item>` / `index`: a plain variable name (declared on first use if need be).
@@ -157,7 +173,8 @@ impl Builder<'_> {
         for child in &el.children {
             match child.name.as_ref() {
                 "param" => {
-                    let name = self.required(child, "name")?.to_owned();
+                    let name = self.required(child, "name")?;
+                    let name = self.sym(name);
                     let expr = match (child.attr("expr"), child.attr("location")) {
                         (Some(t), None) => self.expr(child, "expr", t)?,
                         (None, Some(t)) => self.expr(child, "location", t)?,
@@ -208,7 +225,7 @@ impl Builder<'_> {
     fn either(&mut self, el: &Element, name: &str, expr_name: &str) -> Result<Option<Attr>, LoadError> {
         match (el.attr(name), el.attr(expr_name)) {
             (Some(_), Some(_)) => Err(self.err(el.pos, exclusive(&el.name, name, expr_name))),
-            (Some(v), None) => Ok(Some(Attr::Static(v.to_owned()))),
+            (Some(v), None) => Ok(Some(Attr::Static(self.sym(v)))),
             (None, Some(t)) => Ok(Some(Attr::Expr(self.expr(el, expr_name, t)?))),
             (None, None) => Ok(None),
         }

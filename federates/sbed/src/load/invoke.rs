@@ -107,7 +107,7 @@ impl Builder<'_> {
         }
         Ok(Invoke {
             source,
-            id: el.attr("id").map(str::to_owned),
+            id: el.attr("id").map(|i| self.sym(i)),
             idlocation,
             autoforward,
             payload,

@@ -34,8 +34,8 @@ pub fn load_str(text: &str, origin: &str) -> Result<Chart, LoadError> {
 fn load_nested(text: &str, origin: &str, depth: usize) -> Result<Chart, LoadError> {
     let mut root = xml::parse(text).map_err(|(pos, problem)| LoadError::Invalid {
         file: origin.to_owned(),
-        line: pos.line,
-        col: pos.col,
+        line: pos.line as usize,
+        col: pos.col as usize,
         problem: Box::new(problem),
     })?;
     build::build(&mut root, origin, depth)

@@ -44,7 +44,9 @@ impl LineIndex {
         let line = self.starts.partition_point(|&s| s <= offset);
         let start = self.starts.get(line.saturating_sub(1)).copied().unwrap_or(0);
         let col = text.get(start..offset.min(text.len())).map_or(1, |s| s.chars().count() + 1);
-        Pos { line: line.max(1), col }
+        // Saturating: positions past u32 only ever feed error messages.
+        let narrow = |n: usize| u32::try_from(n).unwrap_or(u32::MAX);
+        Pos { line: narrow(line.max(1)), col: narrow(col) }
     }
 }
 
