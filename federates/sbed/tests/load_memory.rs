@@ -1,8 +1,11 @@
 //! Loading a big chart stays within a bounded multiple of its size (issue 14: a 38 MB chart took
 //! 1.1 GB of memory, 29x). This dense chart (every state with guards, assigns, a log, a send
-//! with params) took 22.6x before the element tree borrowed from the text and was freed while
-//! building; it takes about 8.7x now. The issue's target is 5x: the model itself (about 70 small
-//! allocations per state of this chart) has to shrink for that, so the bound here is 10x. Measured as the process's peak resident set (Linux `VmHWM`, reset through
+//! with params) is the worst case: it took 22.6x before the element tree borrowed from the text
+//! and was freed while building, 8.5x before names were interned, and about 6.8x now, so the
+//! bound here is 8x. A chart in the style users write has the issue's bound, 5x
+//! (`load_memory_mission.rs`). Below 5x for this one needs a flatter expression model and an
+//! element tree built one top-level state at a time. Measured as the process's peak resident
+//! set (Linux `VmHWM`, reset through
 //! `/proc/self/clear_refs` just before the load) above what was resident before it; this file
 //! holds one test so nothing else runs in the process meanwhile.
 #![allow(clippy::unwrap_used)]
@@ -47,7 +50,7 @@ fn big_chart(states: usize) -> String {
 }
 
 #[test]
-fn loading_a_dense_big_chart_peaks_under_ten_times_its_size() {
+fn loading_a_dense_big_chart_peaks_under_eight_times_its_size() {
     let text = big_chart(12_000);
     assert!(text.len() > 5_000_000, "{} bytes", text.len());
     // Writing 5 resets the peak to the current resident set (Linux 4.0 and later).
@@ -65,5 +68,5 @@ fn loading_a_dense_big_chart_peaks_under_ten_times_its_size() {
         kept as f64 / 1e6,
         kept as f64 / text.len() as f64
     );
-    assert!(ratio < 10.0, "loading peaked at {ratio:.2}x the chart's size");
+    assert!(ratio < 8.0, "loading peaked at {ratio:.2}x the chart's size");
 }
