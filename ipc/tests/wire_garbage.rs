@@ -8,24 +8,7 @@ use cb3a_ipc::protocol::builtin_format;
 use cb3a_ipc::wire::{ClassId, Frame, FrameDecoder, HEADER_LEN, Header, NO_REF, class, encode_parts};
 use cb3a_ipc::{ByteOrder, ProtocolError, Value, WireError, marshal};
 
-/// SplitMix64: a seeded generator, so every run feeds the same garbage.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-    fn bytes(&mut self, n: usize) -> Vec<u8> {
-        (0..n).map(|_| self.next() as u8).collect()
-    }
-}
+use cb3a_test_support::Rng;
 
 // Builtin message ids of CMU IPC 3.9.1 (protocol.rs BUILTINS).
 const REGISTER_HANDLER: i32 = 166;
@@ -88,7 +71,7 @@ fn drain(rng: &mut Rng, d: &mut FrameDecoder, bytes: &[u8]) -> (Vec<Frame>, Opti
 
 #[test]
 fn random_streams_decode_or_fail_typed_never_panic() {
-    let mut rng = Rng(0x1bc);
+    let mut rng = Rng::new(0x1bc);
     let mut errors = 0;
     for _ in 0..3000 {
         let len = rng.below(400);
@@ -202,7 +185,7 @@ fn central_fed_garbage_closes_the_culprits_and_keeps_delivering() {
     feed(&mut core, sub, &ack(before[0].header.msg_ref));
     let session = [register("GARBAGE"), subscribe(9, "GARBAGE"), publish(m_id + 1, 3)].concat();
 
-    let mut rng = Rng(42);
+    let mut rng = Rng::new(42);
     let mut refused = 0;
     for round in 0..400 {
         let (bad, _) = core.open();
@@ -214,7 +197,7 @@ fn central_fed_garbage_closes_the_culprits_and_keeps_delivering() {
             let mut b = session.clone();
             for _ in 0..1 + rng.below(3) {
                 let at = rng.below(b.len());
-                b[at] = rng.next() as u8;
+                b[at] = rng.next_u64() as u8;
             }
             b
         };

@@ -11,24 +11,7 @@ use cb3a_rti::wire::{FrameError, FrameReader, PROTOCOL_VERSION, encode_frame, pb
 use cb3a_rti::*;
 use prost::Message;
 
-/// SplitMix64: a seeded generator, so every run feeds the same garbage.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-    fn bytes(&mut self, n: usize) -> Vec<u8> {
-        (0..n).map(|_| self.next() as u8).collect()
-    }
-}
+use cb3a_test_support::Rng;
 
 /// Feeds `bytes` in random chunks and decodes until the reader needs more or fails; every
 /// decoded body also goes through the server's request conversion. Returns the outcome.
@@ -92,7 +75,7 @@ fn sample_frames() -> Vec<pb::ClientFrame> {
 
 #[test]
 fn random_streams_decode_or_fail_typed_never_panic() {
-    let mut rng = Rng(0x5eed);
+    let mut rng = Rng::new(0x5eed);
     let mut failures = 0;
     for _ in 0..3000 {
         let len = rng.below(300);
@@ -110,14 +93,14 @@ fn mutated_valid_streams_never_panic() {
     for f in sample_frames() {
         encode_frame(&f, &mut valid);
     }
-    let mut rng = Rng(7);
+    let mut rng = Rng::new(7);
     for _ in 0..3000 {
         let mut bytes = valid.clone();
         for _ in 0..1 + rng.below(4) {
             let at = rng.below(bytes.len());
             match rng.below(3) {
                 0 => bytes[at] ^= 1 << rng.below(8),
-                1 => bytes[at] = rng.next() as u8,
+                1 => bytes[at] = rng.next_u64() as u8,
                 _ => {
                     bytes.remove(at);
                 }
@@ -167,7 +150,7 @@ fn oversized_and_overlong_prefixes_are_typed_errors() {
 
 #[test]
 fn random_frame_bodies_convert_to_requests_or_name_the_problem() {
-    let mut rng = Rng(99);
+    let mut rng = Rng::new(99);
     for _ in 0..5000 {
         let len = rng.below(80);
         let bytes = rng.bytes(len);
@@ -207,7 +190,7 @@ fn a_server_fed_garbage_keeps_serving_a_good_federate() {
     let mut good = RtiAmbassador::connect(&server.endpoint()).unwrap();
     good.join_federation_execution("good", "test", "garbage").unwrap();
     let addr = server.local_addr();
-    let mut rng = Rng(2026);
+    let mut rng = Rng::new(2026);
     for round in 0..20 {
         let mut s = TcpStream::connect(addr).unwrap();
         if round % 2 == 1 {
