@@ -16,6 +16,7 @@ use crate::scenario::{Middleware, Scenario};
 use crate::wrapper::{
     Declaration, EndReason, FederationInfo, IpcWrapper, RtiWrapper, Tick, Wrapper, WrapperError,
 };
+use cb3a_rti::Endpoint;
 
 /// The UAVSim FOM, built into the binary so a run needs no file but the scenario.
 pub const UAVSIM_FOM: &str = include_str!("../../federations/uavsim/UAVSim.xml");
@@ -195,9 +196,27 @@ fn federation_name(scenario: &Scenario) -> String {
 
 /// The wrapper the scenario names for a component.
 pub fn wrapper_for(scenario: &Scenario, component: &str) -> Box<dyn Wrapper> {
-    match scenario.middleware_of(component) {
-        Middleware::Rti => Box::new(RtiWrapper::new(scenario.run.rti.clone())),
-        Middleware::Ipc => Box::new(IpcWrapper::new(scenario.run.ipc.clone())),
+    wrapper_on(scenario, component, None)
+}
+
+/// The wrapper the scenario names for a component; RTI members join through `rti` if given.
+fn wrapper_on(scenario: &Scenario, component: &str, rti: Option<&Endpoint>) -> Box<dyn Wrapper> {
+    match (scenario.middleware_of(component), rti) {
+        (Middleware::Rti, Some(rti)) => Box::new(RtiWrapper::on(rti.clone())),
+        (Middleware::Rti, None) => Box::new(RtiWrapper::new(scenario.run.rti.clone())),
+        (Middleware::Ipc, _) => Box::new(IpcWrapper::new(scenario.run.ipc.clone())),
+    }
+}
+
+/// The RTI of a run with every member in this process: a fresh in-process RTI of its own
+/// when the scenario names `inproc`, so parallel runs share no lock (the process-wide one
+/// would serialise a batch), or none to connect as the scenario says.
+fn own_rti(scenario: &Scenario, local: Option<&str>) -> Option<Endpoint> {
+    match scenario.run.rti.parse::<Endpoint>() {
+        Ok(Endpoint::InProcess(_)) if local.is_none() => {
+            Some(Endpoint::in_process(&cb3a_rti::InProcessRti::new()))
+        }
+        _ => None,
     }
 }
 
@@ -254,11 +273,12 @@ fn run_with(
         separate_processes: local.is_some(),
     };
     let mut members = Vec::with_capacity(components.len());
+    let rti = own_rti(scenario, local);
     for (component, decl) in components.into_iter().zip(&declarations) {
         if local.is_some_and(|l| l != decl.component) {
             continue;
         }
-        let mut wrapper = wrapper_for(scenario, component.name());
+        let mut wrapper = wrapper_on(scenario, component.name(), rti.as_ref());
         wrapper.connect(decl, &federation)?;
         members.push(Member { component, wrapper, inbox: Vec::new(), outbox: Vec::new(), ready: false });
     }

@@ -10,6 +10,7 @@
 use std::collections::BTreeMap;
 use std::time::Duration;
 
+use cb3a_rti::Endpoint;
 use cb3a_rti::{
     AttributeHandle, Callback, FomModule, InteractionClassHandle, LogicalTime, LogicalTimeInterval,
     ObjectClassHandle, ObjectInstanceHandle, ParameterHandle, ResignAction, RtiAmbassador, RtiError,
@@ -80,13 +81,21 @@ const MEMBERSHIP_CHECK_PERIOD: u64 = 64;
 #[derive(Debug)]
 pub struct RtiWrapper {
     endpoint: String,
+    /// Set when the runner hands every member one RTI of its own (see [`RtiWrapper::on`]).
+    rti: Option<Endpoint>,
     name: String,
     joined: Option<Joined>,
 }
 
 impl RtiWrapper {
     pub fn new(endpoint: impl Into<String>) -> Self {
-        RtiWrapper { endpoint: endpoint.into(), name: String::new(), joined: None }
+        RtiWrapper { endpoint: endpoint.into(), rti: None, name: String::new(), joined: None }
+    }
+
+    /// A wrapper joining through `rti`: the runner gives each one-process run its own
+    /// in-process RTI, so runs in parallel (a batch) never wait on each other's lock.
+    pub fn on(rti: Endpoint) -> Self {
+        RtiWrapper { endpoint: rti.to_string(), rti: Some(rti), name: String::new(), joined: None }
     }
 
     fn err(&self, source: RtiError) -> WrapperError {
@@ -145,7 +154,11 @@ impl Wrapper for RtiWrapper {
 
     fn connect(&mut self, me: &Declaration, federation: &FederationInfo) -> Result<(), WrapperError> {
         self.name = me.component.clone();
-        let mut amb = RtiAmbassador::connect_str(&self.endpoint).map_err(|e| self.err(e))?;
+        let amb = match &self.rti {
+            Some(rti) => RtiAmbassador::connect(rti),
+            None => RtiAmbassador::connect_str(&self.endpoint),
+        };
+        let mut amb = amb.map_err(|e| self.err(e))?;
         let fom = FomModule::new(federation.fom_name.clone(), federation.fom_xml.clone());
         match amb.create_federation_execution(&federation.name, &[fom]) {
             Ok(()) | Err(RtiError::FederationExecutionAlreadyExists { .. }) => {}
