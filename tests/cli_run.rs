@@ -105,3 +105,45 @@ fn live_operator_commands_are_echoed_and_fail_needs_a_reason() {
     assert_eq!(o.status.code(), Some(6), "{out}{err}");
     assert!(out.contains("sensor broken"), "{out}");
 }
+
+/// `cb3a run` under a pseudo-terminal (util-linux `script`), as a user at a terminal sees it.
+fn run_on_a_terminal(args: &str) -> (Option<i32>, String) {
+    let have_script = Command::new("script").arg("--version").output().is_ok_and(|o| o.status.success());
+    assert!(have_script, "`script` (util-linux) is needed to give cb3a a terminal");
+    let out = Command::new("script").args(["-qec", &format!("{BIN} {args}"), "/dev/null"]).output().unwrap();
+    (out.status.code(), text(&out))
+}
+
+#[test]
+fn realtime_paces_the_run_to_the_wall_clock() {
+    let path = scenario("mission.toml");
+    let started = std::time::Instant::now();
+    let o = cb3a(&["run", path.to_str().unwrap(), "--realtime", "40", "--max-time", "20"]);
+    let wall = started.elapsed().as_secs_f64();
+    assert_eq!(o.status.code(), Some(3), "{}", text(&o));
+    // 20 simulated seconds at 40x real time can never take less than half a second of wall
+    // time (unpaced, the same run takes a few tens of milliseconds); a slow machine only
+    // makes it longer.
+    assert!(wall >= 0.5, "20 s at 40x real time took {wall:.3} s");
+    let refused = cb3a(&["run", path.to_str().unwrap(), "--realtime", "0"]);
+    assert!(!refused.status.success());
+    assert!(text(&refused).contains("--realtime 0: must be a positive factor"), "{}", text(&refused));
+}
+
+#[test]
+fn the_progress_bar_is_drawn_on_a_terminal_and_never_into_a_pipe() {
+    let path = scenario("mission.toml");
+    let args = format!("run {} --max-time 30 --realtime 30", path.display());
+    let (code, shown) = run_on_a_terminal(&args);
+    assert_eq!(code, Some(3), "{shown}");
+    // The bar's own text: simulated seconds against the limit and the real-time factor.
+    assert!(shown.contains("/30 s simulated"), "no progress bar on a terminal:\n{shown}");
+    assert!(shown.contains("x real time)"), "no real-time factor on the bar:\n{shown}");
+    let piped = cb3a(&["run", path.to_str().unwrap(), "--max-time", "30", "--realtime", "30"]);
+    assert_eq!(piped.status.code(), Some(3));
+    let piped = text(&piped);
+    assert!(
+        !piped.contains("/30 s simulated") && !piped.contains("x real time)"),
+        "a bar in a pipe:\n{piped}"
+    );
+}
