@@ -4,11 +4,13 @@
 //!   `$CB3A_SHARED`), failing instead of skipping under CI, and the count each suite prints;
 //! - [`Rng`]: the one seeded generator, so a failure reproduces from its seed;
 //! - [`garbage`]: the one garbage-input loop (seeded mutations of sample inputs, a time or
-//!   count budget, panics caught and kept as crash files) behind the plain fuzz runs.
+//!   count budget, panics caught and kept as crash files) behind the plain fuzz runs;
+//! - [`memory`]: the peak resident memory of a piece of work.
 #![forbid(unsafe_code)]
 
 pub mod fixtures;
 pub mod garbage;
+pub mod memory;
 mod rng;
 
 pub use rng::Rng;

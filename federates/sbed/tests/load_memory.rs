@@ -11,14 +11,7 @@
 #![allow(clippy::unwrap_used)]
 
 use cb3a_sbed::load_str;
-
-/// A `kB` field of `/proc/self/status`, in bytes.
-fn status_bytes(field: &str) -> Option<usize> {
-    let status = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = status.lines().find(|l| l.starts_with(field))?;
-    let kb: usize = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kb * 1024)
-}
+use cb3a_test_support::memory::peak_above;
 
 /// A chart of `states` states in the style of a hand-written mission chart: guards, assigns,
 /// logs, sends with params, raises.
@@ -53,12 +46,8 @@ fn big_chart(states: usize) -> String {
 fn loading_a_dense_big_chart_peaks_under_eight_times_its_size() {
     let text = big_chart(12_000);
     assert!(text.len() > 5_000_000, "{} bytes", text.len());
-    // Writing 5 resets the peak to the current resident set (Linux 4.0 and later).
-    std::fs::write("/proc/self/clear_refs", "5").unwrap();
-    let before = status_bytes("VmRSS:").unwrap();
-    let chart = load_str(&text, "big.scxml").unwrap();
-    let peak = status_bytes("VmHWM:").unwrap().saturating_sub(before);
-    let kept = status_bytes("VmRSS:").unwrap().saturating_sub(before);
+    let (chart, peak, kept) = peak_above(|| load_str(&text, "big.scxml")).unwrap();
+    let chart = chart.unwrap();
     assert_eq!(chart.state_ids().len(), 12_000);
     let ratio = peak as f64 / text.len() as f64;
     eprintln!(

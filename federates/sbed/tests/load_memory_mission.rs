@@ -9,13 +9,7 @@
 use std::collections::BTreeSet;
 
 use cb3a_sbed::load_str;
-
-fn status_bytes(field: &str) -> Option<usize> {
-    let status = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = status.lines().find(|l| l.starts_with(field))?;
-    let kb: usize = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kb * 1024)
-}
+use cb3a_test_support::memory::peak_above;
 
 /// `text` with every `id`, `target` and `initial` attribute naming one of `ids`, and every
 /// `In('id')`, given the suffix `_k`.
@@ -80,11 +74,8 @@ fn mission_style_chart(min_bytes: usize) -> (String, usize) {
 #[test]
 fn loading_a_38_mb_mission_style_chart_peaks_under_five_times_its_size() {
     let (text, copies) = mission_style_chart(38_000_000);
-    // Writing 5 resets the peak to the current resident set (Linux 4.0 and later).
-    std::fs::write("/proc/self/clear_refs", "5").unwrap();
-    let before = status_bytes("VmRSS:").unwrap();
-    let chart = load_str(&text, "mission-x.scxml").unwrap();
-    let peak = status_bytes("VmHWM:").unwrap().saturating_sub(before);
+    let (chart, peak, _) = peak_above(|| load_str(&text, "mission-x.scxml")).unwrap();
+    let chart = chart.unwrap();
     let per_copy = chart.state_ids().len() / copies;
     assert_eq!(per_copy * copies, chart.state_ids().len(), "every copy loads all its states");
     assert!(per_copy >= 15, "{per_copy} states per copy of the mission chart");
