@@ -25,6 +25,8 @@ use crate::types::{
     ObjectInstanceHandle, ParameterHandle, ParameterValues, ResignAction, TimeQueryReturn,
 };
 
+mod ddm;
+
 #[derive(Debug)]
 enum Link {
     InProc(InProcLink),

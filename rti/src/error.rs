@@ -1,8 +1,8 @@
 //! The one error type of the RTI. Variant names are the IEEE 1516.1-2010 exception names.
 
 use crate::types::{
-    AttributeHandle, FederateHandle, InteractionClassHandle, LogicalTime, LogicalTimeInterval,
-    ObjectClassHandle, ObjectInstanceHandle, ParameterHandle,
+    AttributeHandle, DimensionHandle, FederateHandle, InteractionClassHandle, LogicalTime,
+    LogicalTimeInterval, ObjectClassHandle, ObjectInstanceHandle, ParameterHandle, RegionHandle,
 };
 
 /// Every failure a service can report, named as the HLA exception it stands for.
@@ -159,6 +159,27 @@ pub enum RtiError {
     /// Received bytes did not decode into the generated type (typed layer).
     #[error("CouldNotDecode: {class}: {message}")]
     CouldNotDecode { class: String, message: String },
+    /// The region handle names no region of this federation (never created or deleted).
+    #[error("InvalidRegion: region {region} does not exist")]
+    InvalidRegion { region: RegionHandle },
+    /// Another federate created the region; only its creator may use or change it.
+    #[error("RegionNotCreatedByThisFederate: region {region}")]
+    RegionNotCreatedByThisFederate { region: RegionHandle },
+    /// The region has a dimension the attribute or interaction class does not have.
+    #[error("InvalidRegionContext: region {region} has dimension {dimension}, not available here")]
+    InvalidRegionContext { region: RegionHandle, dimension: DimensionHandle },
+    /// The dimension handle is not in the FOM.
+    #[error("InvalidDimensionHandle: dimension {dimension} is not defined")]
+    InvalidDimensionHandle { dimension: DimensionHandle },
+    /// A range must satisfy lower < upper <= the dimension's upper bound.
+    #[error("InvalidRangeBound: [{lower}, {upper}) on dimension {dimension} (upper bound {bound})")]
+    InvalidRangeBound { dimension: DimensionHandle, lower: u64, upper: u64, bound: u64 },
+    /// The region was created without that dimension.
+    #[error("RegionDoesNotContainSpecifiedDimension: region {region} has no dimension {dimension}")]
+    RegionDoesNotContainSpecifiedDimension { region: RegionHandle, dimension: DimensionHandle },
+    /// Delete refused: the region is still used by a subscription or an update association.
+    #[error("RegionInUseForUpdateOrSubscription: region {region}")]
+    RegionInUseForUpdateOrSubscription { region: RegionHandle },
     /// Something inside the RTI (or its transport) failed; the text says what.
     #[error("RTIinternalError: {0}")]
     RTIinternalError(String),
@@ -218,6 +239,13 @@ impl RtiError {
             AlreadyConnected => "AlreadyConnected",
             InvalidFederateHandle { .. } => "InvalidFederateHandle",
             CouldNotDecode { .. } => "CouldNotDecode",
+            InvalidRegion { .. } => "InvalidRegion",
+            RegionNotCreatedByThisFederate { .. } => "RegionNotCreatedByThisFederate",
+            InvalidRegionContext { .. } => "InvalidRegionContext",
+            InvalidDimensionHandle { .. } => "InvalidDimensionHandle",
+            InvalidRangeBound { .. } => "InvalidRangeBound",
+            RegionDoesNotContainSpecifiedDimension { .. } => "RegionDoesNotContainSpecifiedDimension",
+            RegionInUseForUpdateOrSubscription { .. } => "RegionInUseForUpdateOrSubscription",
             RTIinternalError(_) => "RTIinternalError",
         }
     }

@@ -192,7 +192,9 @@ impl PipelineGuard {
             | R::QueryLits
             | R::QueryLogicalTime
             | R::QueryLookahead
-            | R::GetDeliveryLog { .. } => CallEffect::None,
+            | R::GetDeliveryLog { .. }
+            // Regions narrow who receives an update, never whether it is accepted.
+            | R::Ddm(_) => CallEffect::None,
             // Anything else (unpublishing, ownership, save/restore...) may revoke rights.
             #[allow(unreachable_patterns)]
             _ => CallEffect::Forget,

@@ -42,6 +42,14 @@ handle!(
     /// A registered object instance; unique within its federation, never reused.
     ObjectInstanceHandle(u64)
 );
+handle!(
+    /// A DDM dimension: index into the merged FOM's dimensions.
+    DimensionHandle(u32)
+);
+handle!(
+    /// A DDM region; unique within its federation, never reused.
+    RegionHandle(u64)
+);
 
 /// Logical time in integer microseconds (as 1516e `HLAinteger64Time`).
 ///
@@ -199,3 +207,26 @@ pub type ParameterValues = Vec<(ParameterHandle, Bytes)>;
 
 /// Answer of `query_galt` / `query_lits`: `None` when nothing constrains the federate.
 pub type TimeQueryReturn = Option<LogicalTime>;
+
+/// Attributes paired with the regions they are subscribed or updated in (1516e
+/// `AttributeSetRegionSetPairList`).
+pub type AttributeRegions = Vec<(Vec<AttributeHandle>, Vec<RegionHandle>)>;
+
+/// `[lower, upper)` on one DDM dimension, in the dimension's normalized units
+/// (`0 <= lower < upper <=` the dimension's upper bound).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct RangeBounds {
+    pub lower: u64,
+    pub upper: u64,
+}
+
+impl RangeBounds {
+    pub const fn new(lower: u64, upper: u64) -> RangeBounds {
+        RangeBounds { lower, upper }
+    }
+
+    /// Whether two half-open ranges share a point.
+    pub fn overlaps(self, other: RangeBounds) -> bool {
+        self.lower < other.upper && other.lower < self.upper
+    }
+}

@@ -229,3 +229,14 @@ fn names_and_directives() {
 fn asynchronous_delivery() {
     scenarios::extras::asynchronous_delivery(&ep());
 }
+
+macro_rules! ddm_in_process {
+    ($($name:ident),* $(,)?) => {$(
+        #[test]
+        fn $name() {
+            scenarios::ddm::$name(&ep());
+        }
+    )*};
+}
+
+ddm_in_process!(ddm_regions_and_errors, ddm_filters_reflections, ddm_filters_interactions);

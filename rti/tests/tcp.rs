@@ -133,3 +133,15 @@ fn asynchronous_delivery() {
     let s = server();
     scenarios::extras::asynchronous_delivery(&s.endpoint());
 }
+
+macro_rules! ddm_over_tcp {
+    ($($name:ident),* $(,)?) => {$(
+        #[test]
+        fn $name() {
+            let s = server();
+            scenarios::ddm::$name(&s.endpoint());
+        }
+    )*};
+}
+
+ddm_over_tcp!(ddm_regions_and_errors, ddm_filters_reflections, ddm_filters_interactions);

@@ -8,6 +8,7 @@ use cb3a_fom::ObjectModel;
 
 use prost::bytes::Bytes;
 
+use super::ddm::{Ddm, DimensionInfo};
 use super::fom::{FomTables, extend_model};
 use super::log;
 use super::objects::ObjectInstance;
@@ -67,6 +68,8 @@ pub(crate) struct Federation {
     pub reservations: BTreeMap<String, FederateHandle>,
     pub sync_points: BTreeMap<String, SyncPoint>,
     pub log: Option<String>,
+    /// Regions and the regions subscriptions and updates use (`ddm.rs`).
+    pub ddm: Ddm,
 }
 
 /// Queues a callback for a federate, recording it in the delivery log when enabled.
@@ -81,6 +84,7 @@ impl Federation {
     pub fn new(name: String, model: Arc<ObjectModel>, options: FederationOptions) -> Self {
         Federation {
             name,
+            ddm: Ddm::new(&model),
             tables: FomTables::build(&model),
             model,
             federates: Vec::new(),
@@ -135,6 +139,7 @@ impl Federation {
                 let module = modules.iter().map(|m| m.name.as_str()).collect::<Vec<_>>().join(", ");
                 RtiError::InconsistentFDD { module, message }
             })?;
+            self.ddm.dims = merged.dimensions.iter().map(DimensionInfo::from_fom).collect();
             self.model = Arc::new(merged);
             self.tables = tables;
         }
@@ -201,6 +206,7 @@ impl Federation {
         }
         self.joined = self.joined.saturating_sub(1);
         self.reservations.retain(|_, owner| *owner != h);
+        self.ddm.forget_federate(h);
         for obj in self.objects.iter_mut().flatten() {
             obj.known_by.retain(|(f, _)| *f != h);
         }
@@ -268,6 +274,7 @@ impl Federation {
         self.tables.check_attributes(class, attrs)?;
         let f = self.fed_mut(h)?;
         edit_set(&mut f.subscribed, class.0, attrs, on);
+        self.plain_subscription_changed(h, class.0, attrs, on);
         if on {
             self.discover_existing(out, h);
         }
@@ -293,6 +300,7 @@ impl Federation {
     ) -> Result<(), RtiError> {
         self.tables.interaction(class)?;
         set_member(&mut self.fed_mut(h)?.subscribed_interactions, class.0, on);
+        self.plain_interaction_subscription_changed(h, class.0, on);
         Ok(())
     }
 

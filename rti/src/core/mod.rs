@@ -5,6 +5,8 @@
 //! [`Core::pop_callback`] / [`Core::drain_callbacks`]. No sockets, threads or clocks:
 //! logical time arrives inside requests, so drivers decide pacing.
 
+mod ddm;
+mod ddm_services;
 mod federation;
 mod fom;
 mod log;
@@ -19,6 +21,7 @@ use std::sync::Arc;
 
 use prost::bytes::Bytes;
 
+pub use ddm_services::{DdmReply, DdmRequest};
 pub use outbox::ConnId;
 pub use request::{AdvanceKind, FomSource, Reply, Request};
 
@@ -233,7 +236,7 @@ fn member_request(
             done(fed.update(out, h, object, values, tag, time))
         }
         R::SendInteraction { class, parameters, tag, time } => {
-            done(fed.send_interaction(out, h, class, parameters, tag, time))
+            done(fed.send_interaction(out, h, class, parameters, tag, time, &Default::default()))
         }
         R::ResignFederationExecution { action } => done(fed.resign(out, h, action)),
         R::SetAutomaticResignDirective { action } => {
@@ -359,6 +362,12 @@ fn member_request(
             .ok_or(RtiError::NameNotFound { kind: "federate", name }),
         R::GetFederateName { federate } => fed.fed(federate).map(|f| Reply::Name(f.name.clone())),
         R::GetAutomaticResignDirective => Ok(Reply::ResignDirective(fed.fed(h)?.resign_directive)),
+        R::Ddm(d) => fed.ddm_request(out, h, d).map(|a| match a {
+            ddm_services::DdmAnswer::Done => Reply::Done,
+            ddm_services::DdmAnswer::Object(o) => Reply::Object(o),
+            ddm_services::DdmAnswer::Name(n) => Reply::Name(n),
+            ddm_services::DdmAnswer::Ddm(r) => Reply::Ddm(r),
+        }),
         R::EnableAsynchronousDelivery => done(fed.set_async_delivery(out, h, true)),
         R::DisableAsynchronousDelivery => done(fed.set_async_delivery(out, h, false)),
         R::CreateFederationExecution { .. }

@@ -1,6 +1,8 @@
 //! Object management: register/discover, update/reflect, interactions, delete/remove,
 //! and requests for attribute value updates.
 
+use std::collections::BTreeSet;
+
 use prost::bytes::Bytes;
 
 use super::federation::Federation;
@@ -10,7 +12,7 @@ use crate::callback::Callback;
 use crate::error::RtiError;
 use crate::types::{
     AttributeHandle, AttributeValues, FederateHandle, InteractionClassHandle, LogicalTime, ObjectClassHandle,
-    ObjectInstanceHandle, OrderType, ParameterValues,
+    ObjectInstanceHandle, OrderType, ParameterValues, RegionHandle,
 };
 
 #[derive(Debug)]
@@ -206,6 +208,23 @@ impl Federation {
         let sender = self.fed_mut(h)?;
         let seq = sender.next_seq;
         sender.next_seq += 1;
+        // With DDM, each receiver's subscription narrows to the attributes whose update
+        // regions overlap its subscription regions.
+        let ddm_narrowed: Vec<(FederateHandle, Vec<AttributeHandle>)> = match self.ddm.filters_anything() {
+            false => Vec::new(),
+            true => self.objects.get((object.0 - 1) as usize).and_then(Option::as_ref).map_or_else(
+                Vec::new,
+                |o| {
+                    o.known_by
+                        .iter()
+                        .filter_map(|&(fh, c)| {
+                            let f = self.fed(fh).ok()?;
+                            Some((fh, self.attributes_in_regions(fh, c, object, f.subscribed.get(&c)?)))
+                        })
+                        .collect()
+                },
+            ),
+        };
         let Federation { objects, federates, tables, log, .. } = self;
         let Some(Some(obj)) = objects.get((object.0 - 1) as usize) else {
             return Err(RtiError::ObjectInstanceNotKnown { object });
@@ -216,6 +235,10 @@ impl Federation {
             let Some(all) = values.as_ref() else { break };
             let Some(Some(recv)) = federates.get_mut((fh.0 - 1) as usize) else { continue };
             let Some(sub) = recv.subscribed.get(&known_as) else { continue };
+            let sub = match ddm_narrowed.iter().find(|(f, _)| *f == fh) {
+                Some((_, narrowed)) => narrowed,
+                None => sub,
+            };
             let reflect = |values: AttributeValues, order| Callback::ReflectAttributeValues {
                 object,
                 values,
@@ -265,6 +288,9 @@ impl Federation {
         Ok(())
     }
 
+    /// `regions` are the send regions of sendInteractionWithRegions (empty: the default
+    /// region); the rest are the service's own arguments.
+    #[allow(clippy::too_many_arguments)]
     pub fn send_interaction(
         &mut self,
         out: &mut Outbox,
@@ -273,6 +299,7 @@ impl Federation {
         parameters: ParameterValues,
         tag: Bytes,
         time: Option<LogicalTime>,
+        regions: &BTreeSet<RegionHandle>,
     ) -> Result<(), RtiError> {
         let info = self.tables.interaction(class)?;
         for (p, _) in &parameters {
@@ -294,7 +321,9 @@ impl Federation {
             if f.handle == h {
                 continue;
             }
-            if let Some(c) = self.subscribed_interaction_for(f, class.0) {
+            if let Some(c) = self.subscribed_interaction_for(f, class.0)
+                && self.interaction_passes(f.handle, c, regions)
+            {
                 targets.push((f.handle, c));
             }
         }
@@ -353,6 +382,7 @@ impl Federation {
         let Some(slot) = object.checked_sub(1).and_then(|i| self.objects.get_mut(i as usize)) else { return };
         let Some(obj) = slot.take() else { return };
         self.object_names.remove(&obj.name);
+        self.ddm.forget_object(object);
         let tso = time.is_some() && self.fed(h).is_ok_and(|f| f.time.regulating);
         let seq = match self.fed_mut(h) {
             Ok(f) => {

@@ -6,6 +6,8 @@
 use std::sync::Arc;
 
 use cb3a_fom::ObjectModel;
+
+use super::ddm_services::{DdmReply, DdmRequest};
 use prost::bytes::Bytes;
 
 use crate::types::{
@@ -259,6 +261,8 @@ pub enum Request {
     /// Receive-order messages reach a constrained federate at once, not at its next grant.
     EnableAsynchronousDelivery,
     DisableAsynchronousDelivery,
+    /// Data distribution management (regions, dimensions), see `ddm_services.rs`.
+    Ddm(DdmRequest),
 }
 
 impl Request {
@@ -335,6 +339,7 @@ impl Request {
             GetAutomaticResignDirective => "get_automatic_resign_directive",
             EnableAsynchronousDelivery => "enable_asynchronous_delivery",
             DisableAsynchronousDelivery => "disable_asynchronous_delivery",
+            Ddm(d) => d.service(),
         }
     }
 }
@@ -359,4 +364,6 @@ pub enum Reply {
     Owned(bool),
     ResignDirective(ResignAction),
     Federate(FederateHandle),
+    /// Answers only DDM services give.
+    Ddm(DdmReply),
 }

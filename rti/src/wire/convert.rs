@@ -267,6 +267,7 @@ pub(crate) fn request_to_pb(req: Request) -> Result<B, RtiError> {
         Request::QueryLookahead => B::QueryLookahead(pb::Empty {}),
         Request::ModifyLookahead { lookahead } => B::ModifyLookahead(lookahead.0),
         Request::GetDeliveryLog { federation } => B::GetDeliveryLog(federation),
+        Request::Ddm(d) => super::ddm::ddm_to_pb(d),
     })
 }
 
@@ -466,6 +467,26 @@ pub fn request_from_pb(body: B) -> Result<Request, String> {
         B::GetAutomaticResignDirective(_) => Request::GetAutomaticResignDirective,
         B::EnableAsynchronousDelivery(_) => Request::EnableAsynchronousDelivery,
         B::DisableAsynchronousDelivery(_) => Request::DisableAsynchronousDelivery,
+        ddm @ (B::GetDimensionHandle(_)
+        | B::GetDimensionName(_)
+        | B::GetDimensionUpperBound(_)
+        | B::GetAvailableDimensionsForClassAttribute(_)
+        | B::GetAvailableDimensionsForInteractionClass(_)
+        | B::CreateRegion(_)
+        | B::CommitRegionModifications(_)
+        | B::DeleteRegion(_)
+        | B::SetRangeBounds(_)
+        | B::GetRangeBounds(_)
+        | B::GetDimensionHandleSet(_)
+        | B::RegisterObjectInstanceWithRegions(_)
+        | B::AssociateRegionsForUpdates(_)
+        | B::UnassociateRegionsForUpdates(_)
+        | B::SubscribeObjectClassAttributesWithRegions(_)
+        | B::UnsubscribeObjectClassAttributesWithRegions(_)
+        | B::SubscribeInteractionClassWithRegions(_)
+        | B::UnsubscribeInteractionClassWithRegions(_)
+        | B::SendInteractionWithRegions(_)
+        | B::RequestAttributeValueUpdateWithRegions(_)) => Request::Ddm(super::ddm::ddm_from_pb(ddm)?),
     })
 }
 
@@ -499,6 +520,7 @@ pub(crate) fn reply_to_pb(r: Reply) -> R {
             R::ResignDirective(pb::ResignFederationExecution { action: resign_to(a) })
         }
         Reply::Federate(f) => R::FederateHandle(f.0),
+        Reply::Ddm(d) => super::ddm::ddm_reply_to_pb(d),
     }
 }
 
@@ -532,6 +554,9 @@ pub(crate) fn reply_from_pb(r: R) -> Option<Reply> {
         R::Owned(b) => Reply::Owned(b),
         R::ResignDirective(m) => Reply::ResignDirective(resign_from(m.action).ok()?),
         R::FederateHandle(f) => Reply::Federate(FederateHandle(f)),
+        ddm @ (R::Dimension(_) | R::Dimensions(_) | R::UpperBound(_) | R::Region(_) | R::RangeBounds(_)) => {
+            Reply::Ddm(super::ddm::ddm_reply_from_pb(ddm)?)
+        }
     })
 }
 

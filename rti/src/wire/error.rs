@@ -4,8 +4,8 @@
 use super::pb;
 use crate::error::RtiError;
 use crate::types::{
-    AttributeHandle, FederateHandle, InteractionClassHandle, LogicalTime, LogicalTimeInterval,
-    ObjectClassHandle, ObjectInstanceHandle, ParameterHandle,
+    AttributeHandle, DimensionHandle, FederateHandle, InteractionClassHandle, LogicalTime,
+    LogicalTimeInterval, ObjectClassHandle, ObjectInstanceHandle, ParameterHandle, RegionHandle,
 };
 
 pub(crate) fn error_to_pb(e: &RtiError) -> pb::Error {
@@ -77,6 +77,17 @@ pub(crate) fn error_to_pb(e: &RtiError) -> pb::Error {
         }
         InvalidFederateHandle { federate } => (String::new(), String::new(), federate.0.into(), 0),
         RTIinternalError(text) => (text.clone(), String::new(), 0, 0),
+        InvalidRegion { region }
+        | RegionNotCreatedByThisFederate { region }
+        | RegionInUseForUpdateOrSubscription { region } => (String::new(), String::new(), region.0, 0),
+        InvalidRegionContext { region, dimension }
+        | RegionDoesNotContainSpecifiedDimension { region, dimension } => {
+            (String::new(), String::new(), region.0, dimension.0.into())
+        }
+        InvalidDimensionHandle { dimension } => (String::new(), String::new(), dimension.0.into(), 0),
+        InvalidRangeBound { dimension, lower, upper, bound } => {
+            (upper.to_string(), bound.to_string(), dimension.0.into(), *lower)
+        }
         FederateIsExecutionMember
         | TimeRegulationAlreadyEnabled
         | TimeConstrainedAlreadyEnabled
@@ -203,6 +214,25 @@ pub(crate) fn error_from_pb(e: pb::Error, service: &'static str) -> RtiError {
         "AlreadyConnected" => AlreadyConnected,
         "InvalidFederateHandle" => InvalidFederateHandle { federate: FederateHandle(n1_32) },
         "RTIinternalError" => RTIinternalError(e.text1),
+        "InvalidRegion" => InvalidRegion { region: RegionHandle(e.num1) },
+        "RegionNotCreatedByThisFederate" => RegionNotCreatedByThisFederate { region: RegionHandle(e.num1) },
+        "RegionInUseForUpdateOrSubscription" => {
+            RegionInUseForUpdateOrSubscription { region: RegionHandle(e.num1) }
+        }
+        "InvalidRegionContext" => {
+            InvalidRegionContext { region: RegionHandle(e.num1), dimension: DimensionHandle(n2_32) }
+        }
+        "RegionDoesNotContainSpecifiedDimension" => RegionDoesNotContainSpecifiedDimension {
+            region: RegionHandle(e.num1),
+            dimension: DimensionHandle(n2_32),
+        },
+        "InvalidDimensionHandle" => InvalidDimensionHandle { dimension: DimensionHandle(n1_32) },
+        "InvalidRangeBound" => InvalidRangeBound {
+            dimension: DimensionHandle(n1_32),
+            lower: e.num2,
+            upper: e.text1.parse().unwrap_or(0),
+            bound: e.text2.parse().unwrap_or(0),
+        },
         _ => RTIinternalError(format!("{}: {}", e.name, e.message)),
     }
 }
@@ -237,6 +267,16 @@ mod tests {
             RtiError::InTimeAdvancingState { service: "time_advance_request" },
             RtiError::ErrorReadingFDD { module: "a.xml".into(), message: "line 3: bad".into() },
             RtiError::TimeConstrainedAlreadyEnabled,
+            RtiError::InvalidRegion { region: RegionHandle(4) },
+            RtiError::RegionNotCreatedByThisFederate { region: RegionHandle(2) },
+            RtiError::InvalidRegionContext { region: RegionHandle(3), dimension: DimensionHandle(1) },
+            RtiError::RegionDoesNotContainSpecifiedDimension {
+                region: RegionHandle(3),
+                dimension: DimensionHandle(2),
+            },
+            RtiError::RegionInUseForUpdateOrSubscription { region: RegionHandle(5) },
+            RtiError::InvalidDimensionHandle { dimension: DimensionHandle(9) },
+            RtiError::InvalidRangeBound { dimension: DimensionHandle(1), lower: 5, upper: 3, bound: 100 },
         ];
         for e in all {
             let service = match &e {

@@ -2,6 +2,7 @@
 //! core's requests, replies and callbacks. Layout documented in docs/protocol.md.
 
 mod convert;
+mod ddm;
 mod error;
 mod frame;
 

@@ -6,6 +6,7 @@ use cb3a_rti::*;
 
 use crate::util::*;
 
+pub mod ddm;
 pub mod defects;
 pub mod extras;
 pub mod ownership;
