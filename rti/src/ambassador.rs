@@ -26,6 +26,7 @@ use crate::types::{
 };
 
 mod ddm;
+mod extras;
 
 #[derive(Debug)]
 enum Link {

@@ -96,6 +96,20 @@ pub enum Callback {
     TimeConstrainedEnabled { time: LogicalTime },
     /// `timeAdvanceGrant`.
     TimeAdvanceGrant { time: LogicalTime },
+    /// `startRegistrationForObjectClass`: someone actively subscribes to what this
+    /// federate publishes at `class` (object class relevance advisory switch on).
+    StartRegistrationForObjectClass { class: ObjectClassHandle },
+    /// `stopRegistrationForObjectClass`: nobody does any more.
+    StopRegistrationForObjectClass { class: ObjectClassHandle },
+    /// `turnInteractionsOn` (interaction relevance advisory switch on).
+    TurnInteractionsOn { class: InteractionClassHandle },
+    /// `turnInteractionsOff`.
+    TurnInteractionsOff { class: InteractionClassHandle },
+    /// `turnUpdatesOnForObjectInstance`: another federate that knows the object subscribes
+    /// to these attributes this federate owns (attribute relevance advisory switch on).
+    TurnUpdatesOnForObjectInstance { object: ObjectInstanceHandle, attributes: Vec<AttributeHandle> },
+    /// `turnUpdatesOffForObjectInstance`.
+    TurnUpdatesOffForObjectInstance { object: ObjectInstanceHandle, attributes: Vec<AttributeHandle> },
 }
 
 impl Callback {
@@ -134,6 +148,12 @@ impl Callback {
             Callback::TimeRegulationEnabled { .. } => "timeRegulationEnabled",
             Callback::TimeConstrainedEnabled { .. } => "timeConstrainedEnabled",
             Callback::TimeAdvanceGrant { .. } => "timeAdvanceGrant",
+            Callback::StartRegistrationForObjectClass { .. } => "startRegistrationForObjectClass",
+            Callback::StopRegistrationForObjectClass { .. } => "stopRegistrationForObjectClass",
+            Callback::TurnInteractionsOn { .. } => "turnInteractionsOn",
+            Callback::TurnInteractionsOff { .. } => "turnInteractionsOff",
+            Callback::TurnUpdatesOnForObjectInstance { .. } => "turnUpdatesOnForObjectInstance",
+            Callback::TurnUpdatesOffForObjectInstance { .. } => "turnUpdatesOffForObjectInstance",
         }
     }
 }

@@ -52,6 +52,7 @@ pub mod wire;
 
 pub use ambassador::RtiAmbassador;
 pub use callback::Callback;
+pub use core::AdvisorySwitch;
 pub use endpoint::Endpoint;
 pub use error::RtiError;
 pub use inproc::InProcessRti;

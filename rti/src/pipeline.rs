@@ -194,7 +194,9 @@ impl PipelineGuard {
             | R::QueryLookahead
             | R::GetDeliveryLog { .. }
             // Regions narrow who receives an update, never whether it is accepted.
-            | R::Ddm(_) => CallEffect::None,
+            | R::Ddm(_)
+            // Passive subscription, advisory switches, order types: acceptance unchanged.
+            | R::Extra(_) => CallEffect::None,
             // Anything else (unpublishing, ownership, save/restore...) may revoke rights.
             #[allow(unreachable_patterns)]
             _ => CallEffect::Forget,
@@ -248,7 +250,13 @@ impl PipelineGuard {
             | C::ReflectAttributeValues { .. }
             | C::ReceiveInteraction { .. }
             | C::ProvideAttributeValueUpdate { .. }
-            | C::TimeConstrainedEnabled { .. } => {}
+            | C::TimeConstrainedEnabled { .. }
+            | C::StartRegistrationForObjectClass { .. }
+            | C::StopRegistrationForObjectClass { .. }
+            | C::TurnInteractionsOn { .. }
+            | C::TurnInteractionsOff { .. }
+            | C::TurnUpdatesOnForObjectInstance { .. }
+            | C::TurnUpdatesOffForObjectInstance { .. } => {}
             // Anything else may come with a change of rights: forget what was accepted.
             #[allow(unreachable_patterns)]
             _ => self.forget_rights(),

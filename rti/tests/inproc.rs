@@ -240,3 +240,14 @@ macro_rules! ddm_in_process {
 }
 
 ddm_in_process!(ddm_regions_and_errors, ddm_filters_reflections, ddm_filters_interactions);
+
+macro_rules! declaration_extras {
+    ($($name:ident),* $(,)?) => {$(
+        #[test]
+        fn $name() {
+            scenarios::declaration_extras::$name(&ep());
+        }
+    )*};
+}
+
+declaration_extras!(relevance_advisories, local_delete, order_type_changes, release_denied);

@@ -145,3 +145,15 @@ macro_rules! ddm_over_tcp {
 }
 
 ddm_over_tcp!(ddm_regions_and_errors, ddm_filters_reflections, ddm_filters_interactions);
+
+macro_rules! declaration_extras {
+    ($($name:ident),* $(,)?) => {$(
+        #[test]
+        fn $name() {
+            let s = server();
+            scenarios::declaration_extras::$name(&s.endpoint());
+        }
+    )*};
+}
+
+declaration_extras!(relevance_advisories, local_delete, order_type_changes, release_denied);

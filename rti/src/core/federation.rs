@@ -9,6 +9,7 @@ use cb3a_fom::ObjectModel;
 use prost::bytes::Bytes;
 
 use super::ddm::{Ddm, DimensionInfo};
+use super::extras::Extras;
 use super::fom::{FomTables, extend_model};
 use super::log;
 use super::objects::ObjectInstance;
@@ -70,6 +71,8 @@ pub(crate) struct Federation {
     pub log: Option<String>,
     /// Regions and the regions subscriptions and updates use (`ddm.rs`).
     pub ddm: Ddm,
+    /// Passive subscriptions, advisories, local deletes, order changes (`extras.rs`).
+    pub extras: Extras,
 }
 
 /// Queues a callback for a federate, recording it in the delivery log when enabled.
@@ -85,6 +88,7 @@ impl Federation {
         Federation {
             name,
             ddm: Ddm::new(&model),
+            extras: Extras::default(),
             tables: FomTables::build(&model),
             model,
             federates: Vec::new(),
@@ -207,6 +211,7 @@ impl Federation {
         self.joined = self.joined.saturating_sub(1);
         self.reservations.retain(|_, owner| *owner != h);
         self.ddm.forget_federate(h);
+        self.extras.forget_federate(h);
         for obj in self.objects.iter_mut().flatten() {
             obj.known_by.retain(|(f, _)| *f != h);
         }
@@ -276,6 +281,10 @@ impl Federation {
         edit_set(&mut f.subscribed, class.0, attrs, on);
         self.plain_subscription_changed(h, class.0, attrs, on);
         if on {
+            // Active unless `extras.rs` marks it passive again right after.
+            self.extras.passive_classes.remove(&(h, class.0));
+        }
+        if on {
             self.discover_existing(out, h);
         }
         Ok(())
@@ -301,6 +310,9 @@ impl Federation {
         self.tables.interaction(class)?;
         set_member(&mut self.fed_mut(h)?.subscribed_interactions, class.0, on);
         self.plain_interaction_subscription_changed(h, class.0, on);
+        if on {
+            self.extras.passive_interactions.remove(&(h, class.0));
+        }
         Ok(())
     }
 

@@ -81,6 +81,22 @@ pub(crate) fn append(log: &mut String, to: FederateHandle, cb: &Callback) {
         | Callback::RequestDivestitureConfirmation { object, attributes } => {
             write!(log, " obj={object} attrs={}", attributes.len())
         }
+        Callback::StartRegistrationForObjectClass { class }
+        | Callback::StopRegistrationForObjectClass { class } => {
+            write!(log, " class={}", class.0)
+        }
+        Callback::TurnInteractionsOn { class } | Callback::TurnInteractionsOff { class } => {
+            write!(log, " class={}", class.0)
+        }
+        Callback::TurnUpdatesOnForObjectInstance { object, attributes }
+        | Callback::TurnUpdatesOffForObjectInstance { object, attributes } => {
+            write!(
+                log,
+                " object={} attributes={:?}",
+                object.0,
+                attributes.iter().map(|a| a.0).collect::<Vec<_>>()
+            )
+        }
         Callback::InformAttributeOwnership { object, attribute, owner } => match owner {
             Some(w) => write!(log, " obj={object} a{attribute} owner={w}"),
             None => write!(log, " obj={object} a{attribute}"),

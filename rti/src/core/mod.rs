@@ -5,8 +5,10 @@
 //! [`Core::pop_callback`] / [`Core::drain_callbacks`]. No sockets, threads or clocks:
 //! logical time arrives inside requests, so drivers decide pacing.
 
+mod advisories;
 mod ddm;
 mod ddm_services;
+mod extras;
 mod federation;
 mod fom;
 mod log;
@@ -22,6 +24,7 @@ use std::sync::Arc;
 use prost::bytes::Bytes;
 
 pub use ddm_services::{DdmReply, DdmRequest};
+pub use extras::{AdvisorySwitch, ExtraRequest};
 pub use outbox::ConnId;
 pub use request::{AdvanceKind, FomSource, Reply, Request};
 
@@ -80,6 +83,7 @@ impl Core {
             };
             if let Some(Some(fed)) = self.federations.get_mut(fi) {
                 let _ = fed.resign(&mut self.out, h, action);
+                fed.refresh_advisories(&mut self.out);
             }
         }
         if let Some(c) = self.conns.get_mut(conn.0 as usize) {
@@ -211,7 +215,18 @@ impl Core {
                     return Err(RtiError::FederateNotExecutionMember { service });
                 };
                 let resigned = matches!(other, Request::ResignFederationExecution { .. });
-                let reply = member_request(fed, &mut self.out, h, other, service)?;
+                let hot = matches!(
+                    other,
+                    Request::UpdateAttributeValues { .. }
+                        | Request::SendInteraction { .. }
+                        | Request::TimeAdvance { .. }
+                );
+                let reply = member_request(fed, &mut self.out, h, other, service);
+                if !hot {
+                    // Whatever the call changed (or, failing, did not), advisories follow.
+                    fed.refresh_advisories(&mut self.out);
+                }
+                let reply = reply?;
                 if resigned && let Some(c) = self.conns.get_mut(conn.0 as usize) {
                     c.joined = None;
                 }
@@ -362,6 +377,7 @@ fn member_request(
             .ok_or(RtiError::NameNotFound { kind: "federate", name }),
         R::GetFederateName { federate } => fed.fed(federate).map(|f| Reply::Name(f.name.clone())),
         R::GetAutomaticResignDirective => Ok(Reply::ResignDirective(fed.fed(h)?.resign_directive)),
+        R::Extra(e) => done(fed.extra_request(out, h, e)),
         R::Ddm(d) => fed.ddm_request(out, h, d).map(|a| match a {
             ddm_services::DdmAnswer::Done => Reply::Done,
             ddm_services::DdmAnswer::Object(o) => Reply::Object(o),

@@ -144,7 +144,7 @@ impl Federation {
     }
 
     /// Lets every subscriber that does not know `object` yet discover it.
-    fn discover_to_all(&mut self, out: &mut Outbox, object: ObjectInstanceHandle) {
+    pub(crate) fn discover_to_all(&mut self, out: &mut Outbox, object: ObjectInstanceHandle) {
         let Some(obj) = self.object(object) else { return };
         let mut found = Vec::new();
         for f in self.federates.iter().flatten() {
@@ -200,11 +200,14 @@ impl Federation {
             }
         }
         let tso = self.timestamp_order(h, time)?;
-        // Split by declared order only when the message can be TSO at all.
-        let all_tso = tso
-            && values
-                .iter()
-                .all(|(a, _)| self.tables.attributes.get(a.0 as usize).is_some_and(|i| i.timestamp_order));
+        self.rediscover(out, object);
+        // Split by order type (the FOM's, or the owner's change) only when the message
+        // can be TSO at all.
+        let tso_attrs: Vec<AttributeHandle> = match tso {
+            true => values.iter().map(|(a, _)| *a).filter(|a| self.attribute_is_tso(object.0, *a)).collect(),
+            false => Vec::new(),
+        };
+        let all_tso = tso && tso_attrs.len() == values.len();
         let sender = self.fed_mut(h)?;
         let seq = sender.next_seq;
         sender.next_seq += 1;
@@ -225,7 +228,7 @@ impl Federation {
                 },
             ),
         };
-        let Federation { objects, federates, tables, log, .. } = self;
+        let Federation { objects, federates, log, .. } = self;
         let Some(Some(obj)) = objects.get((object.0 - 1) as usize) else {
             return Err(RtiError::ObjectInstanceNotKnown { object });
         };
@@ -270,7 +273,7 @@ impl Federation {
                 if sub.binary_search(a).is_err() {
                     continue;
                 }
-                if tables.attributes.get(a.0 as usize).is_some_and(|i| i.timestamp_order) {
+                if tso_attrs.contains(a) {
                     ts_part.push((*a, v.clone()));
                 } else {
                     ro_part.push((*a, v.clone()));
@@ -312,7 +315,7 @@ impl Federation {
         if !me.published_interactions.contains(&class.0) {
             return Err(RtiError::InteractionClassNotPublished { class });
         }
-        let tso = self.timestamp_order(h, time)? && declared_tso;
+        let tso = self.timestamp_order(h, time)? && self.interaction_is_tso(h, class.0, declared_tso);
         let sender = self.fed_mut(h)?;
         let seq = sender.next_seq;
         sender.next_seq += 1;
@@ -383,6 +386,7 @@ impl Federation {
         let Some(obj) = slot.take() else { return };
         self.object_names.remove(&obj.name);
         self.ddm.forget_object(object);
+        self.extras.forget_object(object);
         let tso = time.is_some() && self.fed(h).is_ok_and(|f| f.time.regulating);
         let seq = match self.fed_mut(h) {
             Ok(f) => {

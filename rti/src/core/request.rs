@@ -8,6 +8,7 @@ use std::sync::Arc;
 use cb3a_fom::ObjectModel;
 
 use super::ddm_services::{DdmReply, DdmRequest};
+use super::extras::ExtraRequest;
 use prost::bytes::Bytes;
 
 use crate::types::{
@@ -263,6 +264,8 @@ pub enum Request {
     DisableAsynchronousDelivery,
     /// Data distribution management (regions, dimensions), see `ddm_services.rs`.
     Ddm(DdmRequest),
+    /// Passive subscription, advisory switches, local delete, order changes (`extras.rs`).
+    Extra(ExtraRequest),
 }
 
 impl Request {
@@ -340,6 +343,7 @@ impl Request {
             EnableAsynchronousDelivery => "enable_asynchronous_delivery",
             DisableAsynchronousDelivery => "disable_asynchronous_delivery",
             Ddm(d) => d.service(),
+            Extra(e) => e.service(),
         }
     }
 }

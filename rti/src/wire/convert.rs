@@ -268,6 +268,7 @@ pub(crate) fn request_to_pb(req: Request) -> Result<B, RtiError> {
         Request::ModifyLookahead { lookahead } => B::ModifyLookahead(lookahead.0),
         Request::GetDeliveryLog { federation } => B::GetDeliveryLog(federation),
         Request::Ddm(d) => super::ddm::ddm_to_pb(d),
+        Request::Extra(e) => super::extras::extra_to_pb(e),
     })
 }
 
@@ -487,6 +488,13 @@ pub fn request_from_pb(body: B) -> Result<Request, String> {
         | B::UnsubscribeInteractionClassWithRegions(_)
         | B::SendInteractionWithRegions(_)
         | B::RequestAttributeValueUpdateWithRegions(_)) => Request::Ddm(super::ddm::ddm_from_pb(ddm)?),
+        extra @ (B::SubscribeObjectClassAttributesPassively(_)
+        | B::SubscribeInteractionClassPassively(_)
+        | B::SetAdvisorySwitch(_)
+        | B::LocalDeleteObjectInstance(_)
+        | B::ChangeAttributeOrderType(_)
+        | B::ChangeInteractionOrderType(_)
+        | B::AttributeOwnershipReleaseDenied(_)) => Request::Extra(super::extras::extra_from_pb(extra)?),
     })
 }
 
@@ -657,6 +665,16 @@ pub(crate) fn callback_to_pb(cb: Callback) -> pb::Callback {
         Callback::TimeRegulationEnabled { time } => C::TimeRegulationEnabled(time.0),
         Callback::TimeConstrainedEnabled { time } => C::TimeConstrainedEnabled(time.0),
         Callback::TimeAdvanceGrant { time } => C::TimeAdvanceGrant(time.0),
+        Callback::StartRegistrationForObjectClass { class } => C::StartRegistrationForObjectClass(class.0),
+        Callback::StopRegistrationForObjectClass { class } => C::StopRegistrationForObjectClass(class.0),
+        Callback::TurnInteractionsOn { class } => C::TurnInteractionsOn(class.0),
+        Callback::TurnInteractionsOff { class } => C::TurnInteractionsOff(class.0),
+        Callback::TurnUpdatesOnForObjectInstance { object, attributes } => {
+            C::TurnUpdatesOnForObjectInstance(provide(object, &attributes, Bytes::new()))
+        }
+        Callback::TurnUpdatesOffForObjectInstance { object, attributes } => {
+            C::TurnUpdatesOffForObjectInstance(provide(object, &attributes, Bytes::new()))
+        }
     };
     pb::Callback { body: Some(body) }
 }
@@ -756,6 +774,12 @@ pub(crate) fn callback_from_pb(cb: pb::Callback) -> Option<Callback> {
         C::TimeRegulationEnabled(t) => Callback::TimeRegulationEnabled { time: LogicalTime(t) },
         C::TimeConstrainedEnabled(t) => Callback::TimeConstrainedEnabled { time: LogicalTime(t) },
         C::TimeAdvanceGrant(t) => Callback::TimeAdvanceGrant { time: LogicalTime(t) },
+        advisory @ (C::StartRegistrationForObjectClass(_)
+        | C::StopRegistrationForObjectClass(_)
+        | C::TurnInteractionsOn(_)
+        | C::TurnInteractionsOff(_)
+        | C::TurnUpdatesOnForObjectInstance(_)
+        | C::TurnUpdatesOffForObjectInstance(_)) => super::extras::advisory_from_pb(advisory)?,
     })
 }
 

@@ -4,6 +4,7 @@
 mod convert;
 mod ddm;
 mod error;
+mod extras;
 mod frame;
 
 /// The generated protocol messages (package `cb3a.rti.v1`), for clients written against
