@@ -4,7 +4,9 @@
 //! ping-pong measured in the same run as the floor.
 //! Wall-clock time is read here, in a driver, never in the core.
 
+pub mod ddm;
 mod floors;
+pub mod load;
 
 use std::fmt;
 use std::sync::Arc;

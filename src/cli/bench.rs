@@ -24,6 +24,21 @@ pub enum BenchCommand {
         #[arg(long, default_value_t = 2000)]
         pings: usize,
     },
+    /// DDM: cost per update with subscription regions beside the plain update, same run.
+    RtiDdm {
+        #[arg(long, default_value_t = 100)]
+        objects: usize,
+        #[arg(long, default_value_t = 10)]
+        subscribers: usize,
+        /// Subscription regions in all, split over the subscribers.
+        #[arg(long, default_value_t = 1000)]
+        regions: usize,
+        #[arg(long, default_value_t = 200)]
+        loops: usize,
+    },
+    /// Many federates over loopback TCP: loss, achieved rate, p99 latency, process RSS
+    /// and CPU per reflection, receive-order and time-managed, for each federate count.
+    RtiLoad(RtiLoadArgs),
     /// IPC routed round trip and throughput through our central.
     Ipc {
         /// Timed round trips, for the IPC path and for its raw TCP floor alike.
@@ -54,6 +69,12 @@ pub fn run(cmd: BenchCommand) -> Result<ExitCode, CliError> {
             };
             print!("{}", cb3a_rti::bench::run_hperf(&cfg)?);
         }
+        BenchCommand::RtiDdm { objects, subscribers, regions, loops } => {
+            let cfg =
+                cb3a_rti::bench::ddm::DdmBenchConfig { objects, subscribers, regions, loops, payload: 100 };
+            print!("{}", cb3a_rti::bench::ddm::run_ddm(&cfg)?);
+        }
+        BenchCommand::RtiLoad(args) => run_load(&args)?,
         BenchCommand::Ipc { round_trips, real_central } => {
             let cfg = cb3a_ipc::bench::BenchConfig { round_trips, ..Default::default() };
             print!("{}", cb3a_ipc::bench::run(&cfg)?);
@@ -143,4 +164,64 @@ fn rti_update_frame_bytes(payload: usize) -> usize {
     let mut buf = Vec::new();
     cb3a_rti::wire::encode_frame(&frame, &mut buf);
     buf.len()
+}
+
+/// `cb3a bench rti-load`: one run per federate count and mode, printed as one table.
+#[derive(Debug, clap::Args)]
+pub struct RtiLoadArgs {
+    /// Federate counts to run, comma separated.
+    #[arg(long, value_delimiter = ',', default_values_t = vec![4, 8, 16, 32])]
+    federates: Vec<usize>,
+    /// Objects in the whole federation, split over the federates.
+    #[arg(long, default_value_t = 1000)]
+    objects: usize,
+    /// Updates per object per second.
+    #[arg(long, default_value_t = 10.0)]
+    rate: f64,
+    /// Seconds of sending per run.
+    #[arg(long, default_value_t = 10.0)]
+    seconds: f64,
+    /// Receive-order updates, time-managed (timestamp-order) ones, or both.
+    #[arg(long, value_enum, default_value_t = LoadMode::Both)]
+    mode: LoadMode,
+}
+
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+enum LoadMode {
+    Ro,
+    Tso,
+    Both,
+}
+
+fn run_load(args: &RtiLoadArgs) -> Result<(), CliError> {
+    let modes: &[bool] = match args.mode {
+        LoadMode::Ro => &[false],
+        LoadMode::Tso => &[true],
+        LoadMode::Both => &[false, true],
+    };
+    let mut report = cb3a_rti::bench::load::LoadReport::default();
+    for &time_managed in modes {
+        for &federates in &args.federates {
+            let cfg = cb3a_rti::bench::load::LoadConfig {
+                federates,
+                objects: args.objects,
+                rate_hz: args.rate,
+                seconds: args.seconds,
+                time_managed,
+                payload: 100,
+            };
+            report.runs.push(cb3a_rti::bench::load::run_load(&cfg)?);
+        }
+    }
+    print!("{report}");
+    let feds: Vec<String> = args.federates.iter().map(|f| f.to_string()).collect();
+    println!(
+        "  reproduce: cb3a bench rti-load --federates {} --objects {} --rate {} --seconds {} --mode {}",
+        feds.join(","),
+        args.objects,
+        args.rate,
+        args.seconds,
+        format!("{:?}", args.mode).to_lowercase()
+    );
+    Ok(())
 }

@@ -87,6 +87,61 @@ pub(crate) fn regions_overlap(a: &Region, b: &Region, dims: &[DimensionInfo]) ->
 pub(crate) struct RegionSet {
     pub default: bool,
     pub regions: BTreeSet<RegionHandle>,
+    /// When every region has the same single dimension: their committed ranges merged
+    /// into sorted disjoint ones, so an overlap test is a binary search, not a scan.
+    /// Rebuilt by [`Ddm::reindex`] after any region or subscription change.
+    pub index: Option<SetIndex>,
+}
+
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(crate) struct SetIndex {
+    dim: DimensionHandle,
+    merged: Vec<RangeBounds>,
+}
+
+impl SetIndex {
+    fn build(set: &BTreeSet<RegionHandle>, regions: &[Option<Region>]) -> Option<SetIndex> {
+        let mut dim = None;
+        let mut ranges = Vec::with_capacity(set.len());
+        for r in set {
+            let region = r.0.checked_sub(1).and_then(|i| regions.get(i as usize)).and_then(Option::as_ref)?;
+            let mut only = region.committed.iter();
+            let (d, range) = only.next()?;
+            if only.next().is_some() || dim.is_some_and(|x| x != *d) {
+                return None;
+            }
+            dim = Some(*d);
+            ranges.push(*range);
+        }
+        ranges.sort_by_key(|r| r.lower);
+        let mut merged: Vec<RangeBounds> = Vec::with_capacity(ranges.len());
+        for r in ranges {
+            match merged.last_mut() {
+                Some(last) if r.lower <= last.upper => last.upper = last.upper.max(r.upper),
+                _ => merged.push(r),
+            }
+        }
+        Some(SetIndex { dim: dim?, merged })
+    }
+
+    /// `regions_overlap(u, s)` for some region `s` of the indexed set.
+    fn overlaps(&self, u: &Region, dims: &[DimensionInfo]) -> bool {
+        let default = |d: &DimensionHandle| dims.get(d.0 as usize).and_then(|i| i.default_range);
+        // Dimensions of `u` the set's regions lack meet those regions' default ranges.
+        let others = u
+            .committed
+            .iter()
+            .filter(|(d, _)| **d != self.dim)
+            .all(|(d, ru)| default(d).is_none_or(|rs| ru.overlaps(rs)));
+        if !others {
+            return false;
+        }
+        let Some(ru) = u.committed.get(&self.dim).copied().or_else(|| default(&self.dim)) else {
+            return !self.merged.is_empty();
+        };
+        let i = self.merged.partition_point(|s| s.upper <= ru.lower);
+        self.merged.get(i).is_some_and(|s| s.lower < ru.upper)
+    }
 }
 
 /// The DDM state of one federation.
@@ -136,10 +191,10 @@ impl Ddm {
             return true;
         }
         let Some(update) = update.filter(|u| !u.is_empty()) else { return !sub.regions.is_empty() };
-        update
-            .iter()
-            .filter_map(|u| self.region(*u))
-            .any(|u| sub.regions.iter().filter_map(|s| self.region(*s)).any(|s| regions_overlap(u, s, dims)))
+        update.iter().filter_map(|u| self.region(*u)).any(|u| match &sub.index {
+            Some(index) => index.overlaps(u, dims),
+            None => sub.regions.iter().filter_map(|s| self.region(*s)).any(|s| regions_overlap(u, s, dims)),
+        })
     }
 
     /// Whether an attribute of `object` reaches `fed`, which knows it as `class`.
@@ -152,6 +207,14 @@ impl Ddm {
         dims: &[DimensionInfo],
     ) -> bool {
         self.passes(self.object_subs.get(&(fed, class, a)), self.updates.get(&(object, a)), dims)
+    }
+
+    /// Rebuilds every subscription's overlap index (after regions or subscriptions changed).
+    pub fn reindex(&mut self) {
+        let Ddm { regions, object_subs, interaction_subs, .. } = self;
+        for set in object_subs.values_mut().chain(interaction_subs.values_mut()) {
+            set.index = SetIndex::build(&set.regions, regions);
+        }
     }
 
     /// Whether any subscription or association still uses `r`.
@@ -180,6 +243,7 @@ impl Ddm {
                 *slot = None;
             }
         }
+        self.reindex();
     }
 
     /// Forgets a deleted object's update associations.
@@ -240,12 +304,47 @@ mod tests {
         let mut ddm = Ddm::default();
         ddm.regions.push(Some(region(&[(0, 0, 10)])));
         ddm.regions.push(Some(region(&[(0, 50, 60)])));
-        let sub = RegionSet { default: false, regions: [RegionHandle(1)].into() };
+        let sub = RegionSet { default: false, regions: [RegionHandle(1)].into(), index: None };
         assert!(ddm.passes(None, None, &dims), "plain subscription, no update region");
         assert!(ddm.passes(Some(&sub), None, &dims), "default update region overlaps everything");
         assert!(ddm.passes(Some(&sub), Some(&[RegionHandle(1)].into()), &dims));
         assert!(!ddm.passes(Some(&sub), Some(&[RegionHandle(2)].into()), &dims));
         let plain_too = RegionSet { default: true, ..sub };
         assert!(ddm.passes(Some(&plain_too), Some(&[RegionHandle(2)].into()), &dims));
+    }
+
+    #[test]
+    fn the_index_answers_as_the_pairwise_test() {
+        let dims = [dim("x", 1000, "[0..1000)"), dim("y", 1000, "Excluded"), dim("z", 1000, "[100..200)")];
+        let mut ddm = Ddm::default();
+        // Subscription regions on x only: a deterministic scatter, some overlapping.
+        for k in 0..40u64 {
+            let lower = (k * 397) % 950;
+            ddm.regions.push(Some(region(&[(0, lower, lower + 1 + (k * 13) % 40)])));
+        }
+        let set: BTreeSet<RegionHandle> = (1..=40).map(RegionHandle).collect();
+        let index = SetIndex::build(&set, &ddm.regions).unwrap();
+        // Update regions: on x, on x with y or z, on z only, with nothing.
+        let mut updates = Vec::new();
+        for k in 0..200u64 {
+            let a = (k * 211) % 990;
+            let b = a + 1 + k % 17;
+            updates.push(region(&[(0, a, b)]));
+            updates.push(region(&[(0, a, b), (1, a, b)]));
+            updates.push(region(&[(0, a, b), (2, a % 300, a % 300 + 5)]));
+            updates.push(region(&[(2, a % 300, a % 300 + 5)]));
+        }
+        updates.push(region(&[]));
+        let (mut hits, mut misses) = (0, 0);
+        for u in &updates {
+            let pairwise = set.iter().filter_map(|s| ddm.region(*s)).any(|s| regions_overlap(u, s, &dims));
+            assert_eq!(index.overlaps(u, &dims), pairwise, "{u:?}");
+            if pairwise { hits += 1 } else { misses += 1 }
+        }
+        assert!(hits > 50 && misses > 50, "both answers are exercised: {hits} / {misses}");
+        // Mixed dimensions: no index, the pairwise test is used.
+        ddm.regions.push(Some(region(&[(0, 1, 2), (2, 1, 2)])));
+        let mixed: BTreeSet<RegionHandle> = (1..=41).map(RegionHandle).collect();
+        assert!(SetIndex::build(&mixed, &ddm.regions).is_none());
     }
 }

@@ -161,6 +161,18 @@ impl Federation {
         h: FederateHandle,
         req: DdmRequest,
     ) -> Result<DdmAnswer, RtiError> {
+        let answer = self.ddm_service(out, h, req);
+        // Regions or subscriptions may have changed (even by a call failing half way).
+        self.ddm.reindex();
+        answer
+    }
+
+    fn ddm_service(
+        &mut self,
+        out: &mut Outbox,
+        h: FederateHandle,
+        req: DdmRequest,
+    ) -> Result<DdmAnswer, RtiError> {
         use DdmAnswer as A;
         use DdmRequest as D;
         let reply = |r| Ok(A::Ddm(r));
@@ -274,7 +286,7 @@ impl Federation {
                     .ddm
                     .interaction_subs
                     .entry((h, class.0))
-                    .or_insert_with(|| RegionSet { default: plain, regions: BTreeSet::new() });
+                    .or_insert_with(|| RegionSet { default: plain, ..RegionSet::default() });
                 set.regions.extend(regions);
                 self.fed_mut(h)?.subscribed_interactions.insert(class.0);
                 Ok(A::Done)
@@ -467,7 +479,7 @@ impl Federation {
                         .ddm
                         .object_subs
                         .entry(key)
-                        .or_insert_with(|| RegionSet { default: subscribed, regions: BTreeSet::new() });
+                        .or_insert_with(|| RegionSet { default: subscribed, ..RegionSet::default() });
                     set.regions.extend(regions.iter().copied());
                     edit_attribute(&mut self.fed_mut(h)?.subscribed, class.0, a, true);
                     continue;
@@ -562,7 +574,7 @@ impl Federation {
                 continue;
             }
             for (attrs, regions) in pairs {
-                let wanted = RegionSet { default: false, regions: regions.iter().copied().collect() };
+                let wanted = RegionSet { regions: regions.iter().copied().collect(), ..RegionSet::default() };
                 for &a in attrs {
                     let Some(owner) = o.owner(a).filter(|w| *w != h) else { continue };
                     let sub = (!regions.is_empty()).then_some(&wanted);
