@@ -7,6 +7,7 @@
 
 mod advisories;
 mod ddm;
+mod ddm_regions;
 mod ddm_services;
 mod extras;
 mod federation;
