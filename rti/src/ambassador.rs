@@ -25,6 +25,9 @@ use crate::types::{
     ObjectInstanceHandle, ParameterHandle, ParameterValues, ResignAction, TimeQueryReturn,
 };
 
+mod ddm;
+mod extras;
+
 #[derive(Debug)]
 enum Link {
     InProc(InProcLink),

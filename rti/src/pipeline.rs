@@ -192,7 +192,11 @@ impl PipelineGuard {
             | R::QueryLits
             | R::QueryLogicalTime
             | R::QueryLookahead
-            | R::GetDeliveryLog { .. } => CallEffect::None,
+            | R::GetDeliveryLog { .. }
+            // Regions narrow who receives an update, never whether it is accepted.
+            | R::Ddm(_)
+            // Passive subscription, advisory switches, order types: acceptance unchanged.
+            | R::Extra(_) => CallEffect::None,
             // Anything else (unpublishing, ownership, save/restore...) may revoke rights.
             #[allow(unreachable_patterns)]
             _ => CallEffect::Forget,
@@ -246,7 +250,13 @@ impl PipelineGuard {
             | C::ReflectAttributeValues { .. }
             | C::ReceiveInteraction { .. }
             | C::ProvideAttributeValueUpdate { .. }
-            | C::TimeConstrainedEnabled { .. } => {}
+            | C::TimeConstrainedEnabled { .. }
+            | C::StartRegistrationForObjectClass { .. }
+            | C::StopRegistrationForObjectClass { .. }
+            | C::TurnInteractionsOn { .. }
+            | C::TurnInteractionsOff { .. }
+            | C::TurnUpdatesOnForObjectInstance { .. }
+            | C::TurnUpdatesOffForObjectInstance { .. } => {}
             // Anything else may come with a change of rights: forget what was accepted.
             #[allow(unreachable_patterns)]
             _ => self.forget_rights(),

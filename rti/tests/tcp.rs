@@ -133,3 +133,27 @@ fn asynchronous_delivery() {
     let s = server();
     scenarios::extras::asynchronous_delivery(&s.endpoint());
 }
+
+macro_rules! ddm_over_tcp {
+    ($($name:ident),* $(,)?) => {$(
+        #[test]
+        fn $name() {
+            let s = server();
+            scenarios::ddm::$name(&s.endpoint());
+        }
+    )*};
+}
+
+ddm_over_tcp!(ddm_regions_and_errors, ddm_filters_reflections, ddm_filters_interactions);
+
+macro_rules! declaration_extras {
+    ($($name:ident),* $(,)?) => {$(
+        #[test]
+        fn $name() {
+            let s = server();
+            scenarios::declaration_extras::$name(&s.endpoint());
+        }
+    )*};
+}
+
+declaration_extras!(relevance_advisories, local_delete, order_type_changes, release_denied);

@@ -5,6 +5,11 @@
 //! [`Core::pop_callback`] / [`Core::drain_callbacks`]. No sockets, threads or clocks:
 //! logical time arrives inside requests, so drivers decide pacing.
 
+mod advisories;
+mod ddm;
+mod ddm_regions;
+mod ddm_services;
+mod extras;
 mod federation;
 mod fom;
 mod log;
@@ -19,6 +24,8 @@ use std::sync::Arc;
 
 use prost::bytes::Bytes;
 
+pub use ddm_services::{DdmReply, DdmRequest};
+pub use extras::{AdvisorySwitch, ExtraRequest};
 pub use outbox::ConnId;
 pub use request::{AdvanceKind, FomSource, Reply, Request};
 
@@ -77,6 +84,7 @@ impl Core {
             };
             if let Some(Some(fed)) = self.federations.get_mut(fi) {
                 let _ = fed.resign(&mut self.out, h, action);
+                fed.refresh_advisories(&mut self.out);
             }
         }
         if let Some(c) = self.conns.get_mut(conn.0 as usize) {
@@ -208,7 +216,18 @@ impl Core {
                     return Err(RtiError::FederateNotExecutionMember { service });
                 };
                 let resigned = matches!(other, Request::ResignFederationExecution { .. });
-                let reply = member_request(fed, &mut self.out, h, other, service)?;
+                let hot = matches!(
+                    other,
+                    Request::UpdateAttributeValues { .. }
+                        | Request::SendInteraction { .. }
+                        | Request::TimeAdvance { .. }
+                );
+                let reply = member_request(fed, &mut self.out, h, other, service);
+                if !hot {
+                    // Whatever the call changed (or, failing, did not), advisories follow.
+                    fed.refresh_advisories(&mut self.out);
+                }
+                let reply = reply?;
                 if resigned && let Some(c) = self.conns.get_mut(conn.0 as usize) {
                     c.joined = None;
                 }
@@ -233,7 +252,7 @@ fn member_request(
             done(fed.update(out, h, object, values, tag, time))
         }
         R::SendInteraction { class, parameters, tag, time } => {
-            done(fed.send_interaction(out, h, class, parameters, tag, time))
+            done(fed.send_interaction(out, h, class, parameters, tag, time, &Default::default()))
         }
         R::ResignFederationExecution { action } => done(fed.resign(out, h, action)),
         R::SetAutomaticResignDirective { action } => {
@@ -359,6 +378,13 @@ fn member_request(
             .ok_or(RtiError::NameNotFound { kind: "federate", name }),
         R::GetFederateName { federate } => fed.fed(federate).map(|f| Reply::Name(f.name.clone())),
         R::GetAutomaticResignDirective => Ok(Reply::ResignDirective(fed.fed(h)?.resign_directive)),
+        R::Extra(e) => done(fed.extra_request(out, h, e)),
+        R::Ddm(d) => fed.ddm_request(out, h, d).map(|a| match a {
+            ddm_services::DdmAnswer::Done => Reply::Done,
+            ddm_services::DdmAnswer::Object(o) => Reply::Object(o),
+            ddm_services::DdmAnswer::Name(n) => Reply::Name(n),
+            ddm_services::DdmAnswer::Ddm(r) => Reply::Ddm(r),
+        }),
         R::EnableAsynchronousDelivery => done(fed.set_async_delivery(out, h, true)),
         R::DisableAsynchronousDelivery => done(fed.set_async_delivery(out, h, false)),
         R::CreateFederationExecution { .. }

@@ -1,6 +1,8 @@
 //! Object management: register/discover, update/reflect, interactions, delete/remove,
 //! and requests for attribute value updates.
 
+use std::collections::BTreeSet;
+
 use prost::bytes::Bytes;
 
 use super::federation::Federation;
@@ -10,7 +12,7 @@ use crate::callback::Callback;
 use crate::error::RtiError;
 use crate::types::{
     AttributeHandle, AttributeValues, FederateHandle, InteractionClassHandle, LogicalTime, ObjectClassHandle,
-    ObjectInstanceHandle, OrderType, ParameterValues,
+    ObjectInstanceHandle, OrderType, ParameterValues, RegionHandle,
 };
 
 #[derive(Debug)]
@@ -142,7 +144,7 @@ impl Federation {
     }
 
     /// Lets every subscriber that does not know `object` yet discover it.
-    fn discover_to_all(&mut self, out: &mut Outbox, object: ObjectInstanceHandle) {
+    pub(crate) fn discover_to_all(&mut self, out: &mut Outbox, object: ObjectInstanceHandle) {
         let Some(obj) = self.object(object) else { return };
         let mut found = Vec::new();
         for f in self.federates.iter().flatten() {
@@ -198,15 +200,35 @@ impl Federation {
             }
         }
         let tso = self.timestamp_order(h, time)?;
-        // Split by declared order only when the message can be TSO at all.
-        let all_tso = tso
-            && values
-                .iter()
-                .all(|(a, _)| self.tables.attributes.get(a.0 as usize).is_some_and(|i| i.timestamp_order));
+        self.rediscover(out, object);
+        // Split by order type (the FOM's, or the owner's change) only when the message
+        // can be TSO at all.
+        let tso_attrs: Vec<AttributeHandle> = match tso {
+            true => values.iter().map(|(a, _)| *a).filter(|a| self.attribute_is_tso(object.0, *a)).collect(),
+            false => Vec::new(),
+        };
+        let all_tso = tso && tso_attrs.len() == values.len();
         let sender = self.fed_mut(h)?;
         let seq = sender.next_seq;
         sender.next_seq += 1;
-        let Federation { objects, federates, tables, log, .. } = self;
+        // With DDM, each receiver's subscription narrows to the attributes whose update
+        // regions overlap its subscription regions.
+        let ddm_narrowed: Vec<(FederateHandle, Vec<AttributeHandle>)> = match self.ddm.filters_anything() {
+            false => Vec::new(),
+            true => self.objects.get((object.0 - 1) as usize).and_then(Option::as_ref).map_or_else(
+                Vec::new,
+                |o| {
+                    o.known_by
+                        .iter()
+                        .filter_map(|&(fh, c)| {
+                            let f = self.fed(fh).ok()?;
+                            Some((fh, self.attributes_in_regions(fh, c, object, f.subscribed.get(&c)?)))
+                        })
+                        .collect()
+                },
+            ),
+        };
+        let Federation { objects, federates, log, .. } = self;
         let Some(Some(obj)) = objects.get((object.0 - 1) as usize) else {
             return Err(RtiError::ObjectInstanceNotKnown { object });
         };
@@ -216,6 +238,10 @@ impl Federation {
             let Some(all) = values.as_ref() else { break };
             let Some(Some(recv)) = federates.get_mut((fh.0 - 1) as usize) else { continue };
             let Some(sub) = recv.subscribed.get(&known_as) else { continue };
+            let sub = match ddm_narrowed.iter().find(|(f, _)| *f == fh) {
+                Some((_, narrowed)) => narrowed,
+                None => sub,
+            };
             let reflect = |values: AttributeValues, order| Callback::ReflectAttributeValues {
                 object,
                 values,
@@ -247,7 +273,7 @@ impl Federation {
                 if sub.binary_search(a).is_err() {
                     continue;
                 }
-                if tables.attributes.get(a.0 as usize).is_some_and(|i| i.timestamp_order) {
+                if tso_attrs.contains(a) {
                     ts_part.push((*a, v.clone()));
                 } else {
                     ro_part.push((*a, v.clone()));
@@ -265,6 +291,9 @@ impl Federation {
         Ok(())
     }
 
+    /// `regions` are the send regions of sendInteractionWithRegions (empty: the default
+    /// region); the rest are the service's own arguments.
+    #[allow(clippy::too_many_arguments)]
     pub fn send_interaction(
         &mut self,
         out: &mut Outbox,
@@ -273,6 +302,7 @@ impl Federation {
         parameters: ParameterValues,
         tag: Bytes,
         time: Option<LogicalTime>,
+        regions: &BTreeSet<RegionHandle>,
     ) -> Result<(), RtiError> {
         let info = self.tables.interaction(class)?;
         for (p, _) in &parameters {
@@ -285,7 +315,7 @@ impl Federation {
         if !me.published_interactions.contains(&class.0) {
             return Err(RtiError::InteractionClassNotPublished { class });
         }
-        let tso = self.timestamp_order(h, time)? && declared_tso;
+        let tso = self.timestamp_order(h, time)? && self.interaction_is_tso(h, class.0, declared_tso);
         let sender = self.fed_mut(h)?;
         let seq = sender.next_seq;
         sender.next_seq += 1;
@@ -294,7 +324,9 @@ impl Federation {
             if f.handle == h {
                 continue;
             }
-            if let Some(c) = self.subscribed_interaction_for(f, class.0) {
+            if let Some(c) = self.subscribed_interaction_for(f, class.0)
+                && self.interaction_passes(f.handle, c, regions)
+            {
                 targets.push((f.handle, c));
             }
         }
@@ -353,6 +385,8 @@ impl Federation {
         let Some(slot) = object.checked_sub(1).and_then(|i| self.objects.get_mut(i as usize)) else { return };
         let Some(obj) = slot.take() else { return };
         self.object_names.remove(&obj.name);
+        self.ddm.forget_object(object);
+        self.extras.forget_object(object);
         let tso = time.is_some() && self.fed(h).is_ok_and(|f| f.time.regulating);
         let seq = match self.fed_mut(h) {
             Ok(f) => {

@@ -6,6 +6,9 @@
 use std::sync::Arc;
 
 use cb3a_fom::ObjectModel;
+
+use super::ddm_services::{DdmReply, DdmRequest};
+use super::extras::ExtraRequest;
 use prost::bytes::Bytes;
 
 use crate::types::{
@@ -259,6 +262,10 @@ pub enum Request {
     /// Receive-order messages reach a constrained federate at once, not at its next grant.
     EnableAsynchronousDelivery,
     DisableAsynchronousDelivery,
+    /// Data distribution management (regions, dimensions), see `ddm_services.rs`.
+    Ddm(DdmRequest),
+    /// Passive subscription, advisory switches, local delete, order changes (`extras.rs`).
+    Extra(ExtraRequest),
 }
 
 impl Request {
@@ -335,6 +342,8 @@ impl Request {
             GetAutomaticResignDirective => "get_automatic_resign_directive",
             EnableAsynchronousDelivery => "enable_asynchronous_delivery",
             DisableAsynchronousDelivery => "disable_asynchronous_delivery",
+            Ddm(d) => d.service(),
+            Extra(e) => e.service(),
         }
     }
 }
@@ -359,4 +368,6 @@ pub enum Reply {
     Owned(bool),
     ResignDirective(ResignAction),
     Federate(FederateHandle),
+    /// Answers only DDM services give.
+    Ddm(DdmReply),
 }

@@ -267,6 +267,8 @@ pub(crate) fn request_to_pb(req: Request) -> Result<B, RtiError> {
         Request::QueryLookahead => B::QueryLookahead(pb::Empty {}),
         Request::ModifyLookahead { lookahead } => B::ModifyLookahead(lookahead.0),
         Request::GetDeliveryLog { federation } => B::GetDeliveryLog(federation),
+        Request::Ddm(d) => super::ddm::ddm_to_pb(d),
+        Request::Extra(e) => super::extras::extra_to_pb(e),
     })
 }
 
@@ -466,6 +468,33 @@ pub fn request_from_pb(body: B) -> Result<Request, String> {
         B::GetAutomaticResignDirective(_) => Request::GetAutomaticResignDirective,
         B::EnableAsynchronousDelivery(_) => Request::EnableAsynchronousDelivery,
         B::DisableAsynchronousDelivery(_) => Request::DisableAsynchronousDelivery,
+        ddm @ (B::GetDimensionHandle(_)
+        | B::GetDimensionName(_)
+        | B::GetDimensionUpperBound(_)
+        | B::GetAvailableDimensionsForClassAttribute(_)
+        | B::GetAvailableDimensionsForInteractionClass(_)
+        | B::CreateRegion(_)
+        | B::CommitRegionModifications(_)
+        | B::DeleteRegion(_)
+        | B::SetRangeBounds(_)
+        | B::GetRangeBounds(_)
+        | B::GetDimensionHandleSet(_)
+        | B::RegisterObjectInstanceWithRegions(_)
+        | B::AssociateRegionsForUpdates(_)
+        | B::UnassociateRegionsForUpdates(_)
+        | B::SubscribeObjectClassAttributesWithRegions(_)
+        | B::UnsubscribeObjectClassAttributesWithRegions(_)
+        | B::SubscribeInteractionClassWithRegions(_)
+        | B::UnsubscribeInteractionClassWithRegions(_)
+        | B::SendInteractionWithRegions(_)
+        | B::RequestAttributeValueUpdateWithRegions(_)) => Request::Ddm(super::ddm::ddm_from_pb(ddm)?),
+        extra @ (B::SubscribeObjectClassAttributesPassively(_)
+        | B::SubscribeInteractionClassPassively(_)
+        | B::SetAdvisorySwitch(_)
+        | B::LocalDeleteObjectInstance(_)
+        | B::ChangeAttributeOrderType(_)
+        | B::ChangeInteractionOrderType(_)
+        | B::AttributeOwnershipReleaseDenied(_)) => Request::Extra(super::extras::extra_from_pb(extra)?),
     })
 }
 
@@ -499,6 +528,7 @@ pub(crate) fn reply_to_pb(r: Reply) -> R {
             R::ResignDirective(pb::ResignFederationExecution { action: resign_to(a) })
         }
         Reply::Federate(f) => R::FederateHandle(f.0),
+        Reply::Ddm(d) => super::ddm::ddm_reply_to_pb(d),
     }
 }
 
@@ -532,6 +562,9 @@ pub(crate) fn reply_from_pb(r: R) -> Option<Reply> {
         R::Owned(b) => Reply::Owned(b),
         R::ResignDirective(m) => Reply::ResignDirective(resign_from(m.action).ok()?),
         R::FederateHandle(f) => Reply::Federate(FederateHandle(f)),
+        ddm @ (R::Dimension(_) | R::Dimensions(_) | R::UpperBound(_) | R::Region(_) | R::RangeBounds(_)) => {
+            Reply::Ddm(super::ddm::ddm_reply_from_pb(ddm)?)
+        }
     })
 }
 
@@ -632,6 +665,16 @@ pub(crate) fn callback_to_pb(cb: Callback) -> pb::Callback {
         Callback::TimeRegulationEnabled { time } => C::TimeRegulationEnabled(time.0),
         Callback::TimeConstrainedEnabled { time } => C::TimeConstrainedEnabled(time.0),
         Callback::TimeAdvanceGrant { time } => C::TimeAdvanceGrant(time.0),
+        Callback::StartRegistrationForObjectClass { class } => C::StartRegistrationForObjectClass(class.0),
+        Callback::StopRegistrationForObjectClass { class } => C::StopRegistrationForObjectClass(class.0),
+        Callback::TurnInteractionsOn { class } => C::TurnInteractionsOn(class.0),
+        Callback::TurnInteractionsOff { class } => C::TurnInteractionsOff(class.0),
+        Callback::TurnUpdatesOnForObjectInstance { object, attributes } => {
+            C::TurnUpdatesOnForObjectInstance(provide(object, &attributes, Bytes::new()))
+        }
+        Callback::TurnUpdatesOffForObjectInstance { object, attributes } => {
+            C::TurnUpdatesOffForObjectInstance(provide(object, &attributes, Bytes::new()))
+        }
     };
     pb::Callback { body: Some(body) }
 }
@@ -731,6 +774,12 @@ pub(crate) fn callback_from_pb(cb: pb::Callback) -> Option<Callback> {
         C::TimeRegulationEnabled(t) => Callback::TimeRegulationEnabled { time: LogicalTime(t) },
         C::TimeConstrainedEnabled(t) => Callback::TimeConstrainedEnabled { time: LogicalTime(t) },
         C::TimeAdvanceGrant(t) => Callback::TimeAdvanceGrant { time: LogicalTime(t) },
+        advisory @ (C::StartRegistrationForObjectClass(_)
+        | C::StopRegistrationForObjectClass(_)
+        | C::TurnInteractionsOn(_)
+        | C::TurnInteractionsOff(_)
+        | C::TurnUpdatesOnForObjectInstance(_)
+        | C::TurnUpdatesOffForObjectInstance(_)) => super::extras::advisory_from_pb(advisory)?,
     })
 }
 

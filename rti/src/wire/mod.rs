@@ -2,7 +2,9 @@
 //! core's requests, replies and callbacks. Layout documented in docs/protocol.md.
 
 mod convert;
+mod ddm;
 mod error;
+mod extras;
 mod frame;
 
 /// The generated protocol messages (package `cb3a.rti.v1`), for clients written against
