@@ -102,6 +102,10 @@ impl RtiAmbassador {
             Link::Closed => Err(RtiError::NotConnected { service: req.service() }),
         };
         self.guard.after_call(effect, r.is_ok());
+        if let Err(RtiError::FederateNotExecutionMember { .. }) = &r {
+            // A manager resigned this federate (MOM HLAresignFederationExecution).
+            self.federate = None;
+        }
         r
     }
 

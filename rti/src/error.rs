@@ -88,6 +88,12 @@ pub enum RtiError {
     NoAcquisitionPending { object: ObjectInstanceHandle, attribute: AttributeHandle },
     #[error("AsynchronousDeliveryAlreadyEnabled")]
     AsynchronousDeliveryAlreadyEnabled,
+    /// Subscribing to `HLAreportServiceInvocation` refused while the MOM reports this
+    /// federate's own service invocations.
+    #[error(
+        "FederateServiceInvocationsAreBeingReportedViaMOM: service reporting is on for federate {federate}"
+    )]
+    FederateServiceInvocationsAreBeingReportedViaMOM { federate: FederateHandle },
     #[error("AsynchronousDeliveryAlreadyDisabled")]
     AsynchronousDeliveryAlreadyDisabled,
     /// Resign refused: acquisitions are pending and the action does not cancel them.
@@ -196,6 +202,9 @@ impl RtiError {
             AttributeDivestitureWasNotRequested { .. } => "AttributeDivestitureWasNotRequested",
             NoAcquisitionPending { .. } => "NoAcquisitionPending",
             AsynchronousDeliveryAlreadyEnabled => "AsynchronousDeliveryAlreadyEnabled",
+            FederateServiceInvocationsAreBeingReportedViaMOM { .. } => {
+                "FederateServiceInvocationsAreBeingReportedViaMOM"
+            }
             AsynchronousDeliveryAlreadyDisabled => "AsynchronousDeliveryAlreadyDisabled",
             ObjectInstanceNameInUse { .. } => "ObjectInstanceNameInUse",
             ObjectInstanceNameNotReserved { .. } => "ObjectInstanceNameNotReserved",

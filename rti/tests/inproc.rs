@@ -229,3 +229,18 @@ fn names_and_directives() {
 fn asynchronous_delivery() {
     scenarios::extras::asynchronous_delivery(&ep());
 }
+
+#[test]
+fn mom_objects() {
+    scenarios::mom::mom_objects(&ep());
+}
+
+#[test]
+fn mom_interactions() {
+    scenarios::mom::mom_interactions(&ep());
+}
+
+#[test]
+fn mom_federate_lost() {
+    scenarios::mom::mom_federate_lost(&ep());
+}

@@ -133,3 +133,15 @@ fn asynchronous_delivery() {
     let s = server();
     scenarios::extras::asynchronous_delivery(&s.endpoint());
 }
+
+macro_rules! mom_over_tcp {
+    ($($name:ident),* $(,)?) => {$(
+        #[test]
+        fn $name() {
+            let s = server();
+            scenarios::mom::$name(&s.endpoint());
+        }
+    )*};
+}
+
+mom_over_tcp!(mom_objects, mom_interactions, mom_federate_lost);

@@ -10,6 +10,7 @@ use prost::bytes::Bytes;
 
 use super::fom::{FomTables, extend_model};
 use super::log;
+use super::mom::{Mom, RTI, Switches};
 use super::objects::ObjectInstance;
 use super::outbox::{ConnId, Outbox};
 use super::time::TimeState;
@@ -41,6 +42,8 @@ pub(crate) struct Federate {
     pub time: TimeState,
     /// Sequence number of the next message this federate sends (TSO tie-breaker).
     pub next_seq: u64,
+    /// MOM switches (`HLAsetSwitches`).
+    pub switches: Switches,
 }
 
 #[derive(Debug)]
@@ -67,10 +70,19 @@ pub(crate) struct Federation {
     pub reservations: BTreeMap<String, FederateHandle>,
     pub sync_points: BTreeMap<String, SyncPoint>,
     pub log: Option<String>,
+    pub mom: Mom,
 }
 
 /// Queues a callback for a federate, recording it in the delivery log when enabled.
-pub(crate) fn deliver(log: &mut Option<String>, out: &mut Outbox, to: &Federate, cb: Callback) {
+pub(crate) fn deliver(log: &mut Option<String>, out: &mut Outbox, to: &Federate, mut cb: Callback) {
+    if !to.switches.convey_producing_federate {
+        match &mut cb {
+            Callback::ReflectAttributeValues { producer, .. }
+            | Callback::ReceiveInteraction { producer, .. }
+            | Callback::RemoveObjectInstance { producer, .. } => *producer = RTI,
+            _ => {}
+        }
+    }
     if let Some(l) = log.as_mut() {
         log::append(l, to.handle, &cb);
     }
@@ -79,7 +91,7 @@ pub(crate) fn deliver(log: &mut Option<String>, out: &mut Outbox, to: &Federate,
 
 impl Federation {
     pub fn new(name: String, model: Arc<ObjectModel>, options: FederationOptions) -> Self {
-        Federation {
+        let mut fed = Federation {
             name,
             tables: FomTables::build(&model),
             model,
@@ -90,7 +102,10 @@ impl Federation {
             reservations: BTreeMap::new(),
             sync_points: BTreeMap::new(),
             log: options.delivery_log.then(String::new),
-        }
+            mom: Mom::default(),
+        };
+        fed.mom_init();
+        fed
     }
 
     pub fn fed(&self, h: FederateHandle) -> Result<&Federate, RtiError> {
@@ -153,6 +168,7 @@ impl Federation {
             announced: BTreeSet::new(),
             time: TimeState::default(),
             next_seq: 0,
+            switches: Switches::default(),
         }));
         self.joined += 1;
         Ok(handle)
@@ -212,6 +228,7 @@ impl Federation {
             self.check_synchronized(out, &label);
         }
         self.try_grants(out);
+        self.mom_resigned(out, h);
         Ok(())
     }
 

@@ -8,6 +8,7 @@
 mod federation;
 mod fom;
 mod log;
+mod mom;
 mod objects;
 mod outbox;
 mod ownership;
@@ -76,6 +77,7 @@ impl Core {
                 Some(a) => a,
             };
             if let Some(Some(fed)) = self.federations.get_mut(fi) {
+                fed.mom_federate_lost(&mut self.out, h);
                 let _ = fed.resign(&mut self.out, h, action);
             }
         }
@@ -195,6 +197,8 @@ impl Core {
                     return Err(RtiError::FederationExecutionDoesNotExist { name: federation });
                 };
                 let h = fed.join(federate_name, federate_type, &additional_fom_modules, conn)?;
+                let modules = additional_fom_modules.into_iter().map(|m| m.name).collect();
+                fed.mom_joined(&mut self.out, h, modules);
                 if let Some(c) = self.conns.get_mut(conn.0 as usize) {
                     c.joined = Some((fi, h));
                 }
@@ -204,11 +208,21 @@ impl Core {
                 let Some((fi, h)) = joined else {
                     return Err(RtiError::FederateNotExecutionMember { service });
                 };
-                let Some(Some(fed)) = self.federations.get_mut(fi) else {
+                let Some(Some(fed)) =
+                    self.federations.get_mut(fi).filter(|f| f.as_ref().is_some_and(|f| f.fed(h).is_ok()))
+                else {
+                    // Resigned by a manager (MOM HLAresignFederationExecution).
+                    if let Some(c) = self.conns.get_mut(conn.0 as usize) {
+                        c.joined = None;
+                    }
                     return Err(RtiError::FederateNotExecutionMember { service });
                 };
                 let resigned = matches!(other, Request::ResignFederationExecution { .. });
-                let reply = member_request(fed, &mut self.out, h, other, service)?;
+                let arguments = fed.mom_reports_services(h).then(|| format!("{other:?}"));
+                let result = member_request(fed, &mut self.out, h, other, service);
+                let failure = result.as_ref().err().map(RtiError::hla_name);
+                fed.mom_after_service(&mut self.out, h, service, arguments, failure);
+                let reply = result?;
                 if resigned && let Some(c) = self.conns.get_mut(conn.0 as usize) {
                     c.joined = None;
                 }
@@ -233,7 +247,12 @@ fn member_request(
             done(fed.update(out, h, object, values, tag, time))
         }
         R::SendInteraction { class, parameters, tag, time } => {
-            done(fed.send_interaction(out, h, class, parameters, tag, time))
+            if !fed.is_mom_request(class) {
+                return done(fed.send_interaction(out, h, class, parameters, tag, time));
+            }
+            fed.send_interaction(out, h, class, parameters.clone(), tag, time)?;
+            fed.mom_request(out, h, class, &parameters);
+            Ok(Reply::Done)
         }
         R::ResignFederationExecution { action } => done(fed.resign(out, h, action)),
         R::SetAutomaticResignDirective { action } => {
@@ -260,7 +279,10 @@ fn member_request(
         R::UnsubscribeObjectClassAttributes { class, attributes } => {
             done(fed.subscribe_object_class(out, h, class, &attributes, false))
         }
-        R::SubscribeInteractionClass { class } => done(fed.subscribe_interaction(h, class, true)),
+        R::SubscribeInteractionClass { class } => {
+            fed.mom_check_subscription(h, class)?;
+            done(fed.subscribe_interaction(h, class, true))
+        }
         R::UnsubscribeInteractionClass { class } => done(fed.subscribe_interaction(h, class, false)),
         R::ReserveObjectInstanceName { name } => done(fed.reserve_name(out, h, name)),
         R::RegisterObjectInstance { class, name } => fed.register(out, h, class, name).map(Reply::Object),

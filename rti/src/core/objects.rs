@@ -142,7 +142,7 @@ impl Federation {
     }
 
     /// Lets every subscriber that does not know `object` yet discover it.
-    fn discover_to_all(&mut self, out: &mut Outbox, object: ObjectInstanceHandle) {
+    pub(super) fn discover_to_all(&mut self, out: &mut Outbox, object: ObjectInstanceHandle) {
         let Some(obj) = self.object(object) else { return };
         let mut found = Vec::new();
         for f in self.federates.iter().flatten() {
@@ -386,6 +386,10 @@ impl Federation {
     ) -> Result<(), RtiError> {
         let obj = self.known_object(h, object)?;
         self.tables.check_attributes(ObjectClassHandle(obj.class), &attributes)?;
+        if self.is_mom_object(object) {
+            self.mom_provide(out, object, &attributes, &tag);
+            return Ok(());
+        }
         for (owner, attributes) in by_owner(obj, &attributes, h) {
             let cb = Callback::ProvideAttributeValueUpdate { object, attributes, tag: tag.clone() };
             self.send_to(out, owner, cb);
@@ -403,8 +407,11 @@ impl Federation {
     ) -> Result<(), RtiError> {
         self.tables.check_attributes(class, &attributes)?;
         let mut asks = Vec::new();
+        let mut mom_objects = Vec::new();
         for o in self.objects.iter().flatten() {
-            if self.tables.is_subclass_or_same(o.class, class.0) {
+            if self.tables.is_subclass_or_same(o.class, class.0) && o.producer == super::mom::RTI {
+                mom_objects.push(o.handle);
+            } else if self.tables.is_subclass_or_same(o.class, class.0) {
                 for (owner, attrs) in by_owner(o, &attributes, h) {
                     asks.push((owner, o.handle, attrs));
                 }
@@ -413,6 +420,9 @@ impl Federation {
         for (owner, object, attributes) in asks {
             let cb = Callback::ProvideAttributeValueUpdate { object, attributes, tag: tag.clone() };
             self.send_to(out, owner, cb);
+        }
+        for object in mom_objects {
+            self.mom_provide(out, object, &attributes, &tag);
         }
         Ok(())
     }

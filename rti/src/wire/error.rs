@@ -75,7 +75,10 @@ pub(crate) fn error_to_pb(e: &RtiError) -> pb::Error {
         InvalidLocalSettingsDesignator { designator, reason } => {
             (designator.clone(), reason.to_string(), 0, 0)
         }
-        InvalidFederateHandle { federate } => (String::new(), String::new(), federate.0.into(), 0),
+        InvalidFederateHandle { federate }
+        | FederateServiceInvocationsAreBeingReportedViaMOM { federate } => {
+            (String::new(), String::new(), federate.0.into(), 0)
+        }
         RTIinternalError(text) => (text.clone(), String::new(), 0, 0),
         FederateIsExecutionMember
         | TimeRegulationAlreadyEnabled
@@ -202,6 +205,9 @@ pub(crate) fn error_from_pb(e: pb::Error, service: &'static str) -> RtiError {
         "ConnectionFailed" => ConnectionFailed { reason: e.text1 },
         "AlreadyConnected" => AlreadyConnected,
         "InvalidFederateHandle" => InvalidFederateHandle { federate: FederateHandle(n1_32) },
+        "FederateServiceInvocationsAreBeingReportedViaMOM" => {
+            FederateServiceInvocationsAreBeingReportedViaMOM { federate: FederateHandle(n1_32) }
+        }
         "RTIinternalError" => RTIinternalError(e.text1),
         _ => RTIinternalError(format!("{}: {}", e.name, e.message)),
     }
@@ -237,6 +243,7 @@ mod tests {
             RtiError::InTimeAdvancingState { service: "time_advance_request" },
             RtiError::ErrorReadingFDD { module: "a.xml".into(), message: "line 3: bad".into() },
             RtiError::TimeConstrainedAlreadyEnabled,
+            RtiError::FederateServiceInvocationsAreBeingReportedViaMOM { federate: FederateHandle(4) },
         ];
         for e in all {
             let service = match &e {

@@ -8,6 +8,7 @@ use crate::util::*;
 
 pub mod defects;
 pub mod extras;
+pub mod mom;
 pub mod ownership;
 
 pub fn federation_management(ep: &Endpoint) {
