@@ -11,9 +11,10 @@
 #
 # --fault routes host 3's federates through scripts/netns-relay.py in the RTI's namespace:
 # no fault (the relay's own cost), 20 ms each way, a 200 kB/s cap, or all of host 3's
-# traffic held for 5 s from 10 s on. Faults during the start can change the outcome: the
-# separate-process start waits for every member to *join*, not to finish declaring, so a
-# slow host's federates can miss the first interactions (seen with --fault latency).
+# traffic held for 5 s from 10 s on. Time starts only once every member has joined (seen
+# through the RTI's MOM) and achieved the `cb3a-ready` synchronization point after its
+# declarations, so a slow host's federates no longer miss the first interactions
+# (tests/processes.rs has the --fault latency start as a test).
 # Exit status: 0 equal to the in-process run, 1 different or failed, 2 cannot run here.
 set -euo pipefail
 

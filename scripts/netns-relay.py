@@ -2,10 +2,12 @@
 """A TCP relay that injects link faults, for scripts/netns-mission.sh (this kernel has no
 netem). Standard library only.
 
-    netns-relay.py LISTEN_HOST:PORT TARGET_HOST:PORT [--latency MS] [--bandwidth BYTES_PER_S]
-                   [--partition START_S:LENGTH_S]
+    netns-relay.py LISTEN_HOST:PORT TARGET_HOST:PORT [--latency MS] [--latency-for S]
+                   [--bandwidth BYTES_PER_S] [--partition START_S:LENGTH_S]
 
---latency delays every chunk by MS in each direction (order kept); --bandwidth caps each
+--latency delays every chunk by MS in each direction (order kept); with --latency-for, only
+the chunks read in the first S seconds after the relay starts (a slow start, then full
+speed: the start race without a slow mission); --bandwidth caps each
 direction of each connection; --partition holds all traffic (both directions, every
 connection) from START_S after the relay starts for LENGTH_S, then lets it through: the
 TCP connections stay open, as in a network partition that heals.
@@ -50,7 +52,9 @@ async def pump(reader, writer, args, start):
             data = await reader.read(64 * 1024)
             if not data:
                 break
-            await queue.put((time.monotonic() + latency, data))
+            now = time.monotonic()
+            slow = not args.latency_for or now - start < args.latency_for
+            await queue.put((now + (latency if slow else 0.0), data))
     finally:
         await queue.put((0, None))
         await task
@@ -61,6 +65,7 @@ async def main():
     ap.add_argument("listen", type=hostport)
     ap.add_argument("target", type=hostport)
     ap.add_argument("--latency", type=float, default=0.0)
+    ap.add_argument("--latency-for", type=float, default=0.0)
     ap.add_argument("--bandwidth", type=float, default=0.0)
     ap.add_argument("--partition", type=lambda s: tuple(float(x) for x in s.split(":")), default=None)
     args = ap.parse_args()

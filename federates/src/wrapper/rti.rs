@@ -6,9 +6,19 @@
 //! time-regulating (lookahead = one step) and time-constrained, and every message carries
 //! the timestamp of the next step, so delivery is in timestamp order with the RTI's
 //! deterministic tie-break (timestamp, sender, sequence).
+//!
+//! Start barrier: each member learns who has joined from the MOM's `HLAfederate` objects
+//! (`peers.rs`). Once every member is in, the first member of the mission registers the
+//! synchronization point `cb3a-ready` for exactly the members; each achieves it when
+//! announced (its declarations are done by then), and time starts at
+//! `federationSynchronized`. So nobody sends a timestamped message before every
+//! subscriber has subscribed. A member whose `HLAfederate` object is removed without a
+//! prior MissionEvent Shutdown/Crashed has died.
+
+mod peers;
 
 use std::collections::BTreeMap;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use cb3a_rti::{
     AttributeHandle, Callback, FomModule, InteractionClassHandle, LogicalTime, LogicalTimeInterval,
@@ -19,11 +29,16 @@ use prost::bytes::Bytes;
 use super::{Declaration, EndReason, FederationInfo, Tick, Wrapper, WrapperError};
 use crate::component::SimTime;
 use crate::messages::{ClassKind, Message, MessageKind};
+use peers::Peers;
 
 /// How long connect may wait for the RTI's answers (joins, enables, reservations).
 const CONNECT_TIMEOUT: Duration = Duration::from_secs(30);
 /// Join attempts, ticking between them, as the thesis's wrapper does.
 const JOIN_ATTEMPTS: u32 = 10;
+/// The synchronization point every member achieves before time starts.
+const READY: &str = "cb3a-ready";
+/// How often a member waiting at the start barrier says whom it waits for.
+const WAIT_LOG_PERIOD: Duration = Duration::from_secs(5);
 
 #[derive(Debug)]
 struct ObjectBinding {
@@ -62,19 +77,19 @@ struct Joined {
     granted: LogicalTime,
     requested: Option<LogicalTime>,
     scratch: Vec<(usize, Vec<u8>)>,
-    federation: String,
-    /// Members the federation has when complete; nobody advances before all have joined.
-    expected_members: u32,
+    /// Who has joined (the MOM's HLAfederate objects); nobody advances before all have.
+    peers: Peers,
+    /// This member registers the start point (the first member of the mission).
+    registrar: bool,
+    registered: bool,
+    /// Set at `federationSynchronized` of the start point.
     started: bool,
-    granted_ticks: u64,
+    last_wait_log: Instant,
     separate_processes: bool,
     /// Kinds received only to see the mission end, not delivered to the component.
     watch_only: Option<MessageKind>,
     mission_over: bool,
 }
-
-/// How often (in granted steps) a federate of a separate-process run checks that nobody left.
-const MEMBERSHIP_CHECK_PERIOD: u64 = 64;
 
 /// A wrapper over the RTI, in process (`inproc`) or over TCP (`tcp://HOST:PORT`).
 #[derive(Debug)]
@@ -216,6 +231,8 @@ impl Wrapper for RtiWrapper {
                 None => {}
             }
         }
+        let expected = federation.members.iter().map(|m| m.component.clone()).collect();
+        let peers = Peers::subscribe(&mut amb, expected).map_err(|e| self.err(e))?;
         let step = LogicalTimeInterval(federation.step.micros());
         amb.enable_time_regulation(step).map_err(|e| self.err(e))?;
         wait_for(&mut amb, &mut kept, "timeRegulationEnabled", |cb| {
@@ -227,7 +244,10 @@ impl Wrapper for RtiWrapper {
             matches!(cb, Callback::TimeConstrainedEnabled { .. })
         })
         .map_err(|e| self.err(e))?;
+        // Until time starts, the MOM's receive-order answers must not wait for a grant.
+        amb.enable_asynchronous_delivery().map_err(|e| self.err(e))?;
         let granted = amb.query_logical_time().map_err(|e| self.err(e))?;
+        let registrar = federation.members.iter().min_by_key(|m| m.index).map(|m| &m.component);
         let mut joined = Joined {
             amb,
             component: me.component.clone(),
@@ -240,10 +260,11 @@ impl Wrapper for RtiWrapper {
             granted,
             requested: None,
             scratch: Vec::new(),
-            federation: federation.name.clone(),
-            expected_members: u32::try_from(federation.members.len()).unwrap_or(u32::MAX),
+            peers,
+            registrar: registrar == Some(&me.component),
+            registered: false,
             started: false,
-            granted_ticks: 0,
+            last_wait_log: Instant::now(),
             separate_processes: federation.separate_processes,
             watch_only,
             mission_over: false,
@@ -281,13 +302,8 @@ impl Wrapper for RtiWrapper {
 
     fn tick(&mut self, until: SimTime, deliver: &mut dyn FnMut(Message)) -> Result<Tick, WrapperError> {
         let j = self.joined()?;
-        // Separate processes join at different moments: hold time still until every member
-        // is in, so no one runs ahead alone.
         if !j.started {
-            if j.members()? < j.expected_members {
-                return Ok(Tick::Pending);
-            }
-            j.started = true;
+            return j.wait_for_start(deliver);
         }
         let target = LogicalTime(until.micros());
         if j.granted < target && j.requested != Some(target) {
@@ -311,17 +327,23 @@ impl Wrapper for RtiWrapper {
         if j.mission_over {
             return Ok(Tick::Ended(EndReason::MissionOver));
         }
-        // Checked only once granted: a member that left after announcing the end of the
-        // mission has its announcement delivered with this grant, so it is not mistaken for
-        // one that died.
-        j.granted_ticks += 1;
-        if j.separate_processes
-            && j.granted_ticks % MEMBERSHIP_CHECK_PERIOD == 0
-            && j.members()? < j.expected_members
-        {
+        // Checked only once granted: the removal of a member's MOM object is receive-order,
+        // held for a grant, and the MissionEvent a member announced before leaving is
+        // delivered with the grant of its timestamp, which comes no later.
+        if j.separate_processes && !j.peers.lost().is_empty() {
+            tracing::warn!(component = %j.component, left = ?j.peers.lost(), "a member left the federation");
             return Ok(Tick::Ended(EndReason::MemberLeft));
         }
         Ok(Tick::Ready)
+    }
+
+    fn waiting_for(&self) -> Vec<String> {
+        let Some(j) = self.joined.as_ref().filter(|j| !j.started) else { return Vec::new() };
+        let missing = j.peers.missing();
+        if missing.is_empty() {
+            return vec![format!("the start point {READY} (for {:.1} s)", j.peers.waited_secs())];
+        }
+        vec![format!("{} to join (for {:.1} s)", missing.join(", "), j.peers.waited_secs())]
     }
 }
 
@@ -333,12 +355,39 @@ impl Joined {
         }
     }
 
-    fn members(&mut self) -> Result<u32, WrapperError> {
-        let list = self
-            .amb
-            .list_federation_executions()
-            .map_err(|source| WrapperError::Rti { component: self.component.clone(), source })?;
-        Ok(list.iter().find(|f| f.name == self.federation).map_or(0, |f| f.federate_count))
+    fn rti_err(&self, source: RtiError) -> WrapperError {
+        WrapperError::Rti { component: self.component.clone(), source }
+    }
+
+    /// The start barrier: `Pending` until `federationSynchronized` of [`READY`].
+    fn wait_for_start(&mut self, deliver: &mut dyn FnMut(Message)) -> Result<Tick, WrapperError> {
+        let mut callbacks = Vec::new();
+        self.amb.evoke_callbacks(Duration::ZERO, |cb| callbacks.push(cb)).map_err(|e| self.rti_err(e))?;
+        for cb in callbacks {
+            self.on_callback(cb, deliver)?;
+        }
+        if self.started {
+            return Ok(Tick::Pending);
+        }
+        let missing = self.peers.missing();
+        if self.registrar && !self.registered && missing.is_empty() {
+            let members = self.peers.handles();
+            self.amb
+                .register_federation_synchronization_point(READY, b"", Some(&members))
+                .map_err(|e| self.rti_err(e))?;
+            self.amb.flush().map_err(|e| self.rti_err(e))?;
+            self.registered = true;
+        }
+        if self.last_wait_log.elapsed() >= WAIT_LOG_PERIOD {
+            self.last_wait_log = Instant::now();
+            let waited = format!("{:.1}", self.peers.waited_secs());
+            if missing.is_empty() {
+                tracing::info!(component = %self.component, waited_s = %waited, "every member joined; waiting for {READY}");
+            } else {
+                tracing::info!(component = %self.component, waiting_for = ?missing, waited_s = %waited, "waiting for members to join");
+            }
+        }
+        Ok(Tick::Pending)
     }
 
     fn send(&mut self, msg: &Message, time: Option<LogicalTime>) -> Result<(), WrapperError> {
@@ -380,12 +429,33 @@ impl Joined {
     fn on_callback(&mut self, cb: Callback, deliver: &mut dyn FnMut(Message)) -> Result<(), WrapperError> {
         match cb {
             Callback::DiscoverObjectInstance { object, class, .. } => {
+                let mom = self
+                    .peers
+                    .discovered(&mut self.amb, object, class)
+                    .map_err(|source| WrapperError::Rti { component: self.component.clone(), source })?;
+                if mom {
+                    return Ok(());
+                }
                 if let Some(&kind) = self.class_kinds.get(&class) {
                     self.discovered.insert(object, (kind, None));
                 }
             }
             Callback::RemoveObjectInstance { object, .. } => {
-                self.discovered.remove(&object);
+                if !self.peers.removed(object) {
+                    self.discovered.remove(&object);
+                }
+            }
+            Callback::ReflectAttributeValues { object, values, .. }
+                if self.peers.reflected(object, &values) => {}
+            Callback::AnnounceSynchronizationPoint { label, .. } if label == READY => {
+                // Announced only once every member is in; this one has declared everything.
+                self.amb.synchronization_point_achieved(&label, true).map_err(|e| self.rti_err(e))?;
+                self.amb.flush().map_err(|e| self.rti_err(e))?;
+            }
+            Callback::FederationSynchronized { label, .. } if label == READY => {
+                self.amb.disable_asynchronous_delivery().map_err(|e| self.rti_err(e))?;
+                tracing::debug!(component = %self.component, waited_s = self.peers.waited_secs(), "time starts");
+                self.started = true;
             }
             Callback::ReflectAttributeValues { object, values, producer, .. } => {
                 let Some((kind, previous)) = self.discovered.get_mut(&object) else {

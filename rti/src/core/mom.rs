@@ -71,6 +71,18 @@ struct Watched {
     switches: Switches,
 }
 
+/// The attributes of [`Watched`], in the order of [`Watched::values`].
+const WATCHED: [&str; 8] = [
+    "HLAtimeConstrained",
+    "HLAtimeRegulating",
+    "HLAasynchronousDelivery",
+    "HLAtimeManagerState",
+    "HLAlogicalTime",
+    "HLAlookahead",
+    "HLAconveyRegionDesignatorSets",
+    "HLAconveyProducingFederate",
+];
+
 impl Watched {
     fn values(&self) -> [(&'static str, Bytes); 8] {
         [
@@ -106,6 +118,9 @@ struct Member {
 #[derive(Debug, Default)]
 pub(crate) struct Mom {
     federate_class: Option<u32>,
+    /// Handles of the [`WATCHED`] attributes (sorted): only a subscriber to one of them
+    /// makes the on-change check run.
+    watched: Vec<AttributeHandle>,
     federation_object: Option<ObjectInstanceHandle>,
     members: BTreeMap<FederateHandle, Member>,
     /// Sequence of the RTI's own messages (the tie-breaker of held receive-order messages).
@@ -116,6 +131,12 @@ impl Federation {
     /// Registers the federation's `HLAfederation` object (nobody is joined to discover it).
     pub(crate) fn mom_init(&mut self) {
         self.mom.federate_class = self.tables.object_class_handle(FEDERATE_CLASS).ok().map(|c| c.0);
+        if let Some(class) = self.mom.federate_class {
+            let class = ObjectClassHandle(class);
+            self.mom.watched =
+                WATCHED.iter().filter_map(|n| self.tables.attribute_handle(class, n).ok()).collect();
+            self.mom.watched.sort_unstable();
+        }
         if let Ok(class) = self.tables.object_class_handle(FEDERATION_CLASS) {
             let object = self.register_rti_object(class.0, "HLAfederation".into());
             self.mom.federation_object = Some(object);
@@ -233,10 +254,20 @@ impl Federation {
     }
 
     /// Reflects the watched attributes of every member whose values changed since
-    /// subscribers last saw them. Nothing is computed while nobody subscribes.
+    /// subscribers last saw them. Nothing is computed while nobody subscribes to one of
+    /// them (the RTI wrapper subscribes to names and handles only).
     fn mom_refresh(&mut self, out: &mut Outbox) {
         let Some(class) = self.mom.federate_class else { return };
-        if !self.federates.iter().flatten().any(|f| self.subscribed_class_for(f, class).is_some()) {
+        let watching = |f: &super::federation::Federate| {
+            self.subscribed_class_for(f, class)
+                .and_then(|c| f.subscribed.get(&c))
+                .is_some_and(|attrs| attrs.iter().any(|a| self.mom.watched.binary_search(a).is_ok()))
+        };
+        if !self.federates.iter().flatten().any(watching) {
+            // Seen again from scratch when someone subscribes.
+            for m in self.mom.members.values_mut() {
+                m.shown = None;
+            }
             return;
         }
         let handles: Vec<FederateHandle> = self.mom.members.keys().copied().collect();

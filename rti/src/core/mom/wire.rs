@@ -111,3 +111,34 @@ pub fn read_federate(bytes: &[u8]) -> Result<FederateHandle, String> {
 pub fn read_int32(bytes: &[u8]) -> Result<i32, String> {
     whole(bytes, |dec| dec.get_i32_be())
 }
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+    use cb3a_fom::codec::{TypeCodec, Value};
+
+    fn decode(datatype: &str, bytes: &[u8]) -> Value {
+        let mim = cb3a_fom::merge(&[cb3a_fom::standard_mim()]).unwrap();
+        TypeCodec::new(&mim, datatype).unwrap().decode(bytes).unwrap()
+    }
+
+    #[test]
+    fn string_lists_pad_between_strings_as_the_mim_codec_reads_them() {
+        // "abc" is 3 code units (6 octets): the next string starts on a 4-octet boundary.
+        let bytes = string_list(["abc", "", "hello"].into_iter());
+        let want = Value::Array(["abc", "", "hello"].map(|s| Value::String(s.into())).to_vec());
+        assert_eq!(decode("HLAargumentList", &bytes), want);
+        assert_eq!(decode("HLAmoduleDesignatorList", &string_list(std::iter::empty())), Value::Array(vec![]));
+    }
+
+    #[test]
+    fn times_and_handles_read_back() {
+        assert_eq!(decode("HLAlogicalTime", &time(-2)), Value::Bytes((-2i64).to_be_bytes().to_vec()));
+        assert_eq!(read_federate(&handle(7)).unwrap(), FederateHandle(7));
+        assert_eq!(read_int32(&int32(-5)).unwrap(), -5);
+        assert!(read_federate(&time(1)).is_err(), "an 8-octet handle is no federate handle");
+        assert!(read_int32(&[0, 0, 1]).is_err());
+        assert!(read_federate(&[0xff, 0xff, 0xff, 0xff]).is_err(), "a negative count is refused");
+    }
+}
