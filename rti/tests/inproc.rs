@@ -230,6 +230,20 @@ fn asynchronous_delivery() {
     scenarios::extras::asynchronous_delivery(&ep());
 }
 
+#[test]
+fn mom_objects() {
+    scenarios::mom::mom_objects(&ep());
+}
+
+#[test]
+fn mom_interactions() {
+    scenarios::mom::mom_interactions(&ep());
+}
+
+#[test]
+fn mom_federate_lost() {
+    scenarios::mom::mom_federate_lost(&ep());
+}
 macro_rules! ddm_in_process {
     ($($name:ident),* $(,)?) => {$(
         #[test]

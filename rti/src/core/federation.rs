@@ -12,6 +12,7 @@ use super::ddm::{Ddm, DimensionInfo};
 use super::extras::Extras;
 use super::fom::{FomTables, extend_model};
 use super::log;
+use super::mom::{Mom, RTI, Switches};
 use super::objects::ObjectInstance;
 use super::outbox::{ConnId, Outbox};
 use super::time::TimeState;
@@ -43,6 +44,8 @@ pub(crate) struct Federate {
     pub time: TimeState,
     /// Sequence number of the next message this federate sends (TSO tie-breaker).
     pub next_seq: u64,
+    /// MOM switches (`HLAsetSwitches`).
+    pub switches: Switches,
 }
 
 #[derive(Debug)]
@@ -69,6 +72,7 @@ pub(crate) struct Federation {
     pub reservations: BTreeMap<String, FederateHandle>,
     pub sync_points: BTreeMap<String, SyncPoint>,
     pub log: Option<String>,
+    pub mom: Mom,
     /// Regions and the regions subscriptions and updates use (`ddm.rs`).
     pub ddm: Ddm,
     /// Passive subscriptions, advisories, local deletes, order changes (`extras.rs`).
@@ -76,7 +80,15 @@ pub(crate) struct Federation {
 }
 
 /// Queues a callback for a federate, recording it in the delivery log when enabled.
-pub(crate) fn deliver(log: &mut Option<String>, out: &mut Outbox, to: &Federate, cb: Callback) {
+pub(crate) fn deliver(log: &mut Option<String>, out: &mut Outbox, to: &Federate, mut cb: Callback) {
+    if !to.switches.convey_producing_federate {
+        match &mut cb {
+            Callback::ReflectAttributeValues { producer, .. }
+            | Callback::ReceiveInteraction { producer, .. }
+            | Callback::RemoveObjectInstance { producer, .. } => *producer = RTI,
+            _ => {}
+        }
+    }
     if let Some(l) = log.as_mut() {
         log::append(l, to.handle, &cb);
     }
@@ -85,7 +97,7 @@ pub(crate) fn deliver(log: &mut Option<String>, out: &mut Outbox, to: &Federate,
 
 impl Federation {
     pub fn new(name: String, model: Arc<ObjectModel>, options: FederationOptions) -> Self {
-        Federation {
+        let mut fed = Federation {
             name,
             ddm: Ddm::new(&model),
             extras: Extras::default(),
@@ -98,7 +110,10 @@ impl Federation {
             reservations: BTreeMap::new(),
             sync_points: BTreeMap::new(),
             log: options.delivery_log.then(String::new),
-        }
+            mom: Mom::default(),
+        };
+        fed.mom_init();
+        fed
     }
 
     pub fn fed(&self, h: FederateHandle) -> Result<&Federate, RtiError> {
@@ -162,6 +177,7 @@ impl Federation {
             announced: BTreeSet::new(),
             time: TimeState::default(),
             next_seq: 0,
+            switches: Switches::default(),
         }));
         self.joined += 1;
         Ok(handle)
@@ -223,6 +239,7 @@ impl Federation {
             self.check_synchronized(out, &label);
         }
         self.try_grants(out);
+        self.mom_resigned(out, h);
         Ok(())
     }
 

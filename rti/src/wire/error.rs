@@ -75,7 +75,10 @@ pub(crate) fn error_to_pb(e: &RtiError) -> pb::Error {
         InvalidLocalSettingsDesignator { designator, reason } => {
             (designator.clone(), reason.to_string(), 0, 0)
         }
-        InvalidFederateHandle { federate } => (String::new(), String::new(), federate.0.into(), 0),
+        InvalidFederateHandle { federate }
+        | FederateServiceInvocationsAreBeingReportedViaMOM { federate } => {
+            (String::new(), String::new(), federate.0.into(), 0)
+        }
         RTIinternalError(text) => (text.clone(), String::new(), 0, 0),
         InvalidRegion { region }
         | RegionNotCreatedByThisFederate { region }
@@ -213,6 +216,9 @@ pub(crate) fn error_from_pb(e: pb::Error, service: &'static str) -> RtiError {
         "ConnectionFailed" => ConnectionFailed { reason: e.text1 },
         "AlreadyConnected" => AlreadyConnected,
         "InvalidFederateHandle" => InvalidFederateHandle { federate: FederateHandle(n1_32) },
+        "FederateServiceInvocationsAreBeingReportedViaMOM" => {
+            FederateServiceInvocationsAreBeingReportedViaMOM { federate: FederateHandle(n1_32) }
+        }
         "RTIinternalError" => RTIinternalError(e.text1),
         "InvalidRegion" => InvalidRegion { region: RegionHandle(e.num1) },
         "RegionNotCreatedByThisFederate" => RegionNotCreatedByThisFederate { region: RegionHandle(e.num1) },
@@ -267,6 +273,7 @@ mod tests {
             RtiError::InTimeAdvancingState { service: "time_advance_request" },
             RtiError::ErrorReadingFDD { module: "a.xml".into(), message: "line 3: bad".into() },
             RtiError::TimeConstrainedAlreadyEnabled,
+            RtiError::FederateServiceInvocationsAreBeingReportedViaMOM { federate: FederateHandle(4) },
             RtiError::InvalidRegion { region: RegionHandle(4) },
             RtiError::RegionNotCreatedByThisFederate { region: RegionHandle(2) },
             RtiError::InvalidRegionContext { region: RegionHandle(3), dimension: DimensionHandle(1) },

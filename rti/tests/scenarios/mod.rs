@@ -10,6 +10,7 @@ pub mod ddm;
 pub mod declaration_extras;
 pub mod defects;
 pub mod extras;
+pub mod mom;
 pub mod ownership;
 
 pub fn federation_management(ep: &Endpoint) {
