@@ -135,13 +135,22 @@ fn run(second_stops: bool) -> Run {
         o.join().unwrap();
     }
     let rss_growth = peak.finish().saturating_sub(before);
-    let federates_after = publisher
-        .rti
-        .list_federation_executions()
-        .unwrap()
-        .iter()
-        .find(|f| f.name == "f")
-        .map_or(0, |f| f.federate_count);
+    // The stopped reader is resigned once its writes stall past the timeout, which on a loaded
+    // machine may come after the fast reader is done: wait for it, within a bound.
+    let members = |p: &mut Fed| {
+        p.rti
+            .list_federation_executions()
+            .unwrap()
+            .iter()
+            .find(|f| f.name == "f")
+            .map_or(0, |f| f.federate_count)
+    };
+    let deadline = Instant::now() + Duration::from_secs(10);
+    let mut federates_after = members(&mut publisher);
+    while second_stops && federates_after > 1 && Instant::now() < deadline {
+        std::thread::sleep(Duration::from_millis(50));
+        federates_after = members(&mut publisher);
+    }
     if let Some(mut f) = stopped {
         // Its connection was closed by the RTI: the next call says so.
         let e = f
