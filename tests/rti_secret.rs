@@ -3,12 +3,12 @@
 //! `CB3A_RTI_SECRET`.
 #![allow(clippy::unwrap_used)]
 
-use std::process::{Command, Output, Stdio};
-use std::time::{Duration, Instant};
+use std::process::{Command, Stdio};
+use std::time::Duration;
 
 mod common;
 
-use common::{BIN, Guard, MISSION};
+use common::{BIN, Guard, MISSION, finish, wait_joined};
 
 const SECRET: &str = "s3cret-for-tests";
 
@@ -16,23 +16,6 @@ fn cb3a(args: &[&str]) -> Command {
     let mut c = Command::new(BIN);
     c.args(args).env_remove(cb3a_rti::SECRET_ENV);
     c
-}
-
-/// Runs to the end, within `limit`.
-fn finish(mut c: Command, limit: Duration) -> Output {
-    let child = c.stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
-    let pid = child.id();
-    let (tx, rx) = std::sync::mpsc::channel();
-    std::thread::spawn(move || {
-        let _ = tx.send(child.wait_with_output());
-    });
-    match rx.recv_timeout(limit) {
-        Ok(out) => out.unwrap(),
-        Err(_) => {
-            let _ = Command::new("kill").arg(pid.to_string()).status();
-            panic!("`cb3a` did not finish within {limit:?}");
-        }
-    }
 }
 
 fn start_rti(secret: &str) -> (Guard, String) {
@@ -76,14 +59,5 @@ fn a_federate_without_the_secret_is_refused_and_one_with_it_joins() {
     let _gps =
         Guard(federate(Some((SECRET, false))).stdout(Stdio::null()).stderr(Stdio::null()).spawn().unwrap());
     cb3a_rti::set_client_secret(SECRET);
-    let mut amb = cb3a_rti::RtiAmbassador::connect_str(&addr).unwrap();
-    let deadline = Instant::now() + Duration::from_secs(30);
-    loop {
-        let joined = amb.list_federation_executions().unwrap().iter().map(|f| f.federate_count).sum::<u32>();
-        if joined >= 1 {
-            break;
-        }
-        assert!(Instant::now() < deadline, "the federate with the secret never joined");
-        std::thread::sleep(Duration::from_millis(50));
-    }
+    wait_joined(&addr, 1);
 }

@@ -71,8 +71,10 @@ impl RtiAmbassador {
     pub fn connect(endpoint: &Endpoint) -> Result<RtiAmbassador, RtiError> {
         let link = match endpoint {
             Endpoint::InProcess(rti) => Link::InProc(rti.connect()?),
-            Endpoint::Tcp(addr) => Link::Tcp(Box::new(TcpLink::connect(addr)?)),
-            Endpoint::Fedpro(addr) => Link::Fedpro(Box::new(FedproLink::connect(addr)?)),
+            Endpoint::Tcp(addr) => Link::Tcp(Box::new(TcpLink::connect(addr, false)?)),
+            Endpoint::Tls(addr) => Link::Tcp(Box::new(TcpLink::connect(addr, true)?)),
+            Endpoint::Fedpro(addr) => Link::Fedpro(Box::new(FedproLink::connect(addr, false)?)),
+            Endpoint::Fedpros(addr) => Link::Fedpro(Box::new(FedproLink::connect(addr, true)?)),
         };
         Ok(RtiAmbassador {
             link,

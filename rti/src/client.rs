@@ -5,12 +5,13 @@
 
 use std::collections::VecDeque;
 use std::io::{ErrorKind, Read, Write};
-use std::net::{Shutdown, TcpStream, ToSocketAddrs};
+use std::net::{TcpStream, ToSocketAddrs};
 use std::time::{Duration, Instant};
 
 use crate::callback::Callback;
 use crate::core::{Reply, Request};
 use crate::error::RtiError;
+use crate::tls::client::Transport;
 use crate::wire::{self, FrameReader, PROTOCOL_VERSION, encode_frame, pb};
 
 /// How long a blocking call waits for its response before giving up.
@@ -33,7 +34,7 @@ enum Mode {
 
 #[derive(Debug)]
 pub(crate) struct TcpLink {
-    stream: TcpStream,
+    stream: Transport,
     mode: Mode,
     out: Vec<u8>,
     next_id: u64,
@@ -74,8 +75,9 @@ pub(crate) fn open_stream(addr: &str) -> Result<TcpStream, RtiError> {
 }
 
 impl TcpLink {
-    pub fn connect(addr: &str) -> Result<TcpLink, RtiError> {
-        let stream = open_stream(addr)?;
+    /// Connects to `addr`, over TLS if `tls`, and says Hello.
+    pub fn connect(addr: &str, tls: bool) -> Result<TcpLink, RtiError> {
+        let stream = Transport::open(addr, tls)?;
         let mut link = TcpLink {
             stream,
             mode: Mode::Blocking(Duration::ZERO),
@@ -312,7 +314,7 @@ impl TcpLink {
 
     pub fn disconnect(&mut self) {
         let _ = self.flush();
-        let _ = self.stream.shutdown(Shutdown::Both);
+        self.stream.shutdown();
         self.closed = Some("disconnected".into());
     }
 }

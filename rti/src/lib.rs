@@ -46,6 +46,7 @@ mod pacing;
 mod pipeline;
 mod secret;
 mod server;
+pub mod tls;
 mod typed;
 mod types;
 pub mod wire;
@@ -60,6 +61,7 @@ pub use server::{
     ServerConfig, ServerHandle, ServerLimits, run_server, serve, serve_rti, spawn_server, spawn_server_for,
     spawn_server_with,
 };
+pub use tls::{ServerTls, TLS_CA_ENV, TlsError, set_client_tls_ca};
 /// The accounting tools behind [`ServerLimits`], for other TCP drivers of the RTI.
 pub mod limits {
     pub use crate::server::{

@@ -313,6 +313,10 @@ pub struct FederateArgs {
     /// Shared secret of an RTI that listens beyond loopback (`cb3a rti --secret`).
     #[arg(long, env = cb3a_rti::SECRET_ENV, hide_env_values = true)]
     pub secret: Option<String>,
+    /// CA certificate (PEM) that signed the RTI's TLS certificate, for `tls://` and
+    /// `fedpros://` endpoints (`cb3a rti --tls-cert`).
+    #[arg(long, value_name = "FILE", env = cb3a_rti::TLS_CA_ENV)]
+    pub tls_ca: Option<PathBuf>,
 }
 
 /// Runs one component as its own process: start `cb3a rti --listen ADDR` (or `cb3a ipc
@@ -326,6 +330,9 @@ pub fn federate(args: FederateArgs) -> Result<ExitCode, CliError> {
     }
     if let Some(secret) = &args.secret {
         cb3a_rti::set_client_secret(secret.clone());
+    }
+    if let Some(ca) = &args.tls_ca {
+        cb3a_rti::set_client_tls_ca(ca).map_err(|e| CliError::Other(e.to_string()))?;
     }
     let scenario = load(&args.scenario, &args.overrides)?;
     let all = cb3a_federates::components::build(&scenario)?;
@@ -369,6 +376,7 @@ mod tests {
             scenario: PathBuf::from("no/such/scenario.toml"),
             overrides: Overrides { middleware: None, rti: None, ipc: None, seed: None },
             secret: None,
+            tls_ca: None,
         };
         let err = federate(args).err().map(|e| e.to_string()).unwrap_or_default();
         assert!(err.contains("\"autopliot\"") && err.contains("autopilot"), "{err}");

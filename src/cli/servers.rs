@@ -48,6 +48,13 @@ pub struct RtiArgs {
     /// skipped with a warning when that port is taken (an explicit address must bind).
     #[arg(long, value_name = "ADDR")]
     pub fedpro: Option<String>,
+    /// Serve TLS on both ports with this certificate chain (PEM, leaf first); clients use
+    /// tls:// and fedpros:// with the signing CA as --tls-ca. Needs --tls-key.
+    #[arg(long, value_name = "FILE", requires = "tls_key")]
+    pub tls_cert: Option<std::path::PathBuf>,
+    /// Private key (PEM) of --tls-cert.
+    #[arg(long, value_name = "FILE", requires = "tls_cert")]
+    pub tls_key: Option<std::path::PathBuf>,
 }
 
 fn seconds(flag: &str, s: f64) -> Result<std::time::Duration, CliError> {
@@ -82,15 +89,23 @@ pub fn run_rti(args: RtiArgs) -> Result<ExitCode, CliError> {
         partial_frame_bytes: args.partial_frame_bytes,
         ..Default::default()
     };
-    let config = cb3a_rti::ServerConfig { limits, secret: args.secret, ..Default::default() };
+    let tls = match (&args.tls_cert, &args.tls_key) {
+        (Some(cert), Some(key)) => {
+            Some(cb3a_rti::ServerTls::from_pem_files(cert, key).map_err(|e| CliError::Other(e.to_string()))?)
+        }
+        _ => None,
+    };
+    let (native, fedpro_scheme) = if tls.is_some() { ("tls", "fedpros") } else { ("tcp", "fedpro") };
+    let fedpro_config = cb3a_rti::fedpro::FedproConfig { tls: tls.clone(), ..Default::default() };
+    let config = cb3a_rti::ServerConfig { limits, secret: args.secret, tls, ..Default::default() };
     let rti = cb3a_rti::InProcessRti::new();
     let server = cb3a_rti::spawn_server_for(&args.listen, config, rti.clone())?;
     let fedpro = match args.fedpro.as_deref() {
         Some("off") => None,
-        Some(addr) => Some(cb3a_rti::fedpro::spawn_fedpro_server(addr, Default::default(), rti)?),
+        Some(addr) => Some(cb3a_rti::fedpro::spawn_fedpro_server(addr, fedpro_config, rti)?),
         None => {
             let addr = format!("127.0.0.1:{}", cb3a_rti::fedpro::DEFAULT_PORT);
-            match cb3a_rti::fedpro::spawn_fedpro_server(&addr, Default::default(), rti) {
+            match cb3a_rti::fedpro::spawn_fedpro_server(&addr, fedpro_config, rti) {
                 Ok(f) => Some(f),
                 Err(e) => {
                     eprintln!("warning: not serving the Federate Protocol: {e} (use --fedpro ADDR)");
@@ -102,9 +117,9 @@ pub fn run_rti(args: RtiArgs) -> Result<ExitCode, CliError> {
     // The first stdout line is the bound address, so scripts can listen on port 0. Both
     // lines go out in one write, and a closed stdout is ignored: a reader that takes the
     // first line and hangs up must not stop the server (println! would panic on EPIPE).
-    let mut banner = format!("cb3a RTI listening on tcp://{}\n", server.local_addr());
+    let mut banner = format!("cb3a RTI listening on {native}://{}\n", server.local_addr());
     if let Some(f) = &fedpro {
-        banner.push_str(&format!("cb3a RTI Federate Protocol on fedpro://{}\n", f.local_addr()));
+        banner.push_str(&format!("cb3a RTI Federate Protocol on {fedpro_scheme}://{}\n", f.local_addr()));
     }
     use std::io::Write;
     let mut out = std::io::stdout().lock();

@@ -4,7 +4,8 @@
 #![allow(dead_code)]
 
 use std::io::{BufRead, BufReader};
-use std::process::{Child, Command, Stdio};
+use std::process::{Child, Command, Output, Stdio};
+use std::time::{Duration, Instant};
 
 pub const BIN: &str = env!("CARGO_BIN_EXE_cb3a");
 pub const MISSION: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/federations/geosurv2/mission.toml");
@@ -30,7 +31,8 @@ pub fn in_process_landing_line() -> String {
 }
 
 /// Starts `cb3a rti` on an ephemeral loopback port, with `extra` arguments and without a
-/// secret inherited from the environment, and returns it with its `tcp://` address.
+/// secret inherited from the environment, and returns it with its `tcp://` (or, with
+/// `--tls-cert`, `tls://`) address.
 pub fn start_rti(extra: &[&str]) -> (Guard, String) {
     let mut rti = Guard(
         Command::new(BIN)
@@ -45,6 +47,39 @@ pub fn start_rti(extra: &[&str]) -> (Guard, String) {
     let mut first = String::new();
     BufReader::new(rti.0.stdout.take().unwrap()).read_line(&mut first).unwrap();
     let addr = first.trim().rsplit(' ').next().unwrap().to_string();
-    assert!(addr.starts_with("tcp://127.0.0.1:"), "unexpected first line {first:?}");
+    let plain_or_tls = addr.starts_with("tcp://127.0.0.1:") || addr.starts_with("tls://127.0.0.1:");
+    assert!(plain_or_tls, "unexpected first line {first:?}");
     (rti, addr)
+}
+
+/// Runs `c` to the end, within `limit`.
+pub fn finish(mut c: Command, limit: Duration) -> Output {
+    let child = c.stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+    let pid = child.id();
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let _ = tx.send(child.wait_with_output());
+    });
+    match rx.recv_timeout(limit) {
+        Ok(out) => out.unwrap(),
+        Err(_) => {
+            let _ = Command::new("kill").arg(pid.to_string()).status();
+            panic!("`cb3a` did not finish within {limit:?}");
+        }
+    }
+}
+
+/// Waits (30 s at most) until `n` federates have joined federations of the RTI at `addr`
+/// (this process's secret and trust root apply).
+pub fn wait_joined(addr: &str, n: u32) {
+    let mut amb = cb3a_rti::RtiAmbassador::connect_str(addr).unwrap();
+    let deadline = Instant::now() + Duration::from_secs(30);
+    loop {
+        let joined = amb.list_federation_executions().unwrap().iter().map(|f| f.federate_count).sum::<u32>();
+        if joined >= n {
+            return;
+        }
+        assert!(Instant::now() < deadline, "{n} federate(s) never joined");
+        std::thread::sleep(Duration::from_millis(50));
+    }
 }

@@ -6,7 +6,6 @@
 
 use std::collections::VecDeque;
 use std::io::{ErrorKind, Read, Write};
-use std::net::{Shutdown, TcpStream};
 use std::time::{Duration, Instant};
 
 use prost::Message;
@@ -35,7 +34,7 @@ fn failed(reason: impl Into<String>) -> RtiError {
 
 #[derive(Debug)]
 pub(crate) struct FedproLink {
-    stream: TcpStream,
+    stream: crate::tls::client::Transport,
     nonblocking: bool,
     reader: MessageReader,
     chunk: Vec<u8>,
@@ -54,9 +53,9 @@ pub(crate) struct FedproLink {
 }
 
 impl FedproLink {
-    /// Opens a session at `addr` and connects (`connectWithConfiguration`).
-    pub fn connect(addr: &str) -> Result<FedproLink, RtiError> {
-        let stream = crate::client::open_stream(addr)?;
+    /// Opens a session at `addr` (over TLS if `tls`) and connects (`connectWithConfiguration`).
+    pub fn connect(addr: &str, tls: bool) -> Result<FedproLink, RtiError> {
+        let stream = crate::tls::client::Transport::open(addr, tls)?;
         let mut link = FedproLink {
             stream,
             nonblocking: false,
@@ -85,7 +84,12 @@ impl FedproLink {
             if Instant::now() >= deadline {
                 return Err(failed("no NEW_SESSION_STATUS within 10 s"));
             }
-            link.read_raw(Duration::from_millis(100))?;
+            link.read_raw(Duration::from_millis(100)).map_err(|e| match e {
+                RtiError::ConnectionFailed { reason } => failed(format!(
+                    "{reason} before the session opened (at a TLS port, connect with fedpros://)"
+                )),
+                other => other,
+            })?;
         };
         if h.kind != MessageType::NewSessionStatus || read_i32(&p, 0) != Some(0) {
             return Err(failed(format!("session refused: {:?} reason {:?}", h.kind, read_i32(&p, 0))));
@@ -338,7 +342,7 @@ impl FedproLink {
                 }
             }
         }
-        let _ = self.stream.shutdown(Shutdown::Both);
+        self.stream.shutdown();
         self.closed = Some("disconnected".into());
     }
 }

@@ -47,6 +47,8 @@ pub struct FedproConfig {
     pub handshake_timeout: Duration,
     /// Bytes queued for a federate that does not read before its session is ended.
     pub max_unsent: usize,
+    /// Serve TLS instead of plain TCP (`fedpros://` clients), see [`crate::tls`].
+    pub tls: Option<crate::tls::ServerTls>,
 }
 
 impl Default for FedproConfig {
@@ -57,6 +59,7 @@ impl Default for FedproConfig {
             session_timeout: Duration::from_secs(180),
             handshake_timeout: Duration::from_secs(10),
             max_unsent: 64 * 1024 * 1024,
+            tls: None,
         }
     }
 }
@@ -396,6 +399,13 @@ async fn read_message(
 }
 
 async fn connection(stream: TcpStream, hub: Arc<Hub>) -> Result<(), String> {
+    let stream = match &hub.config.tls {
+        None => stream,
+        Some(tls) => {
+            let (handshake, stall) = (hub.config.handshake_timeout, hub.config.handshake_timeout);
+            tls.terminate(stream, handshake, stall, &[]).await?
+        }
+    };
     stream.set_nodelay(true).map_err(|e| format!("TCP_NODELAY: {e}"))?;
     let (mut rd, wr) = stream.into_split();
     let mut reader = MessageReader::new(hub.config.max_packet);

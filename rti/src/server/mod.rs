@@ -38,6 +38,9 @@ pub struct ServerConfig {
     /// The shared secret federates must present in `Hello`. Required to listen on any
     /// address but loopback.
     pub secret: Option<String>,
+    /// Serve TLS instead of plain TCP (`tls://` clients). Beyond loopback the secret is
+    /// still required: TLS hides it and the traffic, the secret admits the federates.
+    pub tls: Option<crate::tls::ServerTls>,
 }
 
 impl Default for ServerConfig {
@@ -46,6 +49,7 @@ impl Default for ServerConfig {
             name: format!("cb3a-rti {}", env!("CARGO_PKG_VERSION")),
             limits: ServerLimits::default(),
             secret: None,
+            tls: None,
         }
     }
 }
@@ -147,6 +151,13 @@ fn refuse_now(stream: &TcpStream, reason: &str) {
 
 async fn connection(stream: TcpStream, shared: &Shared) -> Result<(), String> {
     let limits = &shared.config.limits;
+    let stream = match &shared.config.tls {
+        None => stream,
+        Some(tls) => {
+            let refusal = handshake::refused_frame("this RTI port speaks TLS: connect with tls://HOST:PORT");
+            tls.terminate(stream, limits.handshake_timeout, limits.write_stall_timeout, &refusal).await?
+        }
+    };
     stream.set_nodelay(true).map_err(|e| format!("TCP_NODELAY: {e}"))?;
     let (rd, mut wr) = stream.into_split();
     let mut reader = FrameReader::new(limits.max_frame);

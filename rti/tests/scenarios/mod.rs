@@ -21,9 +21,7 @@ pub fn federation_management(ep: &Endpoint) {
         Endpoint::InProcess(_) => {
             b.create_federation_execution_with_model("fm", model(), FederationOptions::default())
         }
-        Endpoint::Tcp(_) | Endpoint::Fedpro(_) => {
-            b.create_federation_execution("fm", &[FomModule::new("t.xml", FOM_XML)])
-        }
+        _ => b.create_federation_execution("fm", &[FomModule::new("t.xml", FOM_XML)]),
     };
     assert_eq!(dup.unwrap_err().hla_name(), "FederationExecutionAlreadyExists");
     let h1 = a.join_federation_execution("alpha", "t", "fm").unwrap();

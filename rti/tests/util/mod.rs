@@ -1,6 +1,7 @@
 //! Shared test harness: a hand-built FOM and a federate wrapper that records callbacks.
 #![allow(dead_code, clippy::unwrap_used)]
 
+pub mod pki;
 pub mod raw;
 
 use std::sync::Arc;
@@ -245,10 +246,10 @@ pub fn tcp_server_with(config: ServerConfig) -> ServerHandle {
 pub fn backing(ep: &Endpoint) -> Option<InProcessRti> {
     match ep {
         Endpoint::InProcess(rti) => Some(rti.clone()),
-        Endpoint::Tcp(addr) => {
+        Endpoint::Tcp(addr) | Endpoint::Tls(addr) => {
             BACKING.lock().unwrap().iter().rev().find(|(a, _)| a == addr).map(|(_, rti)| rti.clone())
         }
-        Endpoint::Fedpro(_) => None,
+        Endpoint::Fedpro(_) | Endpoint::Fedpros(_) => None,
     }
 }
 
