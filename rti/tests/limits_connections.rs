@@ -4,12 +4,11 @@
 
 mod util;
 
-use std::io::{BufRead, BufReader};
-use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
 use cb3a_rti::wire::{PROTOCOL_VERSION, pb};
 use cb3a_rti::*;
+use util::child::child_server;
 use util::raw::Raw;
 use util::*;
 
@@ -72,54 +71,9 @@ fn a_federation_admits_at_most_its_maximum_of_federates() {
     c.rti.join_federation_execution("c", "test", "f").unwrap();
 }
 
-struct ChildServer {
-    child: Child,
-    addr: String,
-}
-
-impl Drop for ChildServer {
-    fn drop(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
-    }
-}
-
-/// The test server in its own process with at most `nofile` file descriptors.
-fn child_server(nofile: u32) -> Option<ChildServer> {
-    let Ok(prlimit) = which("prlimit") else {
-        assert!(std::env::var("CI").as_deref() != Ok("true"), "prlimit (util-linux) is needed under CI");
-        eprintln!("prlimit not found: fd exhaustion test skipped");
-        return None;
-    };
-    let mut child = Command::new(prlimit)
-        .arg(format!("--nofile={nofile}:{nofile}"))
-        .arg(env!("CARGO_BIN_EXE_cb3a-rti-testserver"))
-        .arg("100000")
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let out = child.stdout.take().unwrap();
-    let (tx, rx) = std::sync::mpsc::channel();
-    std::thread::spawn(move || {
-        let mut line = String::new();
-        let _ = BufReader::new(out).read_line(&mut line);
-        let _ = tx.send(line);
-    });
-    let line = rx.recv_timeout(Duration::from_secs(30)).unwrap();
-    let addr =
-        line.trim().strip_prefix("LISTENING ").unwrap_or_else(|| panic!("bad line {line:?}")).to_string();
-    Some(ChildServer { child, addr })
-}
-
-fn which(name: &str) -> Result<std::path::PathBuf, ()> {
-    let path = std::env::var_os("PATH").ok_or(())?;
-    std::env::split_paths(&path).map(|d| d.join(name)).find(|p| p.is_file()).ok_or(())
-}
-
 #[test]
 fn out_of_file_descriptors_refuses_newcomers_and_keeps_serving_the_others() {
-    let Some(mut server) = child_server(40) else { return };
+    let Some(mut server) = child_server(40, 100_000) else { return };
     let ep: Endpoint = format!("tcp://{}", server.addr).parse().unwrap();
     create(&ep, "f", FederationOptions::default());
     let mut a = Fed::join(&ep, "f", "a");

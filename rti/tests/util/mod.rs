@@ -1,6 +1,7 @@
 //! Shared test harness: a hand-built FOM and a federate wrapper that records callbacks.
 #![allow(dead_code, clippy::unwrap_used)]
 
+pub mod child;
 pub mod pki;
 pub mod raw;
 
