@@ -158,7 +158,8 @@ fn open(addr: &str) -> Option<TcpStream> {
 fn closed_within(s: &mut TcpStream, wait: Duration) -> bool {
     let deadline = Instant::now() + wait;
     let mut sink = [0u8; 4096];
-    while Instant::now() < deadline {
+    while let Some(left) = deadline.checked_duration_since(Instant::now()).filter(|d| !d.is_zero()) {
+        let _ = s.set_read_timeout(Some(left));
         match s.read(&mut sink) {
             Ok(0) => return true,
             Ok(_) => {}
@@ -297,7 +298,6 @@ fn wrong_order(addr: &str, stop: &AtomicBool) -> u64 {
     let mut id = 1;
     while !stop.load(Ordering::Relaxed) {
         let Some(mut s) = welcomed(addr) else { continue };
-        let _ = s.set_read_timeout(Some(Duration::from_millis(1)));
         while !stop.load(Ordering::Relaxed) {
             let body = match rng.below(7) {
                 0 => Body::PublishInteractionClass(7),
