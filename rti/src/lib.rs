@@ -58,8 +58,8 @@ pub use error::RtiError;
 pub use inproc::InProcessRti;
 pub use secret::{SECRET_ENV, set_client_secret};
 pub use server::{
-    ServerConfig, ServerHandle, ServerLimits, run_server, serve, serve_rti, spawn_server, spawn_server_for,
-    spawn_server_with,
+    Accounts, Buffered, ServerConfig, ServerHandle, ServerLimits, run_server, serve, serve_rti, spawn_server,
+    spawn_server_for, spawn_server_with,
 };
 pub use tls::{ServerTls, TLS_CA_ENV, TlsError, set_client_tls_ca};
 /// The accounting tools behind [`ServerLimits`], for other TCP drivers of the RTI.

@@ -4,9 +4,11 @@
 //! `cb3a-rti-testserver [MAX_CONNECTIONS]`
 //!
 //! Serves on 127.0.0.1 (a free port), prints `LISTENING <addr>`, and serves until stdin
-//! closes (the test ends) or the server can no longer serve (exit status 1).
+//! closes (the test ends) or the server can no longer serve (exit status 1). The stdin line
+//! `buffered` is answered with the server's own accounting:
+//! `BUFFERED <partial frame bytes> <send queue bytes> <open connections>`.
 
-use std::io::{Read, Write};
+use std::io::{BufRead, Write};
 use std::process::ExitCode;
 
 use cb3a_rti::{ServerConfig, ServerLimits, spawn_server_with};
@@ -31,9 +33,16 @@ fn main() -> ExitCode {
     };
     println!("LISTENING {}", server.local_addr());
     let _ = std::io::stdout().flush();
-    std::thread::spawn(|| {
-        let mut sink = [0u8; 64];
-        while matches!(std::io::stdin().read(&mut sink), Ok(n) if n > 0) {}
+    let accounts = server.accounts();
+    std::thread::spawn(move || {
+        for line in std::io::stdin().lock().lines() {
+            let Ok(line) = line else { break };
+            if line.trim() == "buffered" {
+                let b = accounts.buffered();
+                println!("BUFFERED {} {} {}", b.partial_frames, b.send_queues, b.connections);
+                let _ = std::io::stdout().flush();
+            }
+        }
         std::process::exit(0);
     });
     match server.wait() {

@@ -44,11 +44,18 @@ pub(super) async fn read_some(rd: &OwnedReadHalf, reader: &mut FrameReader) -> s
 #[derive(Clone)]
 pub(super) struct Pressure {
     lagging: Arc<watch::Sender<usize>>,
+    /// Bytes waiting in every connection's outlet together.
+    queued: Arc<AtomicUsize>,
 }
 
 impl Pressure {
     pub(super) fn new() -> Pressure {
-        Pressure { lagging: Arc::new(watch::channel(0).0) }
+        Pressure { lagging: Arc::new(watch::channel(0).0), queued: Arc::new(AtomicUsize::new(0)) }
+    }
+
+    /// Bytes queued for connections that have not taken them yet, all together.
+    pub(super) fn queued(&self) -> usize {
+        self.queued.load(Ordering::Acquire)
     }
 
     /// For a reading task: changes whenever the count does.
@@ -63,6 +70,12 @@ impl Pressure {
 pub(super) struct Lag {
     flag: Arc<AtomicBool>,
     pressure: Pressure,
+}
+
+/// Takes `n` from a byte count without wrapping below zero.
+fn release(count: &AtomicUsize, n: usize) -> usize {
+    let before = count.fetch_update(Ordering::AcqRel, Ordering::Acquire, |c| Some(c.saturating_sub(n)));
+    before.unwrap_or(0).saturating_sub(n)
 }
 
 impl Lag {
@@ -135,8 +148,14 @@ impl Outlet {
                 self.bound
             ));
         }
-        self.queued.fetch_add(rest.len(), Ordering::AcqRel);
-        self.queue.send(rest).map_err(|_| "its socket took nothing for too long".to_string())?;
+        let n = rest.len();
+        self.queued.fetch_add(n, Ordering::AcqRel);
+        self.lag.pressure.queued.fetch_add(n, Ordering::AcqRel);
+        if self.queue.send(rest).is_err() {
+            release(&self.queued, n);
+            release(&self.lag.pressure.queued, n);
+            return Err("its socket took nothing for too long".to_string());
+        }
         if total > self.bound / 2 {
             self.lag.set(true);
         }
@@ -169,6 +188,12 @@ struct Writer {
 impl Writer {
     async fn run(self, mut rx: mpsc::UnboundedReceiver<Vec<u8>>, cancel: Arc<Notify>) {
         self.drain(&mut rx, &cancel).await;
+        // What was not written is dropped: closed first, so nothing more can be queued
+        // behind the count taken here.
+        rx.close();
+        while rx.try_recv().is_ok() {}
+        let left = self.queued.swap(0, Ordering::AcqRel);
+        release(&self.lag.pressure.queued, left);
         self.lag.set(false);
         // Dropping the last handle on the write half shuts it down.
     }
@@ -203,7 +228,8 @@ impl Writer {
                     Err(_) => return,
                 }
             }
-            let left = self.queued.fetch_sub(buf.len(), Ordering::AcqRel).saturating_sub(buf.len());
+            let left = release(&self.queued, buf.len());
+            release(&self.lag.pressure.queued, buf.len());
             if left <= self.high {
                 self.lag.set(false);
             }

@@ -54,6 +54,53 @@ impl Default for ServerConfig {
     }
 }
 
+/// What the server holds for its peers, by its own accounting ([`ServerHandle::buffered`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Buffered {
+    /// Bytes of incomplete frames read from all connections (bounded by
+    /// [`ServerLimits::partial_frame_bytes`]).
+    pub partial_frames: usize,
+    /// Bytes waiting for connections that have not taken them (each bounded by
+    /// [`ServerLimits::send_queue_bytes`]).
+    pub send_queues: usize,
+    /// Connections open, including ones still in the handshake.
+    pub connections: usize,
+}
+
+/// The counters behind [`Buffered`], made before the server runs so that its handle can
+/// read them; [`ServerHandle::accounts`] gives a copy that outlives the handle's borrow.
+#[derive(Clone)]
+pub struct Accounts {
+    budget: FrameBudget,
+    pressure: Pressure,
+    slots: ConnectionSlots,
+}
+
+impl std::fmt::Debug for Accounts {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self.buffered().fmt(f)
+    }
+}
+
+impl Accounts {
+    fn new(limits: &ServerLimits) -> Accounts {
+        Accounts {
+            budget: FrameBudget::new(limits.partial_frame_bytes),
+            pressure: Pressure::new(),
+            slots: ConnectionSlots::new(limits.max_connections),
+        }
+    }
+
+    /// What the server holds for its peers right now.
+    pub fn buffered(&self) -> Buffered {
+        Buffered {
+            partial_frames: self.budget.held(),
+            send_queues: self.pressure.queued(),
+            connections: self.slots.open(),
+        }
+    }
+}
+
 /// What every connection task shares.
 struct Shared {
     config: ServerConfig,
@@ -76,6 +123,16 @@ pub async fn serve_rti(
     config: ServerConfig,
     rti: InProcessRti,
 ) -> Result<(), RtiError> {
+    let accounts = Accounts::new(&config.limits);
+    serve_accounted(listener, config, rti, accounts).await
+}
+
+async fn serve_accounted(
+    listener: TcpListener,
+    config: ServerConfig,
+    rti: InProcessRti,
+    accounts: Accounts,
+) -> Result<(), RtiError> {
     let local = listener.local_addr().map_err(|e| RtiError::ConnectionFailed { reason: e.to_string() })?;
     crate::secret::check_listen(local, config.secret.as_deref())?;
     let wake = rti
@@ -91,13 +148,14 @@ pub async fn serve_rti(
             woken.process(None);
         }
     });
+    tokio::spawn(trim_after_bursts(accounts.clone()));
     let shared = Arc::new(Shared {
         hub,
-        budget: FrameBudget::new(limits.partial_frame_bytes),
-        pressure: Pressure::new(),
+        budget: accounts.budget.clone(),
+        pressure: accounts.pressure.clone(),
         config,
     });
-    let slots = ConnectionSlots::new(limits.max_connections);
+    let slots = accounts.slots;
     let mut backoff = AcceptBackoff::new(&limits);
     // Held so that, out of descriptors, one can be freed to accept and refuse the
     // waiting connection instead of leaving it hanging in the backlog.
@@ -140,6 +198,40 @@ pub async fn serve_rti(
                     }
                 }
             },
+        }
+    }
+}
+
+/// How often [`trim_after_bursts`] looks at the server's holdings.
+const TRIM_CHECK: std::time::Duration = std::time::Duration::from_millis(200);
+/// A fall of this many buffered bytes from their peak ends a burst...
+const TRIM_BYTES: usize = 16 * 1024 * 1024;
+/// ...and so does a fall of this many open connections.
+const TRIM_CONNECTIONS: usize = 256;
+
+/// Hands the memory of a burst back to the system once the burst is over (see
+/// `cb3a_trim` for why freeing it is not enough). The holdings are sampled, so a burst
+/// that comes and goes between two samples is only trimmed with the next one.
+async fn trim_after_bursts(accounts: Accounts) {
+    let mut tick = tokio::time::interval(TRIM_CHECK);
+    let (mut peak_bytes, mut peak_connections) = (0, 0);
+    loop {
+        tick.tick().await;
+        let now = accounts.buffered();
+        let bytes = now.partial_frames + now.send_queues;
+        peak_bytes = peak_bytes.max(bytes);
+        peak_connections = peak_connections.max(now.connections);
+        if peak_bytes - bytes >= TRIM_BYTES || peak_connections - now.connections >= TRIM_CONNECTIONS {
+            let returned = cb3a_trim::release_free_memory();
+            tracing::debug!(
+                peak_bytes,
+                bytes,
+                peak_connections,
+                now.connections,
+                returned,
+                "burst over: heap trimmed"
+            );
+            (peak_bytes, peak_connections) = (bytes, now.connections);
         }
     }
 }
@@ -255,6 +347,8 @@ async fn read_frames(
 #[derive(Debug)]
 pub struct ServerHandle {
     addr: SocketAddr,
+    accounts: Accounts,
+    tls: bool,
     stop: Option<oneshot::Sender<()>>,
     thread: Option<JoinHandle<Result<(), RtiError>>>,
 }
@@ -265,9 +359,23 @@ impl ServerHandle {
         self.addr
     }
 
-    /// The endpoint federates connect to.
+    /// The endpoint federates connect to (`tls://` when the server speaks TLS).
     pub fn endpoint(&self) -> Endpoint {
-        Endpoint::Tcp(self.addr.to_string())
+        match self.tls {
+            true => Endpoint::Tls(self.addr.to_string()),
+            false => Endpoint::Tcp(self.addr.to_string()),
+        }
+    }
+
+    /// What the server holds for its peers right now: partial frames, send queues and
+    /// open connections. After a burst, all of it returns to what the live peers need.
+    pub fn buffered(&self) -> Buffered {
+        self.accounts.buffered()
+    }
+
+    /// The server's accounting, to read while another thread waits on the handle.
+    pub fn accounts(&self) -> Accounts {
+        self.accounts.clone()
     }
 
     /// Stops the server and waits for its thread.
@@ -329,6 +437,9 @@ pub fn spawn_server_for(
         .build()
         .map_err(|e| RtiError::RTIinternalError(format!("tokio runtime: {e}")))?;
     let (stop_tx, stop_rx) = oneshot::channel::<()>();
+    let accounts = Accounts::new(&config.limits);
+    let handle_accounts = accounts.clone();
+    let tls = config.tls.is_some();
     let thread = std::thread::Builder::new()
         .name("cb3a-rti-server".into())
         .spawn(move || {
@@ -336,7 +447,7 @@ pub fn spawn_server_for(
                 let listener = TcpListener::from_std(std_listener)
                     .map_err(|e| RtiError::ConnectionFailed { reason: format!("listener: {e}") })?;
                 tokio::select! {
-                    r = serve_rti(listener, config, rti) => {
+                    r = serve_accounted(listener, config, rti, accounts) => {
                         if let Err(e) = &r {
                             tracing::error!(error = %e, "RTI server stopped");
                         }
@@ -347,7 +458,13 @@ pub fn spawn_server_for(
             })
         })
         .map_err(|e| RtiError::RTIinternalError(format!("spawning the server thread: {e}")))?;
-    Ok(ServerHandle { addr: local, stop: Some(stop_tx), thread: Some(thread) })
+    Ok(ServerHandle {
+        addr: local,
+        accounts: handle_accounts,
+        tls,
+        stop: Some(stop_tx),
+        thread: Some(thread),
+    })
 }
 
 /// Serves on `addr` on the calling thread until the server can no longer serve.
