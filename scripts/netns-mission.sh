@@ -15,6 +15,10 @@
 # through the RTI's MOM) and achieved the `cb3a-ready` synchronization point after its
 # declarations, so a slow host's federates no longer miss the first interactions
 # (tests/processes.rs has the --fault latency start as a test).
+# Wall time measured (release, load average ~14, 2 cores; in one process 2-3 s): no fault
+# 23 s; bandwidth 237 s, equal; partition 69 s, equal (the federate resumes); latency:
+# 128 of 552 simulated seconds in 280 s, log equal so far. Lock step costs a round trip
+# per 20 ms step, so 20 ms each way takes ~40 ms x 27,600 steps, about 20 minutes.
 # Exit status: 0 equal to the in-process run, 1 different or failed, 2 cannot run here.
 set -euo pipefail
 
