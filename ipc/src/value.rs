@@ -463,6 +463,83 @@ fn get_items(r: &mut Reader<'_>, elem: &Format, n: usize, path: &Path<'_>) -> Re
     Ok(Value::Array(items))
 }
 
+/// Checks that `bytes` hold exactly one value of `format`, with the errors
+/// [`unmarshal`] would give, but without building the value: central validates every
+/// routed body this way and forwards the bytes untouched.
+pub fn check(format: &Format, bytes: &[u8], order: ByteOrder) -> Result<(), MarshalError> {
+    let mut r = Reader { bytes, pos: 0, order };
+    skip_value(&mut r, format, &Path::ROOT)?;
+    if r.pos != bytes.len() {
+        return Err(MarshalError::Trailing { trailing: bytes.len() - r.pos });
+    }
+    Ok(())
+}
+
+fn skip_prim(r: &mut Reader<'_>, p: Prim, path: &Path<'_>) -> Result<(), MarshalError> {
+    match (p, p.wire_size()) {
+        (Prim::String, _) => {
+            let offset = r.pos;
+            let len = get_num!(r, i32, path);
+            let len = usize::try_from(len).map_err(|_| MarshalError::BadLength {
+                path: path.to_string(),
+                offset,
+                length: i64::from(len),
+            })?;
+            if len == 0 {
+                r.take(1, path)?;
+            } else {
+                std::str::from_utf8(r.take(len, path)?)
+                    .map_err(|_| MarshalError::NotUtf8 { path: path.to_string() })?;
+            }
+            Ok(())
+        }
+        (Prim::Format, _) | (_, None) => get_prim(r, p, path).map(drop),
+        (_, Some(n)) => r.take(n, path).map(drop),
+    }
+}
+
+fn skip_value(r: &mut Reader<'_>, fmt: &Format, path: &Path<'_>) -> Result<(), MarshalError> {
+    match fmt {
+        Format::Prim(p) => skip_prim(r, *p, path),
+        Format::Struct(fs) if fs.iter().any(|f| matches!(f, Format::VarArray { .. })) => {
+            // Variable arrays take their lengths from earlier fields' values: read those.
+            get_value(r, fmt, path).map(drop)
+        }
+        Format::Struct(fs) => {
+            for (i, f) in fs.iter().enumerate() {
+                skip_value(r, f, &path.child(Seg::Field(i)))?;
+            }
+            Ok(())
+        }
+        Format::Pointer(inner) => {
+            let offset = r.pos;
+            match get_num!(r, u8, path) {
+                0 => Ok(()),
+                b'Z' => skip_value(r, inner, &path.child(Seg::Deref)),
+                flag => Err(MarshalError::BadPointerFlag { path: path.to_string(), offset, flag }),
+            }
+        }
+        Format::FixedArray { elem, dims } => {
+            let n = dims.iter().fold(1usize, |a, d| a.saturating_mul(*d as usize));
+            let min = elem.min_wire_size().max(1) as u128;
+            let left = (r.bytes.len() - r.pos) as u128;
+            if (n as u128) * min > left {
+                return Err(MarshalError::Truncated {
+                    path: path.to_string(),
+                    offset: r.pos,
+                    needed: (n as u128 * min).min(usize::MAX as u128) as usize,
+                    available: left as usize,
+                });
+            }
+            for i in 0..n {
+                skip_value(r, elem, &path.child(Seg::Index(i)))?;
+            }
+            Ok(())
+        }
+        Format::Enum { .. } | Format::VarArray { .. } => get_value(r, fmt, path).map(drop),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -123,6 +123,20 @@ impl Frame {
     }
 }
 
+/// A frame whose sections borrow the bytes it was decoded from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrameRef<'a> {
+    pub header: Header,
+    pub class_data: &'a [u8],
+    pub msg_data: &'a [u8],
+}
+
+impl FrameRef<'_> {
+    pub fn to_frame(&self) -> Frame {
+        Frame { header: self.header, class_data: self.class_data.to_vec(), msg_data: self.msg_data.to_vec() }
+    }
+}
+
 /// Encodes a frame from borrowed sections (avoids copying bodies that are routed as-is).
 pub fn encode_parts(h: &Header, class_data: &[u8], msg_data: &[u8], out: &mut Vec<u8>) {
     out.reserve(HEADER_LEN + class_data.len() + msg_data.len());
@@ -186,6 +200,20 @@ impl FrameDecoder {
     /// The next complete frame, `Ok(None)` if more bytes are needed, or an error when the
     /// header is impossible (the stream cannot be resynchronised after that).
     pub fn next_frame(&mut self) -> Result<Option<Frame>, WireError> {
+        Ok(self.next_frame_ref()?.map(|f| f.to_frame()))
+    }
+
+    /// [`FrameDecoder::next_frame`] without copying the sections: they borrow the
+    /// decoder's buffer until the next call.
+    pub fn next_frame_ref(&mut self) -> Result<Option<FrameRef<'_>>, WireError> {
+        // Space of frames handed out earlier is reclaimed now that they are no longer borrowed.
+        if self.start == self.buf.len() {
+            self.buf.clear();
+            self.start = 0;
+        } else if self.start > 64 * 1024 {
+            self.buf.drain(..self.start);
+            self.start = 0;
+        }
         let avail = &self.buf[self.start..];
         if avail.len() < HEADER_LEN {
             return Ok(None);
@@ -203,17 +231,12 @@ impl FrameDecoder {
             dispatch_ref: be_i32(avail, 20),
             msg_ref: be_i32(avail, 24),
         };
-        let class_data = avail[HEADER_LEN..HEADER_LEN + class_total].to_vec();
-        let msg_data = avail[HEADER_LEN + class_total..total].to_vec();
         self.start += total;
-        if self.start == self.buf.len() {
-            self.buf.clear();
-            self.start = 0;
-        } else if self.start > 64 * 1024 {
-            self.buf.drain(..self.start);
-            self.start = 0;
-        }
-        Ok(Some(Frame { header, class_data, msg_data }))
+        Ok(Some(FrameRef {
+            header,
+            class_data: &avail[HEADER_LEN..HEADER_LEN + class_total],
+            msg_data: &avail[HEADER_LEN + class_total..total],
+        }))
     }
 
     fn section_len(&self, avail: &[u8], at: usize, field: &'static str) -> Result<usize, WireError> {

@@ -3,7 +3,7 @@
 #![allow(clippy::unwrap_used)]
 
 use cb3a_ipc::format::{Format, Prim};
-use cb3a_ipc::value::{Value, marshal_to_vec, unmarshal};
+use cb3a_ipc::value::{Value, check, marshal_to_vec, unmarshal};
 use cb3a_ipc::{ByteOrder, parse_format};
 use proptest::prelude::*;
 
@@ -114,6 +114,17 @@ proptest! {
     fn garbage_never_panics(f in format(), junk in prop::collection::vec(any::<u8>(), 0..64), big in any::<bool>()) {
         let order = if big { ByteOrder::Big } else { ByteOrder::Little };
         let _ = unmarshal(&f, &junk, order);
+    }
+
+    /// Central validates routed bodies with `check`: it must accept and refuse exactly
+    /// what `unmarshal` does, with the same error.
+    #[test]
+    fn check_agrees_with_unmarshal((f, v, order) in format_and_value(), junk in prop::collection::vec(any::<u8>(), 0..64), cut in any::<prop::sample::Index>()) {
+        let bytes = marshal_to_vec(&f, &v, order).unwrap();
+        prop_assert_eq!(check(&f, &bytes, order), Ok(()));
+        let short = &bytes[..cut.index(bytes.len() + 1)];
+        prop_assert_eq!(check(&f, short, order), unmarshal(&f, short, order).map(drop));
+        prop_assert_eq!(check(&f, &junk, order), unmarshal(&f, &junk, order).map(drop));
     }
 
     #[test]

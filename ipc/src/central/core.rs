@@ -1,7 +1,11 @@
 //! Central's state machine. Bytes in, bytes out: no sockets and no clock, so every test
 //! (including the replay of the real capture) drives it directly in memory.
 
-use std::collections::{HashMap, HashSet, VecDeque};
+use std::collections::VecDeque;
+
+// Central looks maps up several times per routed message; the standard SipHash was a
+// third of its instructions (callgrind).
+use foldhash::{HashMap, HashMapExt, HashSet, HashSetExt};
 use std::sync::Arc;
 
 use tracing::{debug, warn};
@@ -12,7 +16,7 @@ use crate::format::{Format, serialize_formatter};
 use crate::protocol::{self, BUILTINS, CLASS_BROADCAST, CLASS_INFO, names};
 use crate::value::{Value, marshal, unmarshal};
 use crate::wire::{
-    ByteOrder, ClassId, Frame, FrameDecoder, Header, NO_REF, QUERY_REPLY_INTENT, class, encode_parts,
+    ByteOrder, ClassId, FrameDecoder, FrameRef, Header, NO_REF, QUERY_REPLY_INTENT, class, encode_parts,
 };
 
 /// Default bound on the bytes waiting for one module (64 MiB): far above what a module
@@ -83,6 +87,8 @@ pub struct CentralCore {
     fmt_int: Format,
     fmt_string: Format,
     fmt_resource: Format,
+    /// Reused by `fan_out` for the (connection, handler id) pairs of one message.
+    scratch_targets: Vec<(ConnId, i32)>,
 }
 
 impl Default for CentralCore {
@@ -91,7 +97,7 @@ impl Default for CentralCore {
     }
 }
 
-fn prim_body_order(f: &Frame) -> ByteOrder {
+fn prim_body_order(f: &FrameRef<'_>) -> ByteOrder {
     f.header.class_id.data_order
 }
 
@@ -121,6 +127,7 @@ impl CentralCore {
             fmt_int: bf("int"),
             fmt_string: bf("string"),
             fmt_resource: bf("{int, string}"),
+            scratch_targets: Vec::new(),
         };
         for b in BUILTINS {
             let name: Arc<str> = b.name.into();
@@ -175,21 +182,30 @@ impl CentralCore {
     pub fn receive(&mut self, conn: ConnId, bytes: &[u8], out: &mut Vec<Output>) {
         let Some(c) = self.conns.get_mut(&conn) else { return };
         c.decoder.push(bytes);
+        // Frames borrow the decoder's buffer while the core handles them, so the decoder
+        // is taken out of the connection meanwhile.
+        let mut decoder = std::mem::take(&mut c.decoder);
         loop {
-            let Some(c) = self.conns.get_mut(&conn) else { return };
-            match c.decoder.next_frame() {
+            match decoder.next_frame_ref() {
                 Ok(Some(frame)) => {
                     if let Err(e) = self.handle_frame(conn, &frame, out) {
                         self.fail(conn, e, out);
                         return;
                     }
                 }
-                Ok(None) => return,
+                Ok(None) => break,
                 Err(e) => {
                     self.fail(conn, e.into(), out);
                     return;
                 }
             }
+            if !self.conns.contains_key(&conn) {
+                // Its own frame closed it (x_ipc_CloseMsg).
+                return;
+            }
+        }
+        if let Some(c) = self.conns.get_mut(&conn) {
+            c.decoder = decoder;
         }
     }
 
@@ -235,7 +251,12 @@ impl CentralCore {
         self.refresh_broadcast_var(out);
     }
 
-    fn handle_frame(&mut self, conn: ConnId, f: &Frame, out: &mut Vec<Output>) -> Result<(), ProtocolError> {
+    fn handle_frame(
+        &mut self,
+        conn: ConnId,
+        f: &FrameRef<'_>,
+        out: &mut Vec<Output>,
+    ) -> Result<(), ProtocolError> {
         let h = &f.header;
         let cls = h.class_id.class;
         if cls == class::SUCCESS {
@@ -255,12 +276,10 @@ impl CentralCore {
                 self.pool.release(d);
                 return self.route_query(conn, &name, f, out);
             }
-            (class::INFORM, names::REGISTER_HANDLER) => self.register_handler(conn, &f.msg_data, order, out),
-            (class::INFORM, names::LIMIT_PENDING) => self.limit_pending(conn, &f.msg_data, order),
-            (class::INFORM, names::REGISTER_MESSAGE) => self.register_message(&f.msg_data, order),
-            (class::INFORM, names::REGISTER_RESOURCE) => {
-                self.register_resource(conn, &f.msg_data, order, out)
-            }
+            (class::INFORM, names::REGISTER_HANDLER) => self.register_handler(conn, f.msg_data, order, out),
+            (class::INFORM, names::LIMIT_PENDING) => self.limit_pending(conn, f.msg_data, order),
+            (class::INFORM, names::REGISTER_MESSAGE) => self.register_message(f.msg_data, order),
+            (class::INFORM, names::REGISTER_RESOURCE) => self.register_resource(conn, f.msg_data, order, out),
             (class::INFORM, names::CLOSE) => {
                 self.remove_conn(conn, out);
                 out.push(Output::Close { conn, error: None });
@@ -291,8 +310,14 @@ impl CentralCore {
         out.push(Output::Send { conn, bytes });
     }
 
-    fn decode(&self, name: &str, fmt: &Format, f: &Frame, order: ByteOrder) -> Result<Value, ProtocolError> {
-        unmarshal(fmt, &f.msg_data, order).map_err(|source| ProtocolError::FormatMismatch {
+    fn decode(
+        &self,
+        name: &str,
+        fmt: &Format,
+        f: &FrameRef<'_>,
+        order: ByteOrder,
+    ) -> Result<Value, ProtocolError> {
+        unmarshal(fmt, f.msg_data, order).map_err(|source| ProtocolError::FormatMismatch {
             name: name.to_string(),
             intent: f.header.intent,
             source,
@@ -303,7 +328,7 @@ impl CentralCore {
         &mut self,
         conn: ConnId,
         name: &str,
-        f: &Frame,
+        f: &FrameRef<'_>,
         order: ByteOrder,
         out: &mut Vec<Output>,
     ) -> Result<(), ProtocolError> {
@@ -391,7 +416,7 @@ impl CentralCore {
         Ok(())
     }
 
-    fn mismatch(&self, name: &str, f: &Frame, expected: &str) -> ProtocolError {
+    fn mismatch(&self, name: &str, f: &FrameRef<'_>, expected: &str) -> ProtocolError {
         ProtocolError::FormatMismatch {
             name: name.to_string(),
             intent: f.header.intent,
@@ -496,11 +521,11 @@ impl CentralCore {
     }
 
     /// Checks a published body against the message's transport envelope and user format.
-    fn validate(&self, m: &MsgDef, f: &Frame) -> Result<(), ProtocolError> {
+    fn validate(&self, m: &MsgDef, f: &FrameRef<'_>) -> Result<(), ProtocolError> {
         let order = f.header.class_id.data_order;
         let err = |source| ProtocolError::FormatMismatch { name: m.name.to_string(), intent: m.id, source };
         let inner = match &m.msg_format {
-            Some(t) if *t == Format::varcontent() => {
+            Some(t) if t.is_varcontent() => {
                 // {int length, <byte:1>}: length, the array's own count, then the bytes.
                 let int_at = |at: usize| -> Option<i32> {
                     let b: [u8; 4] = f.msg_data.get(at..at + 4)?.try_into().ok()?;
@@ -530,88 +555,118 @@ impl CentralCore {
                 f.msg_data.get(8..).unwrap_or_default()
             }
             Some(t) => {
-                unmarshal(t, &f.msg_data, order).map_err(err)?;
-                &f.msg_data[..]
+                crate::value::check(t, f.msg_data, order).map_err(err)?;
+                f.msg_data
             }
-            None => &f.msg_data[..],
+            None => f.msg_data,
         };
         if let Some(user) = &m.res_format {
-            unmarshal(user, inner, order).map_err(err)?;
+            crate::value::check(user, inner, order).map_err(err)?;
         }
         Ok(())
     }
 
-    fn route(&mut self, name: &Arc<str>, f: &Frame, out: &mut Vec<Output>) -> Result<(), ProtocolError> {
+    fn route(
+        &mut self,
+        name: &Arc<str>,
+        f: &FrameRef<'_>,
+        out: &mut Vec<Output>,
+    ) -> Result<(), ProtocolError> {
         if let Some(m) = self.msgs.get(name) {
             self.validate(m, f)?;
         }
         // Bodies are routed untouched in the sender's byte order; our class data is LE.
         let class_id =
             ClassId { class: class::BROADCAST, class_order: ByteOrder::Little, ..f.header.class_id };
-        self.fan_out(name, class_id, &f.msg_data, out);
+        self.fan_out(name, class_id, f.msg_data, out);
         Ok(())
     }
 
+    /// True when a message of `name` may go to `conn` now rather than wait in its queue.
+    fn can_send_now(&self, conn: ConnId, name: &Arc<str>) -> bool {
+        // A module's first delivery of a message carries the name and goes alone: the C
+        // library resolves the handler while handling it, and a second delivery handled
+        // meanwhile (capacity > 1) fails its "Sanity Check". The real central waits too.
+        self.conns
+            .get(&conn)
+            .is_some_and(|c| c.queue.waiting.is_empty() && c.queue.can_send(c.named.contains(name)))
+    }
+
     fn deliver(&mut self, conn: ConnId, p: Pending, out: &mut Vec<Output>) {
+        if self.can_send_now(conn, &p.name) {
+            return self.send_now(conn, p, out);
+        }
         let Some(c) = self.conns.get_mut(&conn) else {
             self.pool.release(p.dispatch);
             return;
         };
-        // A module's first delivery of a message carries the name and goes alone: the C
-        // library resolves the handler while handling it, and a second delivery handled
-        // meanwhile (capacity > 1) fails its "Sanity Check". The real central waits too.
-        let named = c.named.contains(&p.name);
-        if !c.queue.waiting.is_empty() || !c.queue.can_send(named) {
-            let limit = c
-                .limits
-                .get(&*p.name)
-                .or_else(|| p.name.strip_prefix("V_watch_").and_then(|n| c.limits.get(n)))
-                .copied();
-            if let Some(dropped) = c.queue.enqueue(p, limit) {
-                self.pool.release(dropped);
-            }
-            if c.queue.waiting_bytes > self.max_queued_bytes {
-                // A module that stopped taking its messages: let it go rather than let its
-                // queue take central's memory; everyone else keeps going.
-                let e = ProtocolError::StoppedReading {
-                    queued_bytes: c.queue.waiting_bytes,
-                    queued_messages: c.queue.waiting.len(),
-                    limit: self.max_queued_bytes,
-                };
-                self.fail(conn, e, out);
-            }
-            return;
+        let limit = c
+            .limits
+            .get(&*p.name)
+            .or_else(|| p.name.strip_prefix("V_watch_").and_then(|n| c.limits.get(n)))
+            .copied();
+        if let Some(dropped) = c.queue.enqueue(p, limit) {
+            self.pool.release(dropped);
         }
-        self.send_now(conn, p, out);
+        if c.queue.waiting_bytes > self.max_queued_bytes {
+            // A module that stopped taking its messages: let it go rather than let its
+            // queue take central's memory; everyone else keeps going.
+            let e = ProtocolError::StoppedReading {
+                queued_bytes: c.queue.waiting_bytes,
+                queued_messages: c.queue.waiting.len(),
+                limit: self.max_queued_bytes,
+            };
+            self.fail(conn, e, out);
+        }
     }
 
     /// Sends `p` to `conn` (room was checked) and marks it outstanding.
     fn send_now(&mut self, conn: ConnId, p: Pending, out: &mut Vec<Output>) {
+        self.send_frame(conn, p.dispatch, &p.name, p.handler_id, p.class_id, &p.body, p.reply_to, out);
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn send_frame(
+        &mut self,
+        conn: ConnId,
+        dispatch: i32,
+        name: &Arc<str>,
+        handler_id: i32,
+        class_id: ClassId,
+        body: &[u8],
+        reply_to: Option<(ConnId, i32)>,
+        out: &mut Vec<Output>,
+    ) {
         let Some(c) = self.conns.get_mut(&conn) else {
-            self.pool.release(p.dispatch);
+            self.pool.release(dispatch);
             return;
         };
-        c.queue.outstanding.push(p.dispatch);
-        if let Some((asker, asker_ref)) = p.reply_to {
-            self.in_flight.insert(p.dispatch, InFlight { asker, asker_ref, responder: conn });
+        c.queue.outstanding.push(dispatch);
+        if let Some((asker, asker_ref)) = reply_to {
+            self.in_flight.insert(dispatch, InFlight { asker, asker_ref, responder: conn });
         }
-        let first = c.named.insert(p.name.clone());
-        c.queue.alone = first;
-        let mut class_data = Vec::new();
+        let first = !c.named.contains(name);
         if first {
-            // Class data is the message name, sent the first time a module gets it.
-            class_data.extend_from_slice(&(p.name.len() as i32).to_le_bytes());
-            class_data.extend_from_slice(p.name.as_bytes());
+            c.named.insert(name.clone());
         }
+        c.queue.alone = first;
         let h = Header {
             parent_ref: NO_REF,
-            intent: p.handler_id,
-            class_id: p.class_id,
+            intent: handler_id,
+            class_id,
             dispatch_ref: NO_REF,
-            msg_ref: p.dispatch,
+            msg_ref: dispatch,
         };
         let mut bytes = Vec::new();
-        encode_parts(&h, &class_data, &p.body, &mut bytes);
+        if first {
+            // Class data is the message name, sent the first time a module gets it.
+            let mut class_data = Vec::with_capacity(4 + name.len());
+            class_data.extend_from_slice(&(name.len() as i32).to_le_bytes());
+            class_data.extend_from_slice(name.as_bytes());
+            encode_parts(&h, &class_data, body, &mut bytes);
+        } else {
+            encode_parts(&h, &[], body, &mut bytes);
+        }
         out.push(Output::Send { conn, bytes });
     }
 
@@ -651,21 +706,23 @@ impl CentralCore {
     }
 
     fn fan_out(&mut self, name: &Arc<str>, class_id: ClassId, body: &[u8], out: &mut Vec<Output>) {
-        let body: Arc<[u8]> = body.into();
-        let mut targets: Vec<(ConnId, i32)> =
-            self.conns.iter().filter_map(|(id, c)| c.handlers.get(name).map(|h| (*id, *h))).collect();
+        let mut targets = std::mem::take(&mut self.scratch_targets);
+        targets.clear();
+        targets.extend(self.conns.iter().filter_map(|(id, c)| c.handlers.get(name).map(|h| (*id, *h))));
         targets.sort_unstable();
-        for (conn, hid) in targets {
-            let p = Pending {
-                dispatch: self.pool.alloc(),
-                name: name.clone(),
-                handler_id: hid,
-                class_id,
-                body: body.clone(),
-                reply_to: None,
-            };
+        // The body is copied only if some module must queue it; one copy serves them all.
+        let mut shared: Option<Arc<[u8]>> = None;
+        for &(conn, hid) in &targets {
+            let dispatch = self.pool.alloc();
+            if self.can_send_now(conn, name) {
+                self.send_frame(conn, dispatch, name, hid, class_id, body, None, out);
+                continue;
+            }
+            let body = shared.get_or_insert_with(|| body.into()).clone();
+            let p = Pending { dispatch, name: name.clone(), handler_id: hid, class_id, body, reply_to: None };
             self.deliver(conn, p, out);
         }
+        self.scratch_targets = targets;
     }
 }
 

@@ -17,7 +17,7 @@ use super::{CentralCore, ConnId, Output};
 use crate::error::ProtocolError;
 use crate::protocol::{self, BUILTINS};
 use crate::value::Value;
-use crate::wire::{ClassId, Frame, Header, QUERY_REPLY_INTENT, class, encode_parts};
+use crate::wire::{ClassId, FrameRef, Header, QUERY_REPLY_INTENT, class, encode_parts};
 
 /// Queries waiting for a handler, per message; beyond this the oldest is dropped.
 const MAX_UNANSWERED: usize = 1024;
@@ -31,7 +31,7 @@ impl CentralCore {
         &mut self,
         asker: ConnId,
         name: &Arc<str>,
-        f: &Frame,
+        f: &FrameRef<'_>,
         out: &mut Vec<Output>,
     ) -> Result<(), ProtocolError> {
         if let Some(m) = self.msgs.get(name) {
@@ -49,7 +49,7 @@ impl CentralCore {
             name: name.clone(),
             handler_id: target.map_or(crate::wire::NO_REF, |(_, h)| h),
             class_id,
-            body: f.msg_data.as_slice().into(),
+            body: f.msg_data.into(),
             reply_to: Some((asker, f.header.msg_ref)),
         };
         match target {
@@ -73,7 +73,7 @@ impl CentralCore {
     pub(super) fn forward_reply(
         &mut self,
         responder: ConnId,
-        f: &Frame,
+        f: &FrameRef<'_>,
         out: &mut Vec<Output>,
     ) -> Result<(), ProtocolError> {
         let dispatch = f.header.parent_ref;
@@ -97,7 +97,7 @@ impl CentralCore {
                 msg_ref: q.asker_ref,
             };
             let mut bytes = Vec::new();
-            encode_parts(&h, &f.class_data, &f.msg_data, &mut bytes);
+            encode_parts(&h, f.class_data, f.msg_data, &mut bytes);
             out.push(Output::Send { conn: q.asker, bytes });
         } else {
             debug!(dispatch, "reply for a module that has left; dropped");

@@ -1,17 +1,26 @@
-//! The TCP driver for [`CentralCore`]: one thread running a single-threaded tokio
-//! runtime, one task per connection reading and one writing. All protocol decisions stay
-//! in the core; this file only moves bytes and closes sockets the core gives up on.
+//! The TCP driver for [`CentralCore`]: one thread, one `mio` poll loop over the listener
+//! and every connection, like the real central's `select` loop. All protocol decisions
+//! stay in the core; this file only moves bytes and closes sockets the core gives up on.
+//!
+//! Why a poll loop and not a task per connection: central's work per message is a few
+//! microseconds, so its cost is the wake-ups and system calls around it. Here a routed
+//! message costs one `epoll_wait` shared by every socket that became ready, one `read` per
+//! ready socket (a short read means it is drained), and one `write` per destination per
+//! turn of the loop, however many frames the turn produced for it.
 
-use std::collections::HashMap;
+use std::io::{ErrorKind, Read, Write};
 use std::net::{Ipv4Addr, SocketAddr, SocketAddrV4};
-use std::sync::{Arc, Mutex, PoisonError};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::thread::JoinHandle;
 
-use tokio::net::{TcpListener, TcpStream};
-use tokio::sync::{Notify, oneshot};
+use foldhash::{HashMap, HashMapExt};
+use mio::net::{TcpListener, TcpStream};
+use mio::{Events, Interest, Poll, Token, Waker};
 use tracing::{debug, info, warn};
 
 use super::core::{CentralCore, ConnId, Output};
+use crate::error::ProtocolError;
 
 /// IPC's reserved port (`SERVER_PORT` in `tcaInternal.h`).
 pub const DEFAULT_PORT: u16 = 1381;
@@ -54,7 +63,8 @@ pub struct CentralHandle {
     addr: SocketAddr,
     /// `/proc/<pid>/task/<tid>/stat` of central's thread, for CPU accounting.
     thread_stat: Arc<std::sync::OnceLock<std::path::PathBuf>>,
-    stop: Option<oneshot::Sender<()>>,
+    stop: Arc<AtomicBool>,
+    waker: Arc<Waker>,
     thread: Option<JoinHandle<()>>,
 }
 
@@ -92,9 +102,8 @@ impl CentralHandle {
     }
 
     fn shutdown(&mut self) {
-        if let Some(s) = self.stop.take() {
-            let _ = s.send(());
-        }
+        self.stop.store(true, Ordering::SeqCst);
+        let _ = self.waker.wake();
         if let Some(t) = self.thread.take() {
             let _ = t.join();
         }
@@ -107,252 +116,299 @@ impl Drop for CentralHandle {
     }
 }
 
+const LISTENER: Token = Token(usize::MAX - 1);
+const WAKER: Token = Token(usize::MAX);
+/// One read takes at most this much; a read that fills it is followed by another.
+const READ_CHUNK: usize = 64 * 1024;
+
 /// Binds `config.addr` and serves CMU IPC clients on a background thread.
 /// `cb3a ipc central --port N` calls `start(&CentralConfig::on_port(N))` then `wait()`.
 pub fn start(config: &CentralConfig) -> std::io::Result<CentralHandle> {
     let std_listener = std::net::TcpListener::bind(config.addr)?;
     std_listener.set_nonblocking(true)?;
     let addr = std_listener.local_addr()?;
-    let runtime = tokio::runtime::Builder::new_current_thread().enable_io().build()?;
-    let (stop_tx, stop_rx) = oneshot::channel();
+    let mut listener = TcpListener::from_std(std_listener);
+    let poll = Poll::new()?;
+    poll.registry().register(&mut listener, LISTENER, Interest::READABLE)?;
+    let waker = Arc::new(Waker::new(poll.registry(), WAKER)?);
+    let stop = Arc::new(AtomicBool::new(false));
     let thread_stat = Arc::new(std::sync::OnceLock::new());
     let stat_slot = thread_stat.clone();
-    let (max_section, max_queued) = (config.max_section, config.max_queued_bytes);
+    let driver = Driver {
+        poll,
+        listener,
+        core: CentralCore::new(config.max_section).with_max_queued_bytes(config.max_queued_bytes),
+        max_queued: config.max_queued_bytes,
+        conns: HashMap::new(),
+        dirty: Vec::new(),
+        outs: Vec::new(),
+        read_buf: vec![0u8; READ_CHUNK],
+    };
+    let stopping = stop.clone();
     let thread =
         std::thread::Builder::new().name(format!("ipc-central-{}", addr.port())).spawn(move || {
             if let Ok(me) = std::fs::read_link("/proc/thread-self") {
                 let _ = stat_slot.set(std::path::Path::new("/proc").join(me).join("stat"));
             }
-            runtime.block_on(async move {
-                let listener = match TcpListener::from_std(std_listener) {
-                    Ok(l) => l,
-                    Err(e) => {
-                        warn!(error = %e, "central cannot register its listener");
-                        return;
-                    }
-                };
-                info!(%addr, "IPC central listening");
-                let shared = Arc::new(Mutex::new(Shared {
-                    core: CentralCore::new(max_section).with_max_queued_bytes(max_queued),
-                    max_queued,
-                    writers: HashMap::new(),
-                }));
-                accept_loop(listener, shared, stop_rx).await;
-                info!(%addr, "IPC central stopped");
-            });
+            info!(%addr, "IPC central listening");
+            driver.run(&stopping);
+            info!(%addr, "IPC central stopped");
         })?;
-    Ok(CentralHandle { addr, thread_stat, stop: Some(stop_tx), thread: Some(thread) })
+    Ok(CentralHandle { addr, thread_stat, stop, waker, thread: Some(thread) })
 }
 
-struct Shared {
+/// One client connection's socket side.
+struct Conn {
+    stream: TcpStream,
+    /// Bytes for the module not yet written; `out[sent..]` is what is left.
+    out: Vec<u8>,
+    sent: usize,
+    /// Registered for writability (only while the socket refused bytes).
+    want_write: bool,
+    /// The stream ended or the core closed it: write what is left, then drop it.
+    closing: bool,
+    /// In `Driver::dirty`: has bytes to write or a close to carry out this turn.
+    dirty: bool,
+}
+
+impl Conn {
+    fn unsent(&self) -> usize {
+        self.out.len() - self.sent
+    }
+}
+
+struct Driver {
+    poll: Poll,
+    listener: TcpListener,
     core: CentralCore,
     max_queued: usize,
-    writers: HashMap<ConnId, Arc<ConnOut>>,
+    conns: HashMap<ConnId, Conn>,
+    /// Connections to flush (or close) at the end of this turn.
+    dirty: Vec<ConnId>,
+    /// Scratch for the core's outputs, reused.
+    outs: Vec<Output>,
+    read_buf: Vec<u8>,
 }
 
-/// The sending side of one connection. Bytes are written straight from the task that
-/// produced them when the socket takes them (the common case: no task hop, no copy);
-/// whatever does not fit waits in `backlog` for the connection's flush task.
-struct ConnOut {
-    stream: Arc<TcpStream>,
-    backlog: Mutex<Vec<u8>>,
-    wake: Notify,
-    closing: std::sync::atomic::AtomicBool,
-    /// Wakes a flush task stuck on a socket its peer no longer reads.
-    aborted: Notify,
-    max_backlog: usize,
+fn token(conn: ConnId) -> Token {
+    Token(conn as usize)
 }
 
-impl ConnOut {
-    /// Writes or queues `bytes`; false when the connection's backlog went over its bound
-    /// (the peer stopped reading) and it must be closed.
-    fn send(&self, bytes: &[u8]) -> bool {
-        let mut backlog = self.backlog.lock().unwrap_or_else(PoisonError::into_inner);
-        if !backlog.is_empty() {
-            backlog.extend_from_slice(bytes);
-            return backlog.len() <= self.max_backlog;
-        }
-        let mut at = 0;
-        while at < bytes.len() {
-            match self.stream.try_write(bytes.get(at..).unwrap_or_default()) {
-                Ok(n) => at += n,
-                Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => break,
-                Err(_) => {
-                    // The reader sees the same failure and cleans up.
-                    return true;
-                }
-            }
-        }
-        if at < bytes.len() {
-            backlog.extend_from_slice(bytes.get(at..).unwrap_or_default());
-            self.wake.notify_one();
-        }
-        backlog.len() <= self.max_backlog
-    }
-
-    fn close(&self) {
-        self.closing.store(true, std::sync::atomic::Ordering::SeqCst);
-        self.wake.notify_one();
-    }
-
-    /// Closes without flushing what the peer did not read.
-    fn abort(&self) {
-        self.backlog.lock().unwrap_or_else(PoisonError::into_inner).clear();
-        self.aborted.notify_one();
-        self.close();
-    }
-
-    /// Flushes the backlog whenever woken; returns once closing and flushed. The backlog
-    /// stays non-empty until written, so `send` keeps appending behind it: order holds.
-    async fn flush_task(self: Arc<Self>, reader_done: Arc<Notify>) {
+impl Driver {
+    fn run(mut self, stop: &AtomicBool) {
+        let mut events = Events::with_capacity(256);
         loop {
-            self.wake.notified().await;
-            loop {
-                let written = {
-                    let mut backlog = self.backlog.lock().unwrap_or_else(PoisonError::into_inner);
-                    if backlog.is_empty() {
-                        break;
-                    }
-                    match self.stream.try_write(&backlog) {
-                        Ok(n) => {
-                            backlog.drain(..n);
-                            true
-                        }
-                        Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => false,
-                        Err(_) => {
-                            reader_done.notify_one();
-                            return;
-                        }
-                    }
-                };
-                if !written {
-                    tokio::select! {
-                        r = self.stream.writable() => if r.is_err() {
-                            reader_done.notify_one();
-                            return;
-                        },
-                        _ = self.aborted.notified() => {
-                            reader_done.notify_one();
-                            return;
-                        }
-                    }
+            if let Err(e) = self.poll.poll(&mut events, None) {
+                if e.kind() == ErrorKind::Interrupted {
+                    continue;
                 }
-            }
-            if self.closing.load(std::sync::atomic::Ordering::SeqCst) {
-                reader_done.notify_one();
+                warn!(error = %e, "central's poll failed; stopping");
                 return;
             }
+            for ev in events.iter() {
+                match ev.token() {
+                    WAKER => {}
+                    LISTENER => self.accept(),
+                    Token(t) => {
+                        let conn = t as ConnId;
+                        if ev.is_readable() || ev.is_read_closed() || ev.is_error() {
+                            self.read(conn);
+                        }
+                        if ev.is_writable() {
+                            self.mark(conn);
+                        }
+                    }
+                }
+            }
+            if stop.load(Ordering::SeqCst) {
+                return;
+            }
+            self.flush_dirty();
         }
     }
-}
 
-impl Shared {
-    fn dispatch(&mut self, outs: &mut Vec<Output>) {
-        // Closing a module that stopped reading produces more outputs (the broadcast
-        // variable changes for the others): dispatch until none are left.
-        while !outs.is_empty() {
-            let batch = std::mem::take(outs);
+    fn mark(&mut self, conn: ConnId) {
+        if let Some(c) = self.conns.get_mut(&conn)
+            && !c.dirty
+        {
+            c.dirty = true;
+            self.dirty.push(conn);
+        }
+    }
+
+    fn accept(&mut self) {
+        loop {
+            match self.listener.accept() {
+                Ok((mut stream, peer)) => {
+                    let _ = stream.set_nodelay(true);
+                    let (conn, boot) = self.core.open();
+                    if let Err(e) =
+                        self.poll.registry().register(&mut stream, token(conn), Interest::READABLE)
+                    {
+                        warn!(error = %e, %peer, "cannot watch a new connection; dropping it");
+                        self.core.closed(conn, &mut self.outs);
+                        self.route();
+                        continue;
+                    }
+                    debug!(conn, %peer, "accepted");
+                    let c =
+                        Conn { stream, out: boot, sent: 0, want_write: false, closing: false, dirty: false };
+                    self.conns.insert(conn, c);
+                    self.mark(conn);
+                }
+                Err(e) if e.kind() == ErrorKind::WouldBlock => return,
+                Err(e) if e.kind() == ErrorKind::Interrupted => {}
+                Err(e) => {
+                    // Out of descriptors, typically: the connection waits in the backlog.
+                    warn!(error = %e, "accept failed");
+                    return;
+                }
+            }
+        }
+    }
+
+    /// Reads until the socket is drained (a short read says so: readiness is edge
+    /// triggered, and new bytes raise a new edge) and feeds the core.
+    fn read(&mut self, conn: ConnId) {
+        loop {
+            let Some(c) = self.conns.get_mut(&conn) else { return };
+            if c.closing {
+                return;
+            }
+            match c.stream.read(&mut self.read_buf) {
+                Ok(0) => return self.ended(conn),
+                Ok(n) => {
+                    let bytes = self.read_buf.get(..n).unwrap_or_default();
+                    self.core.receive(conn, bytes, &mut self.outs);
+                    self.route();
+                    if n < self.read_buf.len() {
+                        return;
+                    }
+                }
+                Err(e) if e.kind() == ErrorKind::WouldBlock => return,
+                Err(e) if e.kind() == ErrorKind::Interrupted => {}
+                Err(e) => {
+                    debug!(conn, error = %e, "read failed");
+                    return self.ended(conn);
+                }
+            }
+        }
+    }
+
+    /// The module hung up (or its socket failed): its subscriptions go; what was queued
+    /// for it is still written if it takes it.
+    fn ended(&mut self, conn: ConnId) {
+        self.core.closed(conn, &mut self.outs);
+        if let Some(c) = self.conns.get_mut(&conn) {
+            c.closing = true;
+        }
+        self.mark(conn);
+        self.route();
+    }
+
+    /// Carries out the core's outputs: bytes are appended to their connection's buffer
+    /// (written at the end of the turn), closes are marked.
+    fn route(&mut self) {
+        while !self.outs.is_empty() {
+            let batch = std::mem::take(&mut self.outs);
             for o in batch {
                 match o {
                     Output::Send { conn, bytes } => {
-                        if let Some(w) = self.writers.get(&conn)
-                            && !w.send(&bytes)
+                        if let Some(c) = self.conns.get_mut(&conn)
+                            && !c.closing
                         {
-                            warn!(
-                                conn,
-                                limit = self.max_queued,
-                                "stopped reading: its unsent bytes passed the bound; closing this connection"
-                            );
-                            if let Some(w) = self.writers.remove(&conn) {
-                                w.abort();
-                            }
-                            self.core.closed(conn, outs);
+                            c.out.extend_from_slice(&bytes);
+                            self.mark(conn);
                         }
                     }
                     Output::Close { conn, error } => {
                         debug!(conn, ?error, "closing connection");
-                        if let Some(w) = self.writers.remove(&conn) {
-                            match error {
-                                // A module that stopped reading would never take the rest.
-                                Some(crate::error::ProtocolError::StoppedReading { .. }) => w.abort(),
-                                _ => w.close(),
-                            }
+                        // A module that stopped reading would never take the rest.
+                        if matches!(error, Some(ProtocolError::StoppedReading { .. })) {
+                            self.drop_conn(conn);
+                        } else if let Some(c) = self.conns.get_mut(&conn) {
+                            c.closing = true;
+                            self.mark(conn);
                         }
                     }
                 }
             }
         }
     }
-}
 
-fn lock(shared: &Mutex<Shared>) -> std::sync::MutexGuard<'_, Shared> {
-    // A panic while holding the lock cannot leave the core half-updated in a way that
-    // matters more than refusing all further service, so keep serving.
-    shared.lock().unwrap_or_else(PoisonError::into_inner)
-}
-
-async fn accept_loop(listener: TcpListener, shared: Arc<Mutex<Shared>>, mut stop: oneshot::Receiver<()>) {
-    loop {
-        tokio::select! {
-            _ = &mut stop => return,
-            r = listener.accept() => match r {
-                Ok((stream, peer)) => {
-                    tokio::spawn(serve(stream, peer, shared.clone()));
-                }
-                Err(e) => warn!(error = %e, "accept failed"),
-            },
-        }
-    }
-}
-
-async fn serve(stream: TcpStream, peer: SocketAddr, shared: Arc<Mutex<Shared>>) {
-    let _ = stream.set_nodelay(true);
-    let stream = Arc::new(stream);
-    let out = Arc::new(ConnOut {
-        stream: stream.clone(),
-        backlog: Mutex::new(Vec::new()),
-        wake: Notify::new(),
-        closing: std::sync::atomic::AtomicBool::new(false),
-        aborted: Notify::new(),
-        max_backlog: lock(&shared).max_queued,
-    });
-    let conn = {
-        let mut s = lock(&shared);
-        let (conn, boot) = s.core.open();
-        out.send(&boot);
-        s.writers.insert(conn, out.clone());
-        conn
-    };
-    debug!(conn, %peer, "accepted");
-    let done = Arc::new(Notify::new());
-    tokio::spawn(out.clone().flush_task(done.clone()));
-    let mut buf = vec![0u8; 64 * 1024];
-    let mut outs = Vec::new();
-    loop {
-        tokio::select! {
-            _ = done.notified() => break,
-            r = stream.readable() => {
-                if r.is_err() {
-                    break;
-                }
-                match stream.try_read(&mut buf) {
-                    Ok(0) => break,
-                    Ok(n) => {
-                        let mut s = lock(&shared);
-                        s.core.receive(conn, buf.get(..n).unwrap_or_default(), &mut outs);
-                        s.dispatch(&mut outs);
-                    }
-                    Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => {}
-                    Err(_) => break,
+    fn flush_dirty(&mut self) {
+        // Flushing may close a module that stopped reading, which gives the others more
+        // to write (the broadcast variable changes): loop until nothing is dirty.
+        while !self.dirty.is_empty() {
+            let dirty = std::mem::take(&mut self.dirty);
+            for conn in dirty {
+                if let Some(c) = self.conns.get_mut(&conn) {
+                    c.dirty = false;
+                    self.flush(conn);
                 }
             }
         }
     }
-    let mut s = lock(&shared);
-    s.core.closed(conn, &mut outs);
-    s.dispatch(&mut outs);
-    if let Some(w) = s.writers.remove(&conn) {
-        w.close();
+
+    fn flush(&mut self, conn: ConnId) {
+        let Some(c) = self.conns.get_mut(&conn) else { return };
+        while c.sent < c.out.len() {
+            match c.stream.write(c.out.get(c.sent..).unwrap_or_default()) {
+                Ok(0) => break,
+                Ok(n) => c.sent += n,
+                Err(e) if e.kind() == ErrorKind::WouldBlock => break,
+                Err(e) if e.kind() == ErrorKind::Interrupted => {}
+                Err(e) => {
+                    // The peer is gone; the read side sees it too, but do not wait for that.
+                    debug!(conn, error = %e, "write failed");
+                    self.core.closed(conn, &mut self.outs);
+                    self.drop_conn(conn);
+                    self.route();
+                    return;
+                }
+            }
+        }
+        if c.sent == c.out.len() {
+            c.out.clear();
+            c.sent = 0;
+            if c.closing {
+                self.drop_conn(conn);
+                return;
+            }
+        } else if c.unsent() > self.max_queued {
+            warn!(
+                conn,
+                limit = self.max_queued,
+                "stopped reading: its unsent bytes passed the bound; closing this connection"
+            );
+            self.core.closed(conn, &mut self.outs);
+            self.drop_conn(conn);
+            self.route();
+            return;
+        } else if c.sent > READ_CHUNK {
+            c.out.drain(..c.sent);
+            c.sent = 0;
+        }
+        let want_write = c.unsent() > 0;
+        if want_write != c.want_write {
+            let interest =
+                if want_write { Interest::READABLE | Interest::WRITABLE } else { Interest::READABLE };
+            if let Err(e) = self.poll.registry().reregister(&mut c.stream, token(conn), interest) {
+                warn!(conn, error = %e, "cannot watch a connection; closing it");
+                self.core.closed(conn, &mut self.outs);
+                self.drop_conn(conn);
+                self.route();
+                return;
+            }
+            c.want_write = want_write;
+        }
     }
-    debug!(conn, %peer, "connection finished");
+
+    /// Closes the socket now, unsent bytes dropped.
+    fn drop_conn(&mut self, conn: ConnId) {
+        if let Some(mut c) = self.conns.remove(&conn) {
+            let _ = self.poll.registry().deregister(&mut c.stream);
+            debug!(conn, "connection finished");
+        }
+    }
 }

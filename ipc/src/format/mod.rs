@@ -157,6 +157,18 @@ impl Format {
         ])
     }
 
+    /// True for [`Format::varcontent`], checked without building one.
+    pub fn is_varcontent(&self) -> bool {
+        match self {
+            Format::Struct(fs) => matches!(
+                fs.as_slice(),
+                [Format::Prim(Prim::Int), Format::VarArray { elem, fields }]
+                    if **elem == Format::Prim(Prim::Byte) && fields.as_slice() == [1]
+            ),
+            _ => false,
+        }
+    }
+
     /// Smallest number of bytes any value of this format occupies on the wire; used to
     /// reject absurd array counts before allocating.
     pub fn min_wire_size(&self) -> usize {
