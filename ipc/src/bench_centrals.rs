@@ -1,8 +1,12 @@
 //! `cb3a bench ipc --real-central PATH`: our central and the real CMU IPC `central`
 //! measured in the same run, with the same client, on loopback: routed round trip,
 //! one-way messages per second at the subscriber, and central's CPU per routed message
-//! (user + system time of central's thread or process, from `/proc`, over the throughput
+//! (time on CPU of central's thread or process, from `/proc`, over the throughput
 //! phase). Bodies are 100 bytes (`{int, double, string}` with an 84-byte string).
+//!
+//! Both centrals run for the whole comparison and are measured in alternating rounds
+//! (ours first in even rounds, the real one first in odd ones), so a change in the
+//! machine's load during the run falls on both rather than on whichever went second.
 
 use std::fmt;
 use std::path::Path;
@@ -21,12 +25,16 @@ const TEXT_100: &str = "cb3a-bench-100-byte-body-cb3a-bench-100-byte-body-cb3a-b
 pub struct CompareConfig {
     pub round_trips: usize,
     pub warmup: usize,
+    /// Messages of one throughput burst (each round sends one): the publisher outruns the
+    /// subscriber, so a burst this long builds a queue in central, as a fast sensor does.
     pub throughput_messages: usize,
+    /// Alternating rounds; the round trips are split over them.
+    pub rounds: usize,
 }
 
 impl Default for CompareConfig {
     fn default() -> Self {
-        CompareConfig { round_trips: 5_000, warmup: 500, throughput_messages: 50_000 }
+        CompareConfig { round_trips: 5_000, warmup: 500, throughput_messages: 50_000, rounds: 3 }
     }
 }
 
@@ -47,43 +55,69 @@ pub struct CompareReport {
     pub real: CentralFigures,
 }
 
-/// User + system CPU of a `/proc/.../stat` file, in clock ticks (fields 14 and 15).
-fn cpu_ticks(stat: &Path) -> Option<u64> {
+/// Time on CPU, in nanoseconds, of the thread or process whose `/proc/.../stat` is given:
+/// the first field of the `schedstat` beside it, or else user + system clock ticks of
+/// `stat` (fields 14 and 15, 10 ms resolution).
+fn cpu_ns(stat: &Path) -> Option<u64> {
+    if let Some(ns) = std::fs::read_to_string(stat.with_file_name("schedstat"))
+        .ok()
+        .and_then(|t| t.split_whitespace().next()?.parse::<u64>().ok())
+    {
+        return Some(ns);
+    }
     let text = std::fs::read_to_string(stat).ok()?;
     // The command name may contain spaces; fields count from after its ')'.
     let rest = text.rsplit_once(')')?.1;
     let f: Vec<&str> = rest.split_whitespace().collect();
-    Some(f.get(11)?.parse::<u64>().ok()? + f.get(12)?.parse::<u64>().ok()?)
+    let ticks = f.get(11)?.parse::<u64>().ok()? + f.get(12)?.parse::<u64>().ok()?;
+    // Linux's user-visible clock tick (`USER_HZ`) is 100 on every mainstream architecture.
+    Some(ticks * 10_000_000)
 }
 
-/// Linux's user-visible clock tick (`USER_HZ`), 100 on every mainstream architecture.
-const TICKS_PER_SEC: f64 = 100.0;
-
-fn measure(
+/// What one central accumulates over the rounds.
+struct Tally {
     name: &'static str,
-    addr: &str,
-    stat: Option<&Path>,
-    cfg: &CompareConfig,
-) -> Result<CentralFigures, IpcError> {
-    let mut rtt = ipc_round_trips(addr, cfg.round_trips + cfg.warmup, TEXT_100)?;
-    let mut rtt = rtt.split_off(cfg.warmup.min(rtt.len()));
-    rtt.sort_unstable();
-    let before = stat.and_then(cpu_ticks);
-    let rate = ipc_throughput(addr, cfg.throughput_messages, TEXT_100)?;
-    let after = stat.and_then(cpu_ticks);
-    let cpu_per_msg = match (before, after) {
-        (Some(b), Some(a)) if a >= b => {
-            Some(Duration::from_secs_f64((a - b) as f64 / TICKS_PER_SEC / cfg.throughput_messages as f64))
+    addr: String,
+    stat: Option<std::path::PathBuf>,
+    rtt: Vec<Duration>,
+    rates: Vec<f64>,
+    cpu_ns: Option<u64>,
+    messages: usize,
+}
+
+impl Tally {
+    fn new(name: &'static str, addr: String, stat: Option<std::path::PathBuf>) -> Self {
+        Tally { name, addr, stat, rtt: Vec::new(), rates: Vec::new(), cpu_ns: Some(0), messages: 0 }
+    }
+
+    fn round(&mut self, round_trips: usize, warmup: usize, messages: usize) -> Result<(), IpcError> {
+        let rtt = ipc_round_trips(&self.addr, round_trips + warmup, TEXT_100)?;
+        self.rtt.extend(rtt.get(warmup.min(rtt.len())..).unwrap_or_default());
+        let before = self.stat.as_deref().and_then(cpu_ns);
+        self.rates.push(ipc_throughput(&self.addr, messages, TEXT_100)?);
+        let after = self.stat.as_deref().and_then(cpu_ns);
+        self.cpu_ns = match (self.cpu_ns, before, after) {
+            (Some(sum), Some(b), Some(a)) if a >= b => Some(sum + (a - b)),
+            _ => None,
+        };
+        self.messages += messages;
+        Ok(())
+    }
+
+    fn figures(mut self) -> CentralFigures {
+        self.rtt.sort_unstable();
+        self.rates.sort_by(f64::total_cmp);
+        CentralFigures {
+            name: self.name,
+            rtt_median: percentile_of(&self.rtt, 0.5),
+            rtt_p99: percentile_of(&self.rtt, 0.99),
+            msgs_per_sec: self.rates.get(self.rates.len() / 2).copied().unwrap_or_default(),
+            cpu_per_msg: self
+                .cpu_ns
+                .filter(|_| self.messages > 0)
+                .map(|ns| Duration::from_nanos(ns / self.messages as u64)),
         }
-        _ => None,
-    };
-    Ok(CentralFigures {
-        name,
-        rtt_median: percentile_of(&rtt, 0.5),
-        rtt_p99: percentile_of(&rtt, 0.99),
-        msgs_per_sec: rate,
-        cpu_per_msg,
-    })
+    }
 }
 
 /// The real central as a child process, killed on drop.
@@ -108,9 +142,7 @@ fn listening(port: u16) -> bool {
 /// Measures our central (in this process) and the real `central` binary at `real`.
 pub fn compare(real: &Path, cfg: &CompareConfig) -> Result<CompareReport, IpcError> {
     let ours = central::start(&CentralConfig::on_port(0))?;
-    let stat = ours.thread_stat();
-    let ours_fig = measure("ours", &ours.addr().to_string(), stat.as_deref(), cfg)?;
-    drop(ours);
+    let mut ours_tally = Tally::new("ours", ours.addr().to_string(), ours.thread_stat());
 
     let port = std::net::TcpListener::bind("127.0.0.1:0")?.local_addr()?.port();
     let child = Command::new(real)
@@ -132,8 +164,20 @@ pub fn compare(real: &Path, cfg: &CompareConfig) -> Result<CompareReport, IpcErr
         std::thread::sleep(Duration::from_millis(20));
     }
     let stat = std::path::PathBuf::from(format!("/proc/{}/stat", real_central.0.id()));
-    let real_fig = measure("real", &format!("127.0.0.1:{port}"), Some(&stat), cfg)?;
-    Ok(CompareReport { ours: ours_fig, real: real_fig })
+    let mut real_tally = Tally::new("real", format!("127.0.0.1:{port}"), Some(stat));
+
+    let rounds = cfg.rounds.max(1);
+    let (trips, messages) = (cfg.round_trips.div_ceil(rounds), cfg.throughput_messages);
+    for r in 0..rounds {
+        let order =
+            if r % 2 == 0 { [&mut ours_tally, &mut real_tally] } else { [&mut real_tally, &mut ours_tally] };
+        for t in order {
+            // Each round warms its fresh connections up again.
+            t.round(trips, cfg.warmup / rounds, messages)?;
+        }
+    }
+    drop(ours);
+    Ok(CompareReport { ours: ours_tally.figures(), real: real_tally.figures() })
 }
 
 fn ratio(a: Option<f64>, b: Option<f64>) -> String {
@@ -145,7 +189,10 @@ fn ratio(a: Option<f64>, b: Option<f64>) -> String {
 
 impl fmt::Display for CompareReport {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        writeln!(f, "CMU IPC centrals, same run, 100-byte bodies, loopback")?;
+        writeln!(
+            f,
+            "CMU IPC centrals, same run in alternating rounds, same client, 100-byte bodies, loopback"
+        )?;
         writeln!(
             f,
             "{:<8} {:>11} {:>9} {:>12} {:>14}",

@@ -29,8 +29,12 @@ mod common;
 #[test]
 fn both_centrals_are_measured_in_one_run() {
     let Some(dir) = common::cmu::cmu_dir("both_centrals_are_measured_in_one_run") else { return };
-    let cfg =
-        cb3a_ipc::bench_centrals::CompareConfig { round_trips: 50, warmup: 5, throughput_messages: 2000 };
+    let cfg = cb3a_ipc::bench_centrals::CompareConfig {
+        round_trips: 50,
+        warmup: 5,
+        throughput_messages: 2000,
+        rounds: 2,
+    };
     let r = cb3a_ipc::bench_centrals::compare(&dir.join("bin/central"), &cfg).unwrap();
     for c in [&r.ours, &r.real] {
         assert!(c.rtt_p99.unwrap() >= c.rtt_median.unwrap(), "{}", c.name);

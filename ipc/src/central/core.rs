@@ -89,6 +89,8 @@ pub struct CentralCore {
     fmt_resource: Format,
     /// Reused by `fan_out` for the (connection, handler id) pairs of one message.
     scratch_targets: Vec<(ConnId, i32)>,
+    /// Emptied `Output::Send` buffers handed back by the driver ([`CentralCore::recycle`]).
+    spare: Vec<Vec<u8>>,
 }
 
 impl Default for CentralCore {
@@ -128,6 +130,7 @@ impl CentralCore {
             fmt_string: bf("string"),
             fmt_resource: bf("{int, string}"),
             scratch_targets: Vec::new(),
+            spare: Vec::new(),
         };
         for b in BUILTINS {
             let name: Arc<str> = b.name.into();
@@ -170,6 +173,16 @@ impl CentralCore {
             },
         );
         (id, self.bootstrap.clone())
+    }
+
+    /// Hands back the buffer of an `Output::Send` the driver has copied out, so routing a
+    /// message allocates nothing in the steady state.
+    pub fn recycle(&mut self, mut bytes: Vec<u8>) {
+        const KEEP: usize = 64;
+        if self.spare.len() < KEEP && bytes.capacity() <= 64 * 1024 {
+            bytes.clear();
+            self.spare.push(bytes);
+        }
     }
 
     /// Number of connections currently open.
@@ -657,7 +670,7 @@ impl CentralCore {
             dispatch_ref: NO_REF,
             msg_ref: dispatch,
         };
-        let mut bytes = Vec::new();
+        let mut bytes = self.spare.pop().unwrap_or_default();
         if first {
             // Class data is the message name, sent the first time a module gets it.
             let mut class_data = Vec::with_capacity(4 + name.len());

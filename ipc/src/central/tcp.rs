@@ -320,6 +320,7 @@ impl Driver {
                             c.out.extend_from_slice(&bytes);
                             self.mark(conn);
                         }
+                        self.core.recycle(bytes);
                     }
                     Output::Close { conn, error } => {
                         debug!(conn, ?error, "closing connection");
