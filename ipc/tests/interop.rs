@@ -206,3 +206,57 @@ fn enums_from_a_c_module_real() {
 fn enums_from_a_c_module_ours() {
     through(false, "enums_from_a_c_module_ours", enums_from_a_c_module);
 }
+
+/// How many messages one `listen` handles once `count` are queued for `sink` in central
+/// and the first (which names the message, so it goes alone) has been taken.
+fn burst_after_first(central: &Central, capacity: Option<usize>, count: i64) -> usize {
+    let mut sink = Module::connect("rust_burst_sink", &central.addr).unwrap();
+    if let Some(n) = capacity {
+        sink.set_capacity(n).unwrap();
+    }
+    sink.define_msg("cb3aTestBurst", "int").unwrap();
+    sink.subscribe_queued("cb3aTestBurst").unwrap();
+    let mut source = Module::connect("rust_burst_source", &central.addr).unwrap();
+    source.define_msg("cb3aTestBurst", "int").unwrap();
+    let t = Instant::now();
+    while source.num_handlers("cb3aTestBurst").unwrap() == 0 {
+        assert!(t.elapsed() < Duration::from_secs(10), "central never reported the handler");
+        source.listen(Duration::from_millis(20)).unwrap();
+    }
+    for i in 0..count {
+        source.publish("cb3aTestBurst", &Value::Int(i)).unwrap();
+    }
+    assert_eq!(listen_for(&mut sink, "first").value().unwrap(), Value::Int(0));
+    // Time for central to send whatever the capacity lets it send at once.
+    std::thread::sleep(Duration::from_millis(300));
+    let n = match sink.listen(Duration::from_secs(5)).unwrap() {
+        cb3a_ipc::Listen::Handled(n) => n,
+        cb3a_ipc::Listen::Timeout => 0,
+    };
+    let mut next = 1;
+    while next < count {
+        let got = listen_for(&mut sink, "the rest");
+        assert_eq!(got.value().unwrap(), Value::Int(next), "in order, none lost");
+        next += 1;
+    }
+    source.disconnect().unwrap();
+    sink.disconnect().unwrap();
+    n
+}
+
+fn capacity_lets_a_rust_module_take_a_burst(central: &Central) {
+    assert_eq!(burst_after_first(central, None, 12), 1, "one at a time without IPC_setCapacity");
+    // The real central sends fewer than the capacity at once (4 of 8 here), ours all 8.
+    let n = burst_after_first(central, Some(8), 12);
+    assert!((2..=8).contains(&n), "{n} messages at once with capacity 8");
+}
+
+#[test]
+fn capacity_lets_a_rust_module_take_a_burst_real() {
+    through(true, "capacity_lets_a_rust_module_take_a_burst_real", capacity_lets_a_rust_module_take_a_burst);
+}
+
+#[test]
+fn capacity_lets_a_rust_module_take_a_burst_ours() {
+    through(false, "capacity_lets_a_rust_module_take_a_burst_ours", capacity_lets_a_rust_module_take_a_burst);
+}

@@ -212,7 +212,9 @@ impl Driver {
                     Token(t) => {
                         let conn = t as ConnId;
                         if ev.is_readable() || ev.is_read_closed() || ev.is_error() {
-                            self.read(conn);
+                            // A hang-up that came with the bytes raises no edge of its own:
+                            // read on to the end of the stream then.
+                            self.read(conn, ev.is_read_closed() || ev.is_error());
                         }
                         if ev.is_writable() {
                             self.mark(conn);
@@ -268,8 +270,9 @@ impl Driver {
     }
 
     /// Reads until the socket is drained (a short read says so: readiness is edge
-    /// triggered, and new bytes raise a new edge) and feeds the core.
-    fn read(&mut self, conn: ConnId) {
+    /// triggered, and new bytes raise a new edge), or with `to_end` until the stream ends,
+    /// and feeds the core.
+    fn read(&mut self, conn: ConnId, to_end: bool) {
         loop {
             let Some(c) = self.conns.get_mut(&conn) else { return };
             if c.closing {
@@ -281,7 +284,7 @@ impl Driver {
                     let bytes = self.read_buf.get(..n).unwrap_or_default();
                     self.core.receive(conn, bytes, &mut self.outs);
                     self.route();
-                    if n < self.read_buf.len() {
+                    if n < self.read_buf.len() && !to_end {
                         return;
                     }
                 }

@@ -36,28 +36,54 @@ impl Module {
         class_data: &[u8],
         body: &[u8],
     ) -> Result<(), IpcError> {
-        self.write_buf.clear();
         encode_parts(h, class_data, body, &mut self.write_buf);
+        if self.holding { Ok(()) } else { self.flush() }
+    }
+
+    /// Runs `f` with writes held, then sends everything it produced in one write: the
+    /// messages of a step, say, reach central together instead of waking it once each.
+    /// A read inside `f` (a query's reply) sends what is held first.
+    pub fn batch<R>(&mut self, f: impl FnOnce(&mut Self) -> Result<R, IpcError>) -> Result<R, IpcError> {
+        let outer = std::mem::replace(&mut self.holding, true);
+        let r = f(self);
+        self.holding = outer;
+        if outer {
+            return r;
+        }
+        let flushed = self.flush();
+        let r = r?;
+        flushed.map(|()| r)
+    }
+
+    /// Writes every held frame.
+    pub(super) fn flush(&mut self) -> Result<(), IpcError> {
         let mut at = 0;
-        while at < self.write_buf.len() {
+        let r = loop {
+            if at >= self.write_buf.len() {
+                break Ok(());
+            }
             match self.stream.write(self.write_buf.get(at..).unwrap_or_default()) {
-                Ok(0) => return Err(IpcError::Disconnected),
+                Ok(0) => break Err(IpcError::Disconnected),
                 Ok(n) => at += n,
                 // After `listen(ZERO)` the socket is non-blocking; a full send buffer
                 // then means: block until central takes the rest.
                 Err(e) if e.kind() == ErrorKind::WouldBlock => {
-                    self.stream.set_nonblocking(false)?;
-                    self.stream.set_read_timeout(None)?;
+                    if let Err(e) =
+                        self.stream.set_nonblocking(false).and_then(|()| self.stream.set_read_timeout(None))
+                    {
+                        break Err(IpcError::Io(e));
+                    }
                     self.mode = ReadMode::Blocking(None);
                 }
                 Err(e) if e.kind() == ErrorKind::Interrupted => {}
                 Err(e) if matches!(e.kind(), ErrorKind::BrokenPipe | ErrorKind::ConnectionReset) => {
-                    return Err(IpcError::Disconnected);
+                    break Err(IpcError::Disconnected);
                 }
-                Err(e) => return Err(IpcError::Io(e)),
+                Err(e) => break Err(IpcError::Io(e)),
             }
-        }
-        Ok(())
+        };
+        self.write_buf.clear();
+        r
     }
 
     /// Sends a query and waits for its reply; deliveries arriving meanwhile are kept for
@@ -101,6 +127,10 @@ impl Module {
 
     /// Reads once. `None` blocks; `Some(d)` waits at most `d` and returns 0 on timeout.
     pub(super) fn read_some(&mut self, timeout: Option<Duration>) -> Result<usize, IpcError> {
+        // What waits to be written may be what the peer must answer before we hear more.
+        if !self.write_buf.is_empty() {
+            self.flush()?;
+        }
         let want = match timeout {
             Some(d) if d.is_zero() => ReadMode::NonBlocking,
             // A timeout already set that ends at most 2 ms past the wanted one is kept

@@ -117,7 +117,12 @@ pub struct Module {
     queued: VecDeque<Message>,
     with_subscribers: Vec<String>,
     read_buf: Vec<u8>,
+    /// Frames encoded but not yet written: the socket gets them in one write at the end
+    /// of a [`Module::batch`] (or of a `listen`, for its acknowledgements), or before the
+    /// module next reads.
     write_buf: Vec<u8>,
+    /// Inside a batch: frames wait in `write_buf` instead of being written at once.
+    holding: bool,
     /// Socket mode last set, to skip the two syscalls of setting it again.
     mode: ReadMode,
     reply_timeout: Option<Duration>,
@@ -174,6 +179,7 @@ impl Module {
             with_subscribers: Vec::new(),
             read_buf: vec![0; 64 * 1024],
             write_buf: Vec::new(),
+            holding: false,
             mode: ReadMode::Blocking(None),
             reply_timeout: opts.reply_timeout,
         };
@@ -372,7 +378,9 @@ impl Module {
         let deadline = Instant::now() + timeout;
         let mut handled = 0;
         loop {
-            handled += self.handle_ready()?;
+            // The acknowledgements of everything handled (and what callbacks publish)
+            // leave in one write.
+            handled += self.batch(Self::handle_ready)?;
             if handled > 0 {
                 return Ok(Listen::Handled(handled));
             }

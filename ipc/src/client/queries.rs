@@ -42,6 +42,16 @@ impl Module {
         }
     }
 
+    /// `IPC_setCapacity`: central may have up to `capacity` messages outstanding at this
+    /// module instead of one, so a burst arrives without a round trip per message.
+    pub fn set_capacity(&mut self, capacity: usize) -> Result<(), IpcError> {
+        let n = i64::try_from(capacity.max(1)).unwrap_or(i64::MAX);
+        let id = self.msg_id(names::REGISTER_RESOURCE, "")?;
+        let me = self.name().to_string();
+        let body = self.encode("{int, string}", &[Value::Int(n), Value::String(me)])?;
+        self.send(id, class::INFORM, &body)
+    }
+
     /// `IPC_numHandlers`: how many modules currently handle `name`.
     pub fn num_handlers(&mut self, name: &str) -> Result<usize, IpcError> {
         Ok(self.handlers(name)?.len())
