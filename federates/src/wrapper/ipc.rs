@@ -35,8 +35,12 @@ const STEP_FORMAT: &str = "{int, int}";
 const UNSTEPPED: i64 = -1;
 /// Separate processes: how long `connect` waits for every member to be there.
 const JOIN_TIMEOUT: Duration = Duration::from_secs(120);
-/// Separate processes: how long one `tick` may wait in the socket for the step's messages.
+/// How long one `tick` may wait in the socket for the step's messages before it returns
+/// `Pending` to the runner.
 const BLOCK_IN_TICK: Duration = Duration::from_millis(20);
+/// Messages central may have outstanding at a member (`IPC_setCapacity`): a step's
+/// messages then arrive as one burst instead of one acknowledgement round trip each.
+const CAPACITY: usize = 256;
 /// How often a waiting member says whom it waits for, and checks who is still there.
 const MEMBERSHIP_PERIOD: Duration = Duration::from_secs(2);
 
@@ -120,6 +124,7 @@ impl Wrapper for IpcWrapper {
         let bad_fom = |what: String| WrapperError::Fom { component: me.component.clone(), what };
         let (model, schema) = ipc_schema(federation).map_err(bad_fom)?;
         let mut module = Module::connect(&me.component, &self.central).map_err(|e| self.err(e))?;
+        module.set_capacity(CAPACITY).map_err(|e| self.err(e))?;
         module.define_msg(STEP_MSG, STEP_FORMAT).map_err(|e| self.err(e))?;
         let mut kinds = BTreeMap::new();
         let mut by_name = BTreeMap::new();
@@ -215,38 +220,40 @@ impl Wrapper for IpcWrapper {
             return Err(WrapperError::NotDeclared { component: c.me.component.clone(), kind: m.kind() });
         }
         let step = now.micros() / c.step;
+        let mut values = Vec::with_capacity(msgs.len() + 1);
         for msg in msgs {
             c.sequence += 1;
             let seq = c.sequence;
-            c.send(step, seq, msg)?;
+            values.push(c.ipc_message(step, seq, msg)?);
         }
         let marker = Value::Struct(vec![Value::Int(step), Value::Int(i64::from(c.me.index))]);
-        c.module.publish(STEP_MSG, &marker).map_err(|e| c.component_err(e))
+        values.push((STEP_MSG.to_string(), marker));
+        // One write for the whole step: central wakes once per member and step.
+        let published = c.module.batch(|m| values.iter().try_for_each(|(name, v)| m.publish(name, v)));
+        published.map_err(|e| c.component_err(e))
     }
 
     fn tick(&mut self, until: SimTime, deliver: &mut dyn FnMut(Message)) -> Result<Tick, WrapperError> {
         let c = self.conn()?;
         // Messages published in the step before `until` are due now.
         let due = until.micros() / c.step - 1;
-        // Alone in its process, a member waits in the socket for a little while instead of
-        // returning to the runner's spin: eight spinning processes starve the machine.
-        let block_until = c.peers.is_some().then(|| Instant::now() + BLOCK_IN_TICK);
+        // Every message of the step was published before the runner ticks anyone, so what
+        // is missing is on its way through central: wait for it in the socket rather than
+        // return to the runner, whose spinning would take the core central needs (in one
+        // process) or starve the machine (eight processes).
+        let block_until = Instant::now() + BLOCK_IN_TICK;
         loop {
             c.receive()?;
             if due < 0 || c.waits_for.is_empty() || c.step_complete(due) {
                 break;
             }
-            match block_until {
-                Some(t) if Instant::now() < t => {
-                    c.module.listen(Duration::from_millis(1)).map_err(|e| c.component_err(e))?;
+            if Instant::now() >= block_until {
+                if c.pending_since.is_none_or(|(_, step)| step != due) {
+                    c.pending_since = Some((Instant::now(), due));
                 }
-                _ => {
-                    if c.pending_since.is_none_or(|(_, step)| step != due) {
-                        c.pending_since = Some((Instant::now(), due));
-                    }
-                    return c.check_members();
-                }
+                return c.check_members();
             }
+            c.module.listen(Duration::from_millis(1)).map_err(|e| c.component_err(e))?;
         }
         c.pending_since = None;
         let later = c.inbox.split_off(&(due + 1));
@@ -365,6 +372,12 @@ impl Connected {
 
     /// Publishes `msg` as its native IPC message.
     fn send(&mut self, step: i64, seq: i64, msg: &Message) -> Result<(), WrapperError> {
+        let (name, value) = self.ipc_message(step, seq, msg)?;
+        self.module.publish(&name, &value).map_err(|e| self.component_err(e))
+    }
+
+    /// `msg` as its IPC message's name and value.
+    fn ipc_message(&mut self, step: i64, seq: i64, msg: &Message) -> Result<(String, Value), WrapperError> {
         self.note_mission_end(step, msg);
         let kind = msg.kind();
         let Some(io) = self.kinds.get(&kind) else {
@@ -387,8 +400,7 @@ impl Connected {
             .msg
             .to_ipc(step, i64::from(self.me.index), seq, &values)
             .map_err(|e| WrapperError::Fom { component: self.me.component.clone(), what: e.to_string() })?;
-        let name = io.msg.name.clone();
-        self.module.publish(&name, &value).map_err(|e| self.component_err(e))
+        Ok((io.msg.name.clone(), value))
     }
 
     /// Moves every waiting IPC message into the inbox.
