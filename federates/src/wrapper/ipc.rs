@@ -242,8 +242,10 @@ impl Wrapper for IpcWrapper {
         // return to the runner, whose spinning would take the core central needs (in one
         // process) or starve the machine (eight processes).
         let block_until = Instant::now() + BLOCK_IN_TICK;
+        // One read per pass: first without waiting, then waiting for the next bytes.
+        let mut wait = Duration::ZERO;
         loop {
-            c.receive()?;
+            c.receive(wait)?;
             if due < 0 || c.waits_for.is_empty() || c.step_complete(due) {
                 break;
             }
@@ -253,7 +255,7 @@ impl Wrapper for IpcWrapper {
                 }
                 return c.check_members();
             }
-            c.module.listen(Duration::from_millis(1)).map_err(|e| c.component_err(e))?;
+            wait = Duration::from_millis(1);
         }
         c.pending_since = None;
         let later = c.inbox.split_off(&(due + 1));
@@ -403,29 +405,23 @@ impl Connected {
         Ok((io.msg.name.clone(), value))
     }
 
-    /// Moves every waiting IPC message into the inbox.
-    fn receive(&mut self) -> Result<(), WrapperError> {
-        loop {
-            self.module.listen(Duration::ZERO).map_err(|e| self.component_err(e))?;
-            let mut got = false;
-            while let Some(raw) = self.module.take_message() {
-                got = true;
-                let filed = match raw.value() {
-                    Ok(value) if raw.name == STEP_MSG => self.file_marker(&value),
-                    Ok(value) => match self.by_name.get(&raw.name) {
-                        Some(&kind) => self.file_message(kind, &value),
-                        None => Ok(()),
-                    },
-                    Err(e) => Err(format!("{} does not unmarshal: {e}", raw.name)),
-                };
-                if let Err(what) = filed {
-                    tracing::warn!(component = %self.me.component, "dropped {what}");
-                }
-            }
-            if !got {
-                return Ok(());
+    /// One `listen` (waiting at most `wait`), then every message it queued into the inbox.
+    fn receive(&mut self, wait: Duration) -> Result<(), WrapperError> {
+        self.module.listen(wait).map_err(|e| self.component_err(e))?;
+        while let Some(raw) = self.module.take_message() {
+            let filed = match raw.value() {
+                Ok(value) if raw.name == STEP_MSG => self.file_marker(&value),
+                Ok(value) => match self.by_name.get(&raw.name) {
+                    Some(&kind) => self.file_message(kind, &value),
+                    None => Ok(()),
+                },
+                Err(e) => Err(format!("{} does not unmarshal: {e}", raw.name)),
+            };
+            if let Err(what) = filed {
+                tracing::warn!(component = %self.me.component, "dropped {what}");
             }
         }
+        Ok(())
     }
 
     fn file_marker(&mut self, value: &Value) -> Result<(), String> {
