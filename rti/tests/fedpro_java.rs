@@ -314,7 +314,9 @@ fn lock_step(java: &Java, cut: Option<usize>) -> Option<CuttingProxy> {
 fn a_silent_java_federate_is_resigned_after_the_session_timeout_and_the_federation_goes_on() {
     let Some(java) = Java::compile(&["Silent.java"]) else { return };
     let rti = InProcessRti::new();
-    let timeout = Duration::from_millis(1500);
+    // Long enough that a JVM starting on a loaded machine is not silent that long
+    // between its own calls before READY.
+    let timeout = Duration::from_secs(4);
     let server = fedpro_server(&rti, FedproConfig { session_timeout: timeout, ..Default::default() });
     let fom_path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/java/LockStep.xml");
     let mut a = RtiAmbassador::connect(&Endpoint::in_process(&rti)).unwrap();

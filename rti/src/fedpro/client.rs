@@ -36,7 +36,10 @@ fn failed(reason: impl Into<String>) -> RtiError {
 #[derive(Debug)]
 pub(crate) struct FedproLink {
     stream: TcpStream,
+    /// The socket's settings as last set: each change is a syscall, so they change only
+    /// when they must (the read timeout survives a switch to non-blocking and back).
     nonblocking: bool,
+    read_timeout: Option<Duration>,
     reader: MessageReader,
     chunk: Vec<u8>,
     session: u64,
@@ -60,6 +63,7 @@ impl FedproLink {
         let mut link = FedproLink {
             stream,
             nonblocking: false,
+            read_timeout: None,
             reader: MessageReader::new(DEFAULT_MAX_PACKET),
             chunk: vec![0u8; 256 * 1024],
             session: 0,
@@ -112,6 +116,7 @@ impl FedproLink {
         if self.out.is_empty() {
             return Ok(());
         }
+        // Writes block: the server reads independently.
         self.set_nonblocking(false)?;
         let r = self.stream.write_all(&self.out);
         self.out.clear();
@@ -126,6 +131,19 @@ impl FedproLink {
         if self.nonblocking != on {
             self.stream.set_nonblocking(on).map_err(|e| failed(format!("socket mode: {e}")))?;
             self.nonblocking = on;
+        }
+        Ok(())
+    }
+
+    /// A blocking read that gives up after `wait`, rounded up to a power of two
+    /// milliseconds so that the shrinking remainders of one deadline reuse the setting.
+    fn set_blocking_for(&mut self, wait: Duration) -> Result<(), RtiError> {
+        self.set_nonblocking(false)?;
+        let ms = u64::try_from(wait.as_millis()).unwrap_or(u64::MAX).max(1).next_power_of_two();
+        let timeout = Some(Duration::from_millis(ms));
+        if self.read_timeout != timeout {
+            self.stream.set_read_timeout(timeout).map_err(|e| failed(format!("socket mode: {e}")))?;
+            self.read_timeout = timeout;
         }
         Ok(())
     }
@@ -149,8 +167,7 @@ impl FedproLink {
         if wait.is_zero() {
             self.set_nonblocking(true)?;
         } else {
-            self.set_nonblocking(false)?;
-            self.stream.set_read_timeout(Some(wait)).map_err(|e| failed(format!("socket mode: {e}")))?;
+            self.set_blocking_for(wait)?;
         }
         match self.stream.read(&mut self.chunk) {
             Ok(0) => {
@@ -306,16 +323,21 @@ impl FedproLink {
             self.send(MessageType::Heartbeat, &[]);
         }
         self.flush()?;
-        self.read_some(Duration::ZERO)?;
+        if max_wait.is_zero() {
+            self.read_some(Duration::ZERO)?;
+        }
         let deadline = Instant::now() + max_wait;
         while self.callbacks.is_empty() {
             let now = Instant::now();
             if now >= deadline {
                 break;
             }
+            // Our answers to callbacks go out before we wait, not after every read.
+            self.flush()?;
             self.read_some(deadline - now)?;
         }
-        self.flush()?;
+        // The answers to the callbacks handed over now leave with the federate's next
+        // message (the server does not wait for them), saving a write per delivery.
         into.extend(self.callbacks.drain(..));
         Ok(())
     }

@@ -22,15 +22,14 @@ use tokio::net::tcp::{OwnedReadHalf, OwnedWriteHalf};
 use tokio::net::{TcpListener, TcpStream};
 use tokio::sync::{mpsc, oneshot};
 
-use super::calls::{self, Answer, Call};
-use super::encoding::{Fault, TimeImpl};
+use super::callbacks;
+use super::dispatch;
+use super::encoding::TimeImpl;
 use super::header::{DEFAULT_MAX_PACKET, Header, MessageReader};
-use super::session::{self, Inbound, Opening, PROTOCOL_VERSION, Session};
-use super::{callbacks, pb};
-use crate::core::{ConnId, Core, FomSource, Reply, Request, load_fom};
+use super::session::{self, Opening, PROTOCOL_VERSION, Session};
+use crate::core::{ConnId, Core};
 use crate::error::RtiError;
 use crate::inproc::InProcessRti;
-use crate::types::FederationOptions;
 
 /// Federate Protocol server settings.
 #[derive(Debug, Clone)]
@@ -81,20 +80,31 @@ impl Outlet {
         Outlet { socket, queue: tx, queued }
     }
 
-    fn send(&self, mut buf: Vec<u8>) {
+    /// Sends and empties `buf` (keeping its capacity when the socket takes it all).
+    fn send(&self, buf: &mut Vec<u8>) {
+        if buf.is_empty() {
+            return;
+        }
         if self.queued.load(Ordering::Acquire) == 0 {
-            match self.socket.try_write(&buf) {
-                Ok(n) if n == buf.len() => return,
+            match self.socket.try_write(buf) {
+                Ok(n) if n == buf.len() => {
+                    buf.clear();
+                    return;
+                }
                 Ok(n) => {
                     buf.drain(..n);
                 }
                 Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => {}
                 // The reading task sees the failure and detaches the connection.
-                Err(_) => return,
+                Err(_) => {
+                    buf.clear();
+                    return;
+                }
             }
         }
-        self.queued.fetch_add(buf.len(), Ordering::AcqRel);
-        let _ = self.queue.send(buf);
+        let rest = std::mem::take(buf);
+        self.queued.fetch_add(rest.len(), Ordering::AcqRel);
+        let _ = self.queue.send(rest);
     }
 
     fn unsent(&self) -> usize {
@@ -130,22 +140,24 @@ struct Link {
     kill: Option<oneshot::Sender<()>>,
 }
 
-struct Slot {
-    session: Session,
+pub(super) struct Slot {
+    pub(super) session: Session,
     /// The core connection, between connect and disconnect.
-    conn: Option<ConnId>,
+    pub(super) conn: Option<ConnId>,
     /// The time implementation of the joined federation.
-    time: TimeImpl,
+    pub(super) time: TimeImpl,
     link: Option<Link>,
-    heard: Instant,
-    out: Vec<u8>,
+    /// When the federate last sent anything (the session timeout runs from it).
+    pub(super) heard: Instant,
+    /// Bytes written by the session layer, sent at the next flush.
+    pub(super) out: Vec<u8>,
 }
 
 #[derive(Default)]
-struct State {
-    sessions: BTreeMap<u64, Slot>,
+pub(super) struct State {
+    pub(super) sessions: BTreeMap<u64, Slot>,
     /// Time implementation of every federation created through this server.
-    times: HashMap<String, TimeImpl>,
+    pub(super) times: HashMap<String, TimeImpl>,
     generation: u64,
     ids: std::collections::hash_map::RandomState,
     counter: u64,
@@ -165,21 +177,21 @@ impl State {
         }
     }
 
-    fn time_of(&self, federation: &str) -> TimeImpl {
+    pub(super) fn time_of(&self, federation: &str) -> TimeImpl {
         self.times.get(federation).copied().unwrap_or_default()
     }
 }
 
-struct Hub {
-    rti: InProcessRti,
+pub(super) struct Hub {
+    pub(super) rti: InProcessRti,
     state: Mutex<State>,
     config: FedproConfig,
 }
 
-type Locked<'a> = (std::sync::MutexGuard<'a, Core>, std::sync::MutexGuard<'a, State>);
+pub(super) type Locked<'a> = (std::sync::MutexGuard<'a, Core>, std::sync::MutexGuard<'a, State>);
 
 impl Hub {
-    fn lock(&self) -> Result<Locked<'_>, String> {
+    pub(super) fn lock(&self) -> Result<Locked<'_>, String> {
         let core = self.rti.lock_core().map_err(|e| e.to_string())?;
         let state =
             self.state.lock().map_err(|_| "Federate Protocol session table lock poisoned".to_string())?;
@@ -190,28 +202,21 @@ impl Hub {
         self.state.lock().map_err(|_| "Federate Protocol session table lock poisoned".to_string())
     }
 
-    /// Sends what every attached session has pending, then wakes the native side.
-    fn flush(&self, core: &mut Core, state: &mut State) {
+    /// Sends what every attached session has pending: its callbacks from the core and
+    /// what its session layer wrote. `caller`'s own answers go last, so the federates its
+    /// call was for get their callbacks one write sooner.
+    pub(super) fn flush(&self, core: &mut Core, state: &mut State, caller: Option<u64>) {
         let mut stalled = Vec::new();
         for (&id, slot) in state.sessions.iter_mut() {
-            let Some(link) = &slot.link else {
-                slot.out.clear();
-                continue;
-            };
-            if let Some(conn) = slot.conn {
-                while let Some(cb) = core.pop_callback(conn) {
-                    if let Some(pb) = callbacks::to_pb(cb, slot.time) {
-                        slot.session.send_callback(&pb, &mut slot.out);
-                    }
-                }
-            }
-            if !slot.out.is_empty() {
-                let fresh = Vec::with_capacity(slot.out.len());
-                link.outlet.send(std::mem::replace(&mut slot.out, fresh));
-            }
-            if link.outlet.unsent() > self.config.max_unsent {
+            if Some(id) != caller && !flush_slot(core, slot, self.config.max_unsent) {
                 stalled.push(id);
             }
+        }
+        if let Some(id) = caller
+            && let Some(slot) = state.sessions.get_mut(&id)
+            && !flush_slot(core, slot, self.config.max_unsent)
+        {
+            stalled.push(id);
         }
         for id in stalled {
             let reason =
@@ -221,8 +226,26 @@ impl Hub {
     }
 }
 
+/// Sends one session's pending bytes; false if its federate has fallen too far behind.
+fn flush_slot(core: &mut Core, slot: &mut Slot, max_unsent: usize) -> bool {
+    let Some(link) = &slot.link else {
+        // Detached: what it was sent is kept in the session for a resume.
+        slot.out.clear();
+        return true;
+    };
+    if let Some(conn) = slot.conn {
+        while let Some(cb) = core.pop_callback(conn) {
+            if let Some(pb) = callbacks::to_pb(cb, slot.time) {
+                slot.session.send_callback(&pb, &mut slot.out);
+            }
+        }
+    }
+    link.outlet.send(&mut slot.out);
+    link.outlet.unsent() <= max_unsent
+}
+
 /// Ends session `id`: resigns its federate (automatic resign directive), closes its connection.
-fn end_session(core: &mut Core, state: &mut State, id: u64, reason: &str) {
+pub(super) fn end_session(core: &mut Core, state: &mut State, id: u64, reason: &str) {
     let Some(mut slot) = state.sessions.remove(&id) else { return };
     tracing::info!(session = id, %reason, "Federate Protocol session ended");
     if let Some(conn) = slot.conn.take() {
@@ -230,7 +253,7 @@ fn end_session(core: &mut Core, state: &mut State, id: u64, reason: &str) {
     }
     if let Some(mut link) = slot.link.take() {
         if !slot.out.is_empty() {
-            link.outlet.send(std::mem::take(&mut slot.out));
+            link.outlet.send(&mut slot.out);
         }
         if let Some(k) = link.kill.take() {
             let _ = k.send(());
@@ -328,7 +351,7 @@ async fn serve(listener: TcpListener, hub: Arc<Hub>, wake: Arc<tokio::sync::Noti
             // Native or in-process federates queued callbacks for our sessions.
             wake.notified().await;
             if let Ok((mut core, mut state)) = waker.lock() {
-                waker.flush(&mut core, &mut state);
+                waker.flush(&mut core, &mut state, None);
             }
         }
     });
@@ -354,7 +377,7 @@ async fn serve(listener: TcpListener, hub: Arc<Hub>, wake: Arc<tokio::sync::Noti
                 let reason = format!("silent for more than {} ms (session timeout)", timeout.as_millis());
                 end_session(&mut core, &mut state, id, &reason);
             }
-            reaper.flush(&mut core, &mut state);
+            reaper.flush(&mut core, &mut state, None);
             drop((core, state));
             reaper.rti.notify_from_fedpro();
         }
@@ -375,6 +398,22 @@ async fn serve(listener: TcpListener, hub: Arc<Hub>, wake: Arc<tokio::sync::Noti
             }
         });
     }
+}
+
+/// Most messages applied under one lock: a long burst still lets the other sessions in.
+const MAX_BATCH: usize = 1024;
+
+/// `first` and the whole messages already read after it. A bad header stays in `reader`,
+/// so the next read reports it after this batch is applied.
+fn take_batch(first: (Header, Bytes), reader: &mut MessageReader) -> Vec<(Header, Bytes)> {
+    let mut batch = vec![first];
+    while batch.len() < MAX_BATCH {
+        match reader.next_message() {
+            Ok(Some(m)) => batch.push(m),
+            Ok(None) | Err(_) => break,
+        }
+    }
+    batch
 }
 
 /// Reads the next message, waiting for bytes as needed; `Ok(None)` at end of stream.
@@ -424,7 +463,7 @@ async fn connection(stream: TcpStream, hub: Arc<Hub>) -> Result<(), String> {
             let mut out = Vec::new();
             let session = Session::start(id, hub.config.resume_buffer, &mut out);
             let outlet = Outlet::new(wr);
-            outlet.send(out);
+            outlet.send(&mut out);
             let link = Link { generation, outlet, kill: Some(kill_tx) };
             let slot = Slot {
                 session,
@@ -456,7 +495,7 @@ async fn connection(stream: TcpStream, hub: Arc<Hub>) -> Result<(), String> {
             let mut out = Vec::new();
             let status = slot.session.resume(last_received_rti, oldest_available_federate, &mut out);
             let outlet = Outlet::new(wr);
-            outlet.send(out);
+            outlet.send(&mut out);
             slot.heard = Instant::now();
             slot.link = Some(Link { generation, outlet, kill: Some(kill_tx) });
             if status != session::resume_status::OK {
@@ -465,7 +504,7 @@ async fn connection(stream: TcpStream, hub: Arc<Hub>) -> Result<(), String> {
                 return Err(reason);
             }
             tracing::info!(session = session_id, "Federate Protocol session resumed");
-            hub.flush(&mut core, &mut state);
+            hub.flush(&mut core, &mut state, Some(session_id));
             drop((core, state));
             hub.rti.notify_from_fedpro();
             (session_id, generation)
@@ -477,8 +516,9 @@ async fn connection(stream: TcpStream, hub: Arc<Hub>) -> Result<(), String> {
             _ = &mut kill_rx => break Ok(()),
         };
         match next {
-            Ok(Some((header, payload))) => {
-                if let Err(reason) = on_message(&hub, id, header, payload).await {
+            Ok(Some(first)) => {
+                let batch = take_batch(first, &mut reader);
+                if let Err(reason) = dispatch::on_messages(&hub, id, batch).await {
                     break Err(reason);
                 }
             }
@@ -501,227 +541,4 @@ async fn connection(stream: TcpStream, hub: Arc<Hub>) -> Result<(), String> {
         tracing::info!(session = id, "Federate Protocol connection lost; the session waits for a resume");
     }
     result
-}
-
-/// Applies one message of session `id`. `Err`: the session has been ended for that reason.
-async fn on_message(hub: &Hub, id: u64, header: Header, payload: Bytes) -> Result<(), String> {
-    // Phase 1, under the session table only: the session layer and call decoding.
-    let (seq, call, answer) = {
-        let mut state = hub.lock_state()?;
-        let Some(slot) = state.sessions.get_mut(&id) else { return Err("session ended".into()) };
-        slot.heard = Instant::now();
-        let mut out = std::mem::take(&mut slot.out);
-        let received = slot.session.receive(&header, payload, &mut out);
-        slot.out = out;
-        let time = slot.time;
-        match received {
-            Err(e) => {
-                drop(state);
-                let reason = e.to_string();
-                let (mut core, mut state) = hub.lock()?;
-                end_session(&mut core, &mut state, id, &reason);
-                return Err(reason);
-            }
-            Ok(None)
-            | Ok(Some(Inbound::CallbackResponse {
-                response:
-                    pb::CallbackResponse {
-                        callback_response: Some(pb::callback_response::CallbackResponse::CallbackSucceeded(_)),
-                    },
-                ..
-            })) => {
-                flush_one(&mut state, id);
-                return Ok(());
-            }
-            Ok(Some(Inbound::CallbackResponse { to, response })) => {
-                tracing::warn!(session = id, callback = to, ?response, "federate reported a failed callback");
-                return Ok(());
-            }
-            Ok(Some(Inbound::Terminate)) => {
-                drop(state);
-                let (mut core, mut state) = hub.lock()?;
-                end_session(&mut core, &mut state, id, "TERMINATE_SESSION");
-                drop((core, state));
-                hub.rti.notify_from_fedpro();
-                return Ok(());
-            }
-            Ok(Some(Inbound::Call { seq, request })) => match calls::decode(request, time) {
-                Ok((call, answer)) => (seq, Ok(call), answer),
-                Err(f) => (seq, Err(f), Answer::Disconnect),
-            },
-        }
-    };
-    // FOM modules are parsed off the runtime thread and outside the core lock.
-    let call = match call {
-        Ok(Call::Create { name, modules, time }) => match parse_fom(modules).await {
-            Ok(model) => Ok(Prepared::Create { name, model, time }),
-            Err(f) => Err(f),
-        },
-        Ok(Call::Join { federate_name, federate_type, federation, modules }) => {
-            // Parsed here so a broken module is refused before the core lock is taken;
-            // the core merges the modules' text into the federation's FOM.
-            match if modules.is_empty() { Ok(()) } else { parse_fom(modules.clone()).await.map(|_| ()) } {
-                Ok(()) => Ok(Prepared::Join { federate_name, federate_type, federation, modules }),
-                Err(f) => Err(f),
-            }
-        }
-        Ok(Call::Connect) => Ok(Prepared::Connect),
-        Ok(Call::Disconnect) => Ok(Prepared::Disconnect),
-        Ok(Call::ListFederations) => Ok(Prepared::List),
-        Ok(Call::Core(r)) => Ok(Prepared::Core(r)),
-        Ok(Call::Accept) => Ok(Prepared::Accept),
-        Err(f) => Err(f),
-    };
-    // Phase 2, under the core lock: run it, answer, send every session's callbacks.
-    let (mut core, mut state) = hub.lock()?;
-    let (response, extra) = match call {
-        Ok(p) => execute(&mut core, &mut state, id, p, answer),
-        Err(f) => (calls::fault_response(&f), None),
-    };
-    if let Some(slot) = state.sessions.get_mut(&id) {
-        slot.session.send_call_response(seq, &response, &mut slot.out);
-        if let Some(cb) = extra {
-            slot.session.send_callback(&cb, &mut slot.out);
-        }
-    }
-    hub.flush(&mut core, &mut state);
-    drop((core, state));
-    hub.rti.notify_from_fedpro();
-    Ok(())
-}
-
-/// Sends what session `id` wrote (heartbeat responses) without touching the core.
-fn flush_one(state: &mut State, id: u64) {
-    if let Some(slot) = state.sessions.get_mut(&id)
-        && !slot.out.is_empty()
-    {
-        let out = std::mem::take(&mut slot.out);
-        if let Some(link) = &slot.link {
-            link.outlet.send(out);
-        }
-    }
-}
-
-async fn parse_fom(modules: Vec<crate::types::FomModule>) -> Result<Arc<cb3a_fom::ObjectModel>, Fault> {
-    match tokio::task::spawn_blocking(move || load_fom(&modules)).await {
-        Ok(Ok(model)) => Ok(model),
-        Ok(Err(e)) => Err(e.into()),
-        Err(e) => Err(Fault::new("RTIinternalError", format!("FOM parser failed: {e}"))),
-    }
-}
-
-/// A decoded call with its FOM already parsed.
-enum Prepared {
-    Connect,
-    Disconnect,
-    Create {
-        name: String,
-        model: Arc<cb3a_fom::ObjectModel>,
-        time: TimeImpl,
-    },
-    Join {
-        federate_name: String,
-        federate_type: String,
-        federation: String,
-        modules: Vec<crate::types::FomModule>,
-    },
-    List,
-    Core(Request),
-    Accept,
-}
-
-fn execute(
-    core: &mut Core,
-    state: &mut State,
-    id: u64,
-    call: Prepared,
-    answer: Answer,
-) -> (pb::CallResponse, Option<pb::CallbackRequest>) {
-    let result = run(core, state, id, call, answer);
-    let time = state.sessions.get(&id).map(|s| s.time).unwrap_or_default();
-    match result {
-        Ok((reply, extra)) => (calls::respond(answer, reply, time), extra),
-        Err(f) => (calls::fault_response(&f), None),
-    }
-}
-
-type Outcome = Result<(Reply, Option<pb::CallbackRequest>), Fault>;
-
-fn run(core: &mut Core, state: &mut State, id: u64, call: Prepared, _answer: Answer) -> Outcome {
-    let Some(slot) = state.sessions.get_mut(&id) else {
-        return Err(Fault::new("RTIinternalError", "session ended"));
-    };
-    let not_connected = |service| Fault::from(RtiError::NotConnected { service });
-    match call {
-        Prepared::Connect => {
-            if slot.conn.is_some() {
-                return Err(RtiError::AlreadyConnected.into());
-            }
-            slot.conn = Some(core.connect());
-            Ok((Reply::Done, None))
-        }
-        Prepared::Disconnect => {
-            let conn = slot.conn.ok_or_else(|| not_connected("disconnect"))?;
-            if core.federate_of(conn).is_some() {
-                return Err(RtiError::FederateIsExecutionMember.into());
-            }
-            core.disconnect(conn);
-            slot.conn = None;
-            Ok((Reply::Done, None))
-        }
-        Prepared::Create { name, model, time } => {
-            let conn = slot.conn.ok_or_else(|| not_connected("create_federation_execution"))?;
-            let req = Request::CreateFederationExecution {
-                name: name.clone(),
-                fom: FomSource::Model(model),
-                options: FederationOptions::default(),
-            };
-            let reply = core.handle(conn, req)?;
-            state.times.insert(name, time);
-            Ok((reply, None))
-        }
-        Prepared::Join { federate_name, federate_type, federation, modules } => {
-            let conn = slot.conn.ok_or_else(|| not_connected("join_federation_execution"))?;
-            // The RTI names a federate that joins without a name.
-            let federate_name = if federate_name.is_empty() {
-                format!("{federate_type}-{:x}", id & 0xffff_ffff)
-            } else {
-                federate_name
-            };
-            let time = state.times.get(&federation).copied().unwrap_or_default();
-            let req = Request::JoinFederationExecution {
-                federate_name,
-                federate_type,
-                federation,
-                additional_fom_modules: modules,
-            };
-            let reply = core.handle(conn, req)?;
-            slot.time = time;
-            Ok((reply, None))
-        }
-        Prepared::List => {
-            let conn = slot.conn.ok_or_else(|| not_connected("list_federation_executions"))?;
-            let Reply::Federations(list) = core.handle(conn, Request::ListFederationExecutions)? else {
-                return Err(Fault::new("RTIinternalError", "list_federation_executions gave no list"));
-            };
-            let report = callbacks::report_federations(list, |n| state.time_of(n));
-            Ok((Reply::Done, Some(report)))
-        }
-        Prepared::Core(req) => {
-            let conn = slot.conn.ok_or_else(|| not_connected(req.service()))?;
-            let destroyed = match &req {
-                Request::DestroyFederationExecution { name } => Some(name.clone()),
-                _ => None,
-            };
-            let reply = core.handle(conn, req)?;
-            if let Some(name) = destroyed {
-                state.times.remove(&name);
-            }
-            Ok((reply, None))
-        }
-        Prepared::Accept => {
-            slot.conn.ok_or_else(|| not_connected("enable_asynchronous_delivery"))?;
-            Ok((Reply::Done, None))
-        }
-    }
 }
