@@ -15,7 +15,8 @@ use prost::bytes::Bytes;
 use super::client_map::{callback_from_pb, error_from_pb, reply_from_pb, request_to_pb};
 use super::encoding::TimeImpl;
 use super::header::{
-    DEFAULT_MAX_PACKET, Header, MessageReader, MessageType, NO_SEQ, encode_message, read_i32,
+    DEFAULT_MAX_PACKET, Header, MessageReader, MessageType, NO_SEQ, encode_message, encode_message_with,
+    read_i32,
 };
 use super::pb;
 use super::pb::callback_request::CallbackRequest as C;
@@ -107,9 +108,22 @@ impl FedproLink {
     }
 
     fn send(&mut self, kind: MessageType, payload: &[u8]) -> i32 {
+        self.send_with(kind, |o| o.extend_from_slice(payload))
+    }
+
+    /// Sends a message whose payload `write` encodes straight into the outgoing buffer.
+    fn send_with(&mut self, kind: MessageType, write: impl FnOnce(&mut Vec<u8>)) -> i32 {
         self.seq = super::header::next_seq(self.seq);
-        encode_message(&mut self.out, kind, self.seq, self.session, self.last_received, payload);
+        encode_message_with(&mut self.out, kind, self.seq, self.session, self.last_received, write);
         self.seq
+    }
+
+    /// Sends an HLA call.
+    fn send_call(&mut self, req: &pb::CallRequest) -> i32 {
+        // Encoding into a Vec cannot run out of room.
+        self.send_with(MessageType::HlaCallRequest, |o| {
+            let _ = req.encode(o);
+        })
     }
 
     pub fn flush(&mut self) -> Result<(), RtiError> {
@@ -235,9 +249,11 @@ impl FedproLink {
                         Err(f) => pb::callback_response::CallbackResponse::CallbackFailed(f.to_pb()),
                     },
                 };
-                let mut payload = h.seq.to_be_bytes().to_vec();
-                let _ = pb::CallbackResponse { callback_response: Some(answer) }.encode(&mut payload);
-                self.send(MessageType::HlaCallbackResponse, &payload);
+                let response = pb::CallbackResponse { callback_response: Some(answer) };
+                self.send_with(MessageType::HlaCallbackResponse, |o| {
+                    o.extend_from_slice(&h.seq.to_be_bytes());
+                    let _ = response.encode(o);
+                });
             }
             MessageType::SessionTerminated => self.closed = Some("session terminated".into()),
             _ => {}
@@ -251,7 +267,7 @@ impl FedproLink {
         federation: &str,
         req: pb::CallRequest,
     ) -> Result<(Reply, Option<String>), RtiError> {
-        let seq = self.send(MessageType::HlaCallRequest, &req.encode_to_vec());
+        let seq = self.send_call(&req);
         self.flush()?;
         let deadline = Instant::now() + CALL_TIMEOUT;
         loop {
@@ -309,7 +325,7 @@ impl FedproLink {
         }
         let service = req.service();
         let wire = request_to_pb(req, self.time)?;
-        let seq = self.send(MessageType::HlaCallRequest, &wire.encode_to_vec());
+        let seq = self.send_call(&wire);
         self.pending_casts.push_back((seq, service));
         if self.out.len() >= FLUSH_AT {
             self.flush()?;

@@ -4,7 +4,7 @@
 //! `u64 sessionId`, `i32 lastReceivedSequenceNumber`, `i32 messageType`, all big-endian,
 //! then the payload.
 
-use prost::bytes::Bytes;
+use prost::bytes::{Bytes, BytesMut};
 
 /// Bytes in a header.
 pub const HEADER_LEN: usize = 24;
@@ -159,9 +159,26 @@ pub fn encode_message(
     last_received: i32,
     payload: &[u8],
 ) {
-    let packet_size = (HEADER_LEN + payload.len()) as u32;
-    Header { packet_size, seq, session_id, last_received, kind }.encode(out);
-    out.extend_from_slice(payload);
+    encode_message_with(out, kind, seq, session_id, last_received, |o| o.extend_from_slice(payload));
+}
+
+/// Appends one whole message whose payload `write` appends to `out` (encoding straight
+/// into the outgoing buffer); the packetSize is filled in from what it wrote.
+pub fn encode_message_with(
+    out: &mut Vec<u8>,
+    kind: MessageType,
+    seq: i32,
+    session_id: u64,
+    last_received: i32,
+    write: impl FnOnce(&mut Vec<u8>),
+) {
+    let start = out.len();
+    Header { packet_size: 0, seq, session_id, last_received, kind }.encode(out);
+    write(out);
+    let size = u32::try_from(out.len() - start).unwrap_or(u32::MAX);
+    if let Some(field) = out.get_mut(start..start + 4) {
+        field.copy_from_slice(&size.to_be_bytes());
+    }
 }
 
 /// The sequence number after `s`: 0, 1, ..., `i32::MAX`, then 0 again.
@@ -183,56 +200,48 @@ pub fn seq_after(a: i32, b: i32) -> bool {
     ahead != 0 && ahead < (1 << 30)
 }
 
-/// Splits a byte stream into messages; bounded by the largest accepted packet.
+/// Splits a byte stream into messages; bounded by the largest accepted packet. Payloads
+/// are views of the received bytes (no copy per message).
 #[derive(Debug)]
 pub struct MessageReader {
-    buf: Vec<u8>,
-    start: usize,
+    buf: BytesMut,
     max_packet: usize,
 }
 
 impl MessageReader {
     pub fn new(max_packet: usize) -> Self {
-        MessageReader { buf: Vec::new(), start: 0, max_packet }
+        MessageReader { buf: BytesMut::new(), max_packet }
     }
 
     /// Adds received bytes.
     pub fn push(&mut self, bytes: &[u8]) {
-        if self.start > 0 && self.start == self.buf.len() {
-            self.buf.clear();
-            self.start = 0;
-        }
         self.buf.extend_from_slice(bytes);
     }
 
     /// The next whole message, `None` until its last byte has arrived. A bad header is
     /// reported as soon as its 24 bytes are in, before any payload is buffered.
     pub fn next_message(&mut self) -> Result<Option<(Header, Bytes)>, FrameError> {
-        let avail = self.buf.get(self.start..).unwrap_or(&[]);
-        if avail.len() < HEADER_LEN {
-            self.compact();
+        if self.buf.len() < HEADER_LEN {
             return Ok(None);
         }
-        let header = Header::decode(avail, self.max_packet)?;
+        let header = Header::decode(&self.buf, self.max_packet)?;
         let size = header.packet_size as usize;
-        if avail.len() < size {
-            self.compact();
+        if self.buf.len() < size {
             return Ok(None);
         }
-        let payload = Bytes::copy_from_slice(avail.get(HEADER_LEN..size).unwrap_or(&[]));
-        self.start += size;
-        Ok(Some((header, payload)))
+        let message = self.buf.split_to(size).freeze();
+        Ok(Some((header, message.slice(HEADER_LEN..))))
     }
 
     /// Bytes received and not yet returned as a message.
     pub fn buffered(&self) -> usize {
-        self.buf.len() - self.start
+        self.buf.len()
     }
 
-    fn compact(&mut self) {
-        if self.start > 0 {
-            self.buf.drain(..self.start);
-            self.start = 0;
+    /// Gives the buffer's memory back when nothing is pending (after a burst).
+    pub fn release_if_empty(&mut self) {
+        if self.buf.is_empty() && self.buf.capacity() > 64 * 1024 {
+            self.buf = BytesMut::new();
         }
     }
 }

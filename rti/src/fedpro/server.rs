@@ -518,6 +518,7 @@ async fn connection(stream: TcpStream, hub: Arc<Hub>) -> Result<(), String> {
         match next {
             Ok(Some(first)) => {
                 let batch = take_batch(first, &mut reader);
+                reader.release_if_empty();
                 if let Err(reason) = dispatch::on_messages(&hub, id, batch).await {
                     break Err(reason);
                 }

@@ -11,7 +11,9 @@ use std::collections::VecDeque;
 use prost::Message;
 use prost::bytes::Bytes;
 
-use super::header::{Header, MessageType, NO_SEQ, encode_message, next_seq, read_i32, seq_after};
+use super::header::{
+    Header, MessageType, NO_SEQ, encode_message, encode_message_with, next_seq, read_i32, seq_after,
+};
 use super::pb;
 
 /// The only protocol version of IEEE 1516.1-2025.
@@ -99,11 +101,12 @@ pub enum Inbound {
     Terminate,
 }
 
-/// A message kept until the federate acknowledges it.
+/// A message kept until the federate acknowledges it: its seq and its length in
+/// [`Session::kept`].
 #[derive(Debug)]
 struct Sent {
     seq: i32,
-    bytes: Vec<u8>,
+    len: usize,
 }
 
 /// One federate's session.
@@ -115,6 +118,8 @@ pub struct Session {
     /// The last federate seq accepted.
     last_received: i32,
     unacked: VecDeque<Sent>,
+    /// The bytes of the `unacked` messages, in order (one buffer, no allocation per message).
+    kept: VecDeque<u8>,
     /// Most messages kept for a resume.
     buffer_limit: usize,
     /// The newest message evicted unacknowledged (a resume from before it is impossible).
@@ -130,6 +135,7 @@ impl Session {
             last_sent: NO_SEQ,
             last_received: 0,
             unacked: VecDeque::new(),
+            kept: VecDeque::new(),
             buffer_limit: buffer_limit.max(1),
             evicted: NO_SEQ,
             terminated: false,
@@ -170,6 +176,7 @@ impl Session {
             if seq_after(front.seq, through) {
                 break;
             }
+            self.kept.drain(..front.len);
             self.unacked.pop_front();
         }
     }
@@ -245,33 +252,37 @@ impl Session {
         Ok(inbound)
     }
 
-    fn send_kept(&mut self, kind: MessageType, payload: &[u8], out: &mut Vec<u8>) -> i32 {
+    /// Writes a message whose payload `write` encodes into `out`, and keeps a copy.
+    fn send_kept(&mut self, kind: MessageType, out: &mut Vec<u8>, write: impl FnOnce(&mut Vec<u8>)) -> i32 {
         let seq = self.take_seq();
-        let mut bytes = Vec::with_capacity(payload.len() + super::header::HEADER_LEN);
-        encode_message(&mut bytes, kind, seq, self.id, self.last_received, payload);
-        out.extend_from_slice(&bytes);
+        let start = out.len();
+        encode_message_with(out, kind, seq, self.id, self.last_received, write);
         if self.unacked.len() >= self.buffer_limit
             && let Some(old) = self.unacked.pop_front()
         {
+            self.kept.drain(..old.len);
             self.evicted = old.seq;
         }
-        self.unacked.push_back(Sent { seq, bytes });
+        let bytes = out.get(start..).unwrap_or(&[]);
+        self.kept.extend(bytes);
+        self.unacked.push_back(Sent { seq, len: bytes.len() });
         seq
     }
 
     /// Answers the call that came with seq `to`.
     pub fn send_call_response(&mut self, to: i32, response: &pb::CallResponse, out: &mut Vec<u8>) {
-        let mut payload = Vec::with_capacity(4 + response.encoded_len());
-        payload.extend_from_slice(&to.to_be_bytes());
-        // Writing into a Vec cannot run out of room.
-        let _ = response.encode(&mut payload);
-        self.send_kept(MessageType::HlaCallResponse, &payload, out);
+        self.send_kept(MessageType::HlaCallResponse, out, |o| {
+            o.extend_from_slice(&to.to_be_bytes());
+            // Writing into a Vec cannot run out of room.
+            let _ = response.encode(o);
+        });
     }
 
     /// Sends a callback; returns its seq (the federate's response names it).
     pub fn send_callback(&mut self, callback: &pb::CallbackRequest, out: &mut Vec<u8>) -> i32 {
-        let payload = callback.encode_to_vec();
-        self.send_kept(MessageType::HlaCallbackRequest, &payload, out)
+        self.send_kept(MessageType::HlaCallbackRequest, out, |o| {
+            let _ = callback.encode(o);
+        })
     }
 
     /// Resumes on a new connection: writes RESUME_STATUS, then every kept message after
@@ -301,9 +312,11 @@ impl Session {
         if last_received_rti != NO_SEQ {
             self.acknowledge(last_received_rti);
         }
+        let mut at = 0;
         for sent in &self.unacked {
             let start = out.len();
-            out.extend_from_slice(&sent.bytes);
+            out.extend(self.kept.range(at..at + sent.len));
+            at += sent.len;
             // The kept copy carries the acknowledgement of when it was first sent.
             if let Some(ack) = out.get_mut(start + 16..start + 20) {
                 ack.copy_from_slice(&self.last_received.to_be_bytes());
