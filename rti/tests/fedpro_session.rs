@@ -32,7 +32,10 @@ fn federates_in(a: &mut RtiAmbassador, federation: &str) -> u32 {
 fn bad_input_ends_only_that_session(case: &str, bad_bytes: impl FnOnce(u64, i32) -> Vec<u8>, logged: &str) {
     logs::capture();
     let rti = InProcessRti::new();
-    let config = FedproConfig { max_packet: MAX_PACKET, ..Default::default() };
+    let config = FedproConfig {
+        limits: ServerLimits { max_frame: MAX_PACKET, ..ServerLimits::default() },
+        ..Default::default()
+    };
     let server = fedpro_server(&rti, config);
     let federation = format!("Bad-{case}");
     let mut observer = RtiAmbassador::connect(&Endpoint::in_process(&rti)).unwrap();

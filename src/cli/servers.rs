@@ -82,15 +82,17 @@ pub fn run_rti(args: RtiArgs) -> Result<ExitCode, CliError> {
         partial_frame_bytes: args.partial_frame_bytes,
         ..Default::default()
     };
+    // The Federate Protocol server keeps the same limits.
+    let fedpro_config = cb3a_rti::fedpro::FedproConfig { limits: limits.clone(), ..Default::default() };
     let config = cb3a_rti::ServerConfig { limits, secret: args.secret, ..Default::default() };
     let rti = cb3a_rti::InProcessRti::new();
     let server = cb3a_rti::spawn_server_for(&args.listen, config, rti.clone())?;
     let fedpro = match args.fedpro.as_deref() {
         Some("off") => None,
-        Some(addr) => Some(cb3a_rti::fedpro::spawn_fedpro_server(addr, Default::default(), rti)?),
+        Some(addr) => Some(cb3a_rti::fedpro::spawn_fedpro_server(addr, fedpro_config, rti)?),
         None => {
             let addr = format!("127.0.0.1:{}", cb3a_rti::fedpro::DEFAULT_PORT);
-            match cb3a_rti::fedpro::spawn_fedpro_server(&addr, Default::default(), rti) {
+            match cb3a_rti::fedpro::spawn_fedpro_server(&addr, fedpro_config, rti) {
                 Ok(f) => Some(f),
                 Err(e) => {
                     eprintln!("warning: not serving the Federate Protocol: {e} (use --fedpro ADDR)");

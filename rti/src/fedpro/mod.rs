@@ -22,6 +22,7 @@ pub mod pb {
 
 mod callbacks;
 mod calls;
+mod conn;
 mod dispatch;
 mod encoding;
 mod server;

@@ -11,51 +11,50 @@
 use std::collections::{BTreeMap, HashMap};
 use std::hash::{BuildHasher, Hasher};
 use std::net::SocketAddr;
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-use prost::bytes::Bytes;
-use tokio::io::AsyncReadExt;
-use tokio::net::tcp::{OwnedReadHalf, OwnedWriteHalf};
 use tokio::net::{TcpListener, TcpStream};
-use tokio::sync::{mpsc, oneshot};
+use tokio::sync::oneshot;
 
 use super::callbacks;
-use super::dispatch;
+use super::conn::{self, Outlet};
 use super::encoding::TimeImpl;
-use super::header::{DEFAULT_MAX_PACKET, Header, MessageReader};
-use super::session::{self, Opening, PROTOCOL_VERSION, Session};
+use super::header::DEFAULT_MAX_PACKET;
+use super::session::{self, Session};
 use crate::core::{ConnId, Core};
 use crate::error::RtiError;
 use crate::inproc::InProcessRti;
+use crate::server::{AcceptBackoff, AcceptFailure, ConnectionSlots, FrameBudget, ServerLimits};
 
 /// Federate Protocol server settings.
 #[derive(Debug, Clone)]
 pub struct FedproConfig {
-    /// Largest accepted message, header included; a larger one ends that session.
-    pub max_packet: usize,
+    /// The same resource bounds as the native server's, read the same way:
+    /// `max_frame` is the largest message (header included); `send_queue_bytes` the bytes
+    /// waiting for a federate before its session is ended and its federate resigned;
+    /// `max_connections` the connections and the sessions (attached or waiting for a
+    /// resume) served at once; `handshake_timeout` the time for NEW_SESSION or
+    /// RESUME_REQUEST; `idle_timeout` how long a session that has not connected to the RTI
+    /// may stay silent (a connected one has `session_timeout`); `frame_timeout`,
+    /// `partial_frame_bytes`, `write_stall_timeout` and the accept back-off as documented
+    /// on [`ServerLimits`]. `max_federates_per_federation` is the core's.
+    pub limits: ServerLimits,
     /// Call responses and callbacks kept per session until the federate acknowledges
     /// them, for a resume; a session that falls further behind cannot resume.
     pub resume_buffer: usize,
     /// A session that sends nothing (no call, callback response or heartbeat) for this
     /// long is ended and its federate resigned. The Java client heartbeats after 60 s idle.
     pub session_timeout: Duration,
-    /// How long a new connection may take to send NEW_SESSION or RESUME_REQUEST.
-    pub handshake_timeout: Duration,
-    /// Bytes queued for a federate that does not read before its session is ended.
-    pub max_unsent: usize,
 }
 
 impl Default for FedproConfig {
     fn default() -> Self {
         FedproConfig {
-            max_packet: DEFAULT_MAX_PACKET,
+            limits: ServerLimits { max_frame: DEFAULT_MAX_PACKET, ..ServerLimits::default() },
             resume_buffer: 4096,
             session_timeout: Duration::from_secs(180),
-            handshake_timeout: Duration::from_secs(10),
-            max_unsent: 64 * 1024 * 1024,
         }
     }
 }
@@ -63,81 +62,13 @@ impl Default for FedproConfig {
 /// The IANA port of the HLA Federate Protocol over TCP.
 pub const DEFAULT_PORT: u16 = 15164;
 
-/// Bytes for one connection: straight into the socket while nothing waits, else queued
-/// for a writer task (a hop saved on every round trip).
-struct Outlet {
-    socket: Arc<OwnedWriteHalf>,
-    queue: mpsc::UnboundedSender<Vec<u8>>,
-    queued: Arc<AtomicUsize>,
-}
-
-impl Outlet {
-    fn new(socket: OwnedWriteHalf) -> Outlet {
-        let (tx, rx) = mpsc::unbounded_channel();
-        let socket = Arc::new(socket);
-        let queued = Arc::new(AtomicUsize::new(0));
-        tokio::spawn(write_queued(socket.clone(), rx, queued.clone()));
-        Outlet { socket, queue: tx, queued }
-    }
-
-    /// Sends and empties `buf` (keeping its capacity when the socket takes it all).
-    fn send(&self, buf: &mut Vec<u8>) {
-        if buf.is_empty() {
-            return;
-        }
-        if self.queued.load(Ordering::Acquire) == 0 {
-            match self.socket.try_write(buf) {
-                Ok(n) if n == buf.len() => {
-                    buf.clear();
-                    return;
-                }
-                Ok(n) => {
-                    buf.drain(..n);
-                }
-                Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => {}
-                // The reading task sees the failure and detaches the connection.
-                Err(_) => {
-                    buf.clear();
-                    return;
-                }
-            }
-        }
-        let rest = std::mem::take(buf);
-        self.queued.fetch_add(rest.len(), Ordering::AcqRel);
-        let _ = self.queue.send(rest);
-    }
-
-    fn unsent(&self) -> usize {
-        self.queued.load(Ordering::Acquire)
-    }
-}
-
-async fn write_queued(
-    wr: Arc<OwnedWriteHalf>,
-    mut rx: mpsc::UnboundedReceiver<Vec<u8>>,
-    queued: Arc<AtomicUsize>,
-) {
-    while let Some(buf) = rx.recv().await {
-        let mut off = 0;
-        while off < buf.len() {
-            if wr.writable().await.is_err() {
-                return;
-            }
-            match wr.try_write(buf.get(off..).unwrap_or(&[])) {
-                Ok(n) => off += n,
-                Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => {}
-                Err(_) => return,
-            }
-        }
-        queued.fetch_sub(buf.len(), Ordering::AcqRel);
-    }
-}
-
 /// The connection a session currently runs on.
-struct Link {
-    generation: u64,
-    outlet: Outlet,
-    kill: Option<oneshot::Sender<()>>,
+pub(super) struct Link {
+    /// Which connection: a session resumed elsewhere is not detached by the old one.
+    pub(super) generation: u64,
+    pub(super) outlet: Outlet,
+    /// Closes the connection's reading task.
+    pub(super) kill: Option<oneshot::Sender<()>>,
 }
 
 pub(super) struct Slot {
@@ -146,7 +77,7 @@ pub(super) struct Slot {
     pub(super) conn: Option<ConnId>,
     /// The time implementation of the joined federation.
     pub(super) time: TimeImpl,
-    link: Option<Link>,
+    pub(super) link: Option<Link>,
     /// When the federate last sent anything (the session timeout runs from it).
     pub(super) heard: Instant,
     /// Bytes written by the session layer, sent at the next flush.
@@ -158,14 +89,14 @@ pub(super) struct State {
     pub(super) sessions: BTreeMap<u64, Slot>,
     /// Time implementation of every federation created through this server.
     pub(super) times: HashMap<String, TimeImpl>,
-    generation: u64,
+    pub(super) generation: u64,
     ids: std::collections::hash_map::RandomState,
     counter: u64,
 }
 
 impl State {
     /// Session ids are unguessable, so one client cannot resume another's session.
-    fn new_session_id(&mut self) -> u64 {
+    pub(super) fn new_session_id(&mut self) -> u64 {
         loop {
             self.counter += 1;
             let mut h = self.ids.build_hasher();
@@ -185,7 +116,7 @@ impl State {
 pub(super) struct Hub {
     pub(super) rti: InProcessRti,
     state: Mutex<State>,
-    config: FedproConfig,
+    pub(super) config: FedproConfig,
 }
 
 pub(super) type Locked<'a> = (std::sync::MutexGuard<'a, Core>, std::sync::MutexGuard<'a, State>);
@@ -198,8 +129,25 @@ impl Hub {
         Ok((core, state))
     }
 
-    fn lock_state(&self) -> Result<std::sync::MutexGuard<'_, State>, String> {
+    pub(super) fn lock_state(&self) -> Result<std::sync::MutexGuard<'_, State>, String> {
         self.state.lock().map_err(|_| "Federate Protocol session table lock poisoned".to_string())
+    }
+
+    /// Whether session `id` has connected to the RTI.
+    pub(super) fn is_connected(&self, id: u64) -> bool {
+        self.lock_state().is_ok_and(|s| s.sessions.get(&id).is_some_and(|slot| slot.conn.is_some()))
+    }
+
+    /// Detaches (does not end) session `id` from connection `generation` if that still
+    /// carries it: the federate may resume it on a new connection.
+    pub(super) fn detach(&self, id: u64, generation: u64) {
+        if let Ok(mut state) = self.lock_state()
+            && let Some(slot) = state.sessions.get_mut(&id)
+            && slot.link.as_ref().is_some_and(|l| l.generation == generation)
+        {
+            slot.link = None;
+            tracing::info!(session = id, "Federate Protocol connection lost; the session waits for a resume");
+        }
     }
 
     /// Sends what every attached session has pending: its callbacks from the core and
@@ -208,19 +156,21 @@ impl Hub {
     pub(super) fn flush(&self, core: &mut Core, state: &mut State, caller: Option<u64>) {
         let mut stalled = Vec::new();
         for (&id, slot) in state.sessions.iter_mut() {
-            if Some(id) != caller && !flush_slot(core, slot, self.config.max_unsent) {
+            if Some(id) != caller && !flush_slot(core, slot, self.config.limits.send_queue_bytes) {
                 stalled.push(id);
             }
         }
         if let Some(id) = caller
             && let Some(slot) = state.sessions.get_mut(&id)
-            && !flush_slot(core, slot, self.config.max_unsent)
+            && !flush_slot(core, slot, self.config.limits.send_queue_bytes)
         {
             stalled.push(id);
         }
         for id in stalled {
-            let reason =
-                format!("more than {} bytes unsent: the federate stopped reading", self.config.max_unsent);
+            let reason = format!(
+                "the federate is not reading: more than {} bytes wait for it (send_queue_bytes)",
+                self.config.limits.send_queue_bytes
+            );
             end_session(core, state, id, &reason);
         }
     }
@@ -382,164 +332,62 @@ async fn serve(listener: TcpListener, hub: Arc<Hub>, wake: Arc<tokio::sync::Noti
             reaper.rti.notify_from_fedpro();
         }
     });
+    let limits = &hub.config.limits;
+    let slots = ConnectionSlots::new(limits.max_connections);
+    let budget = FrameBudget::new(limits.partial_frame_bytes);
+    let mut backoff = AcceptBackoff::new(limits);
+    // Held so that, out of descriptors, one can be freed to accept and refuse the
+    // waiting connection instead of leaving it hanging in the backlog.
+    let mut spare = std::fs::File::open("/dev/null").ok();
     loop {
-        let (stream, peer) = match listener.accept().await {
-            Ok(x) => x,
-            Err(e) => {
-                tracing::warn!(error = %e, "Federate Protocol accept");
-                tokio::time::sleep(Duration::from_millis(50)).await;
-                continue;
+        match listener.accept().await {
+            Ok((stream, peer)) => {
+                backoff.succeeded();
+                let Some(slot) = slots.try_take() else {
+                    tracing::warn!(%peer, max = limits.max_connections, "refusing Federate Protocol connection: server full");
+                    refuse_now(&stream);
+                    continue;
+                };
+                let hub = hub.clone();
+                let budget = budget.clone();
+                tokio::spawn(async move {
+                    if let Err(reason) = conn::connection(stream, hub, budget).await {
+                        tracing::warn!(%peer, %reason, "Federate Protocol connection closed");
+                    }
+                    drop(slot);
+                });
             }
-        };
-        let hub = hub.clone();
-        tokio::spawn(async move {
-            if let Err(reason) = connection(stream, hub).await {
-                tracing::warn!(%peer, %reason, "Federate Protocol connection closed");
-            }
-        });
-    }
-}
-
-/// Most messages applied under one lock: a long burst still lets the other sessions in.
-const MAX_BATCH: usize = 1024;
-
-/// `first` and the whole messages already read after it. A bad header stays in `reader`,
-/// so the next read reports it after this batch is applied.
-fn take_batch(first: (Header, Bytes), reader: &mut MessageReader) -> Vec<(Header, Bytes)> {
-    let mut batch = vec![first];
-    while batch.len() < MAX_BATCH {
-        match reader.next_message() {
-            Ok(Some(m)) => batch.push(m),
-            Ok(None) | Err(_) => break,
-        }
-    }
-    batch
-}
-
-/// Reads the next message, waiting for bytes as needed; `Ok(None)` at end of stream.
-async fn read_message(
-    rd: &mut OwnedReadHalf,
-    reader: &mut MessageReader,
-    chunk: &mut [u8],
-) -> Result<Option<(Header, Bytes)>, String> {
-    loop {
-        if let Some(m) = reader.next_message().map_err(|e| e.to_string())? {
-            return Ok(Some(m));
-        }
-        let n = rd.read(chunk).await.map_err(|e| e.to_string())?;
-        if n == 0 {
-            return Ok(None);
-        }
-        reader.push(chunk.get(..n).unwrap_or(&[]));
-    }
-}
-
-async fn connection(stream: TcpStream, hub: Arc<Hub>) -> Result<(), String> {
-    stream.set_nodelay(true).map_err(|e| format!("TCP_NODELAY: {e}"))?;
-    let (mut rd, wr) = stream.into_split();
-    let mut reader = MessageReader::new(hub.config.max_packet);
-    let mut chunk = vec![0u8; 64 * 1024];
-    let first =
-        tokio::time::timeout(hub.config.handshake_timeout, read_message(&mut rd, &mut reader, &mut chunk))
-            .await
-            .map_err(|_| "no NEW_SESSION or RESUME_REQUEST within the handshake timeout".to_string())??
-            .ok_or("closed before opening a session")?;
-    let opening = session::opening(&first.0, &first.1).map_err(|e| format!("first message: {e}"))?;
-    let (kill_tx, mut kill_rx) = oneshot::channel();
-    let (id, generation) = match opening {
-        Opening::New { version } if version != PROTOCOL_VERSION => {
-            let mut buf = Vec::new();
-            session::refuse_new_session(session::new_session_status::UNSUPPORTED_PROTOCOL_VERSION, &mut buf);
-            let _ = wr.try_write(&buf);
-            return Err(format!(
-                "protocol version {version} refused (this server speaks {PROTOCOL_VERSION})"
-            ));
-        }
-        Opening::New { .. } => {
-            let mut state = hub.lock_state()?;
-            let id = state.new_session_id();
-            state.generation += 1;
-            let generation = state.generation;
-            let mut out = Vec::new();
-            let session = Session::start(id, hub.config.resume_buffer, &mut out);
-            let outlet = Outlet::new(wr);
-            outlet.send(&mut out);
-            let link = Link { generation, outlet, kill: Some(kill_tx) };
-            let slot = Slot {
-                session,
-                conn: None,
-                time: TimeImpl::default(),
-                link: Some(link),
-                heard: Instant::now(),
-                out: Vec::new(),
-            };
-            state.sessions.insert(id, slot);
-            tracing::info!(session = id, "Federate Protocol session started");
-            (id, generation)
-        }
-        Opening::Resume { session_id, last_received_rti, oldest_available_federate } => {
-            let (mut core, mut state) = hub.lock()?;
-            state.generation += 1;
-            let generation = state.generation;
-            let Some(slot) = state.sessions.get_mut(&session_id) else {
-                let mut buf = Vec::new();
-                session::refuse_resume(session_id, &mut buf);
-                let _ = wr.try_write(&buf);
-                return Err(format!("RESUME_REQUEST for unknown session {session_id}"));
-            };
-            if let Some(mut old) = slot.link.take()
-                && let Some(k) = old.kill.take()
-            {
-                let _ = k.send(());
-            }
-            let mut out = Vec::new();
-            let status = slot.session.resume(last_received_rti, oldest_available_federate, &mut out);
-            let outlet = Outlet::new(wr);
-            outlet.send(&mut out);
-            slot.heard = Instant::now();
-            slot.link = Some(Link { generation, outlet, kill: Some(kill_tx) });
-            if status != session::resume_status::OK {
-                let reason = format!("resume refused with status {status}: messages it needs are gone");
-                end_session(&mut core, &mut state, session_id, &reason);
-                return Err(reason);
-            }
-            tracing::info!(session = session_id, "Federate Protocol session resumed");
-            hub.flush(&mut core, &mut state, Some(session_id));
-            drop((core, state));
-            hub.rti.notify_from_fedpro();
-            (session_id, generation)
-        }
-    };
-    let result = loop {
-        let next = tokio::select! {
-            m = read_message(&mut rd, &mut reader, &mut chunk) => m,
-            _ = &mut kill_rx => break Ok(()),
-        };
-        match next {
-            Ok(Some(first)) => {
-                let batch = take_batch(first, &mut reader);
-                reader.release_if_empty();
-                if let Err(reason) = dispatch::on_messages(&hub, id, batch).await {
-                    break Err(reason);
+            Err(e) => match AcceptFailure::of(&e) {
+                AcceptFailure::Fatal => {
+                    tracing::error!(error = %e, "Federate Protocol listener failed; no longer serving it");
+                    return;
                 }
-            }
-            Ok(None) => break Err("connection closed without TERMINATE_SESSION".to_string()),
-            Err(reason) => {
-                // A bad header: this session is over.
-                if let Ok((mut core, mut state)) = hub.lock() {
-                    end_session(&mut core, &mut state, id, &reason);
+                AcceptFailure::Transient => {
+                    tracing::debug!(error = %e, "Federate Protocol accept failed; retrying")
                 }
-                break Err(reason);
-            }
+                AcceptFailure::Exhausted => {
+                    let pause = backoff.failed();
+                    tracing::warn!(error = %e, open = slots.open(), ?pause, "Federate Protocol accept failed: out of resources; refusing new connections");
+                    if spare.take().is_some() {
+                        let waiting = tokio::time::timeout(pause, listener.accept()).await;
+                        if let Ok(Ok((stream, peer))) = waiting {
+                            tracing::warn!(%peer, "refusing Federate Protocol connection: out of file descriptors");
+                            refuse_now(&stream);
+                        }
+                        spare = std::fs::File::open("/dev/null").ok();
+                    } else {
+                        tokio::time::sleep(pause).await;
+                    }
+                }
+            },
         }
-    };
-    // Detach (not end) the session if this connection still carries it: it may resume.
-    if let Ok(mut state) = hub.lock_state()
-        && let Some(slot) = state.sessions.get_mut(&id)
-        && slot.link.as_ref().is_some_and(|l| l.generation == generation)
-    {
-        slot.link = None;
-        tracing::info!(session = id, "Federate Protocol connection lost; the session waits for a resume");
     }
-    result
+}
+
+/// Answers a connection the server cannot take with NEW_SESSION_STATUS "out of
+/// resources" (what the federate's NEW_SESSION would get) and closes it.
+fn refuse_now(stream: &TcpStream) {
+    let mut buf = Vec::new();
+    session::refuse_new_session(session::new_session_status::OUT_OF_RESOURCES, &mut buf);
+    let _ = stream.try_write(&buf);
 }
