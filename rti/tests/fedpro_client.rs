@@ -147,3 +147,29 @@ fn a_fedpro_federate_and_a_native_federate_share_objects_interactions_and_time()
     remote.destroy_federation_execution("Mixed").unwrap();
     remote.disconnect().unwrap();
 }
+
+#[test]
+fn listing_federations_over_fedpro_counts_their_members() {
+    let rti = InProcessRti::new();
+    let server = fedpro_server(&rti, FedproConfig::default());
+    let endpoint = Endpoint::Fedpro(server.local_addr().to_string());
+    let mut remote = RtiAmbassador::connect(&endpoint).unwrap();
+    remote.create_federation_execution("Counted", &[lock_step_fom()]).unwrap();
+    remote.create_federation_execution("Empty", &[lock_step_fom()]).unwrap();
+    let counts = |a: &mut RtiAmbassador| {
+        let mut l: Vec<(String, u32)> =
+            a.list_federation_executions().unwrap().into_iter().map(|f| (f.name, f.federate_count)).collect();
+        l.sort();
+        l
+    };
+    assert_eq!(counts(&mut remote), [("Counted".to_string(), 0), ("Empty".to_string(), 0)]);
+    let mut native = RtiAmbassador::connect(&Endpoint::in_process(&rti)).unwrap();
+    native.join_federation_execution("native", "rust", "Counted").unwrap();
+    let mut other = RtiAmbassador::connect(&endpoint).unwrap();
+    other.join_federation_execution("other", "rust", "Counted").unwrap();
+    // Native and Federate Protocol members alike, as the in-process list reports them.
+    assert_eq!(counts(&mut remote), [("Counted".to_string(), 2), ("Empty".to_string(), 0)]);
+    assert_eq!(counts(&mut remote), counts(&mut native));
+    other.resign_federation_execution(ResignAction::DeleteObjects).unwrap();
+    assert_eq!(counts(&mut remote), [("Counted".to_string(), 1), ("Empty".to_string(), 0)]);
+}

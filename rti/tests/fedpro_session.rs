@@ -161,3 +161,45 @@ fn calls_the_rti_lacks_and_bad_handles_are_answered_with_named_exceptions() {
     assert!(c.closed_within(Duration::from_secs(10)));
     assert_eq!(federates_in(&mut observer, "Named"), 0);
 }
+
+#[test]
+fn list_federation_execution_members_reports_names_and_types_or_that_it_does_not_exist() {
+    use pb::callback_request::CallbackRequest as C;
+    let rti = InProcessRti::new();
+    let server = fedpro_server(&rti, FedproConfig::default());
+    let mut native = RtiAmbassador::connect(&Endpoint::in_process(&rti)).unwrap();
+    native.create_federation_execution("Members", &[lock_step_fom()]).unwrap();
+    native.join_federation_execution("native", "native-type", "Members").unwrap();
+    let mut raw = Raw::open(server.local_addr());
+    raw.connect_and_join("Members", "raw");
+    let mut ask = |name: &str| {
+        let r =
+            raw.call(Q::ListFederationExecutionMembersRequest(pb::ListFederationExecutionMembersRequest {
+                federation_name: name.into(),
+            }));
+        assert!(matches!(r, A::ListFederationExecutionMembersResponse(_)), "{r:?}");
+        let deadline = Instant::now() + Duration::from_secs(10);
+        loop {
+            if let Some(cb) = raw.callbacks.pop() {
+                return cb.callback_request.unwrap();
+            }
+            assert!(Instant::now() < deadline, "no report for {name}");
+            if let Some((h, p)) = raw.read(Duration::from_millis(100)) {
+                assert_eq!(h.kind, MessageType::HlaCallbackRequest);
+                raw.callbacks.push(prost::Message::decode(p).unwrap());
+            }
+        }
+    };
+    let C::ReportFederationExecutionMembers(r) = ask("Members") else { panic!("not a members report") };
+    assert_eq!(r.federation_name, "Members");
+    let members: Vec<(String, String)> = r
+        .report
+        .unwrap()
+        .federation_execution_member_information
+        .into_iter()
+        .map(|m| (m.federate_name, m.federate_type))
+        .collect();
+    assert_eq!(members, [("native".into(), "native-type".into()), ("raw".into(), "raw".into())]);
+    let C::ReportFederationExecutionDoesNotExist(r) = ask("Nowhere") else { panic!("not a does-not-exist") };
+    assert_eq!(r.federation_name, "Nowhere");
+}

@@ -122,6 +122,13 @@ impl Core {
         fed.fed(federate).ok().map(|f| f.federate_type.as_str())
     }
 
+    /// The names and types of `federation`'s joined federates, in join order; `None`
+    /// when no such federation exists (HLA 4 `listFederationExecutionMembers`).
+    pub fn federation_members(&self, federation: &str) -> Option<Vec<(String, String)>> {
+        let fed = self.names.get(federation).and_then(|&fi| self.fed_ref(fi))?;
+        Some(fed.federates.iter().flatten().map(|f| (f.name.clone(), f.federate_type.clone())).collect())
+    }
+
     /// Performs one service for `conn`.
     pub fn handle(&mut self, conn: ConnId, req: Request) -> Result<Reply, RtiError> {
         let service = req.service();

@@ -174,3 +174,26 @@ pub fn report_federations(
         })),
     }
 }
+
+/// The callback answering `listFederationExecutionMembers`: the members' names and types,
+/// or that no such federation exists.
+pub fn report_members(federation: String, members: Option<Vec<(String, String)>>) -> pb::CallbackRequest {
+    let callback = match members {
+        Some(members) => C::ReportFederationExecutionMembers(pb::ReportFederationExecutionMembers {
+            federation_name: federation,
+            report: Some(pb::FederationExecutionMemberInformationSet {
+                federation_execution_member_information: members
+                    .into_iter()
+                    .map(|(federate_name, federate_type)| pb::FederationExecutionMemberInformation {
+                        federate_name,
+                        federate_type,
+                    })
+                    .collect(),
+            }),
+        }),
+        None => C::ReportFederationExecutionDoesNotExist(pb::ReportFederationExecutionDoesNotExist {
+            federation_name: federation,
+        }),
+    };
+    pb::CallbackRequest { callback_request: Some(callback) }
+}

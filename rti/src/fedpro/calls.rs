@@ -25,6 +25,9 @@ pub enum Call {
     Join { federate_name: String, federate_type: String, federation: String, modules: Vec<FomModule> },
     /// Answered with an empty response, then a `reportFederationExecutions` callback.
     ListFederations,
+    /// Answered with an empty response, then `reportFederationExecutionMembers` (or
+    /// `reportFederationExecutionDoesNotExist`).
+    ListMembers { federation: String },
     /// One core service.
     Core(Request),
     /// Answered without touching the core: `disableAsynchronousDelivery`, the core's only
@@ -46,6 +49,7 @@ pub enum Answer {
     CreateWithModulesAndTime,
     Destroy,
     List,
+    ListMembers,
     Join,
     JoinWithModules,
     JoinWithName,
@@ -149,6 +153,9 @@ pub fn decode(request: pb::CallRequest, time: TimeImpl) -> Result<(Call, Answer)
             core(R::DestroyFederationExecution { name: r.federation_name }, N::Destroy)
         }
         Q::ListFederationExecutionsRequest(_) => Ok((Call::ListFederations, N::List)),
+        Q::ListFederationExecutionMembersRequest(r) => {
+            Ok((Call::ListMembers { federation: r.federation_name }, N::ListMembers))
+        }
         Q::JoinFederationExecutionRequest(r) => Ok((
             Call::Join {
                 federate_name: String::new(),
@@ -510,6 +517,7 @@ fn response(answer: Answer, reply: Reply, time: TimeImpl) -> Result<A, Fault> {
         }
         N::Destroy => A::DestroyFederationExecutionResponse(Default::default()),
         N::List => A::ListFederationExecutionsResponse(Default::default()),
+        N::ListMembers => A::ListFederationExecutionMembersResponse(Default::default()),
         N::Join => A::JoinFederationExecutionResponse(pb::JoinFederationExecutionResponse {
             result: joined(&reply)?,
         }),

@@ -52,6 +52,9 @@ pub(crate) struct FedproLink {
     callbacks: VecDeque<Callback>,
     response: Option<(i32, pb::CallResponse)>,
     report: Option<Vec<FederationExecutionInformation>>,
+    /// The last `reportFederationExecutionMembers`: federation and member count (`None`:
+    /// it does not exist).
+    members: Option<(String, Option<u32>)>,
     pending_casts: VecDeque<(i32, &'static str)>,
     deferred: VecDeque<RtiError>,
     closed: Option<String>,
@@ -76,6 +79,7 @@ impl FedproLink {
             callbacks: VecDeque::new(),
             response: None,
             report: None,
+            members: None,
             pending_casts: VecDeque::new(),
             deferred: VecDeque::new(),
             closed: None,
@@ -233,6 +237,16 @@ impl FedproLink {
                         );
                         pb::callback_response::CallbackResponse::CallbackSucceeded(pb::CallbackSucceeded {})
                     }
+                    Some(C::ReportFederationExecutionMembers(r)) => {
+                        let count = r.report.map_or(0, |r| r.federation_execution_member_information.len());
+                        self.members =
+                            Some((r.federation_name, Some(u32::try_from(count).unwrap_or(u32::MAX))));
+                        pb::callback_response::CallbackResponse::CallbackSucceeded(pb::CallbackSucceeded {})
+                    }
+                    Some(C::ReportFederationExecutionDoesNotExist(r)) => {
+                        self.members = Some((r.federation_name, None));
+                        pb::callback_response::CallbackResponse::CallbackSucceeded(pb::CallbackSucceeded {})
+                    }
                     _ => match callback_from_pb(cb, self.time) {
                         Ok(Some(c)) => {
                             self.callbacks.push_back(c);
@@ -313,9 +327,43 @@ impl FedproLink {
                 self.read_some(Duration::from_millis(100))?;
             }
             self.flush()?;
-            return Ok(Reply::Federations(self.report.take().unwrap_or_default()));
+            let mut list = self.report.take().unwrap_or_default();
+            // The report names federations only; their member counts come from one
+            // listFederationExecutionMembers each (what the RTI wrapper's start barrier
+            // waits on). A federation destroyed in between is left out.
+            for f in &mut list {
+                f.federate_count = self.member_count(&f.name)?.unwrap_or(u32::MAX);
+            }
+            list.retain(|f| f.federate_count != u32::MAX);
+            return Ok(Reply::Federations(list));
         }
         Ok(reply)
+    }
+
+    /// How many federates `federation` has (`None`: it no longer exists).
+    fn member_count(&mut self, federation: &str) -> Result<Option<u32>, RtiError> {
+        let req = pb::CallRequest {
+            call_request: Some(pb::call_request::CallRequest::ListFederationExecutionMembersRequest(
+                pb::ListFederationExecutionMembersRequest { federation_name: federation.to_string() },
+            )),
+        };
+        self.members = None;
+        self.roundtrip("list_federation_execution_members", federation, req)?;
+        let deadline = Instant::now() + CALL_TIMEOUT;
+        loop {
+            match self.members.take() {
+                Some((name, count)) if name == federation => {
+                    self.flush()?;
+                    return Ok(count);
+                }
+                _ if Instant::now() >= deadline => {
+                    return Err(failed(format!(
+                        "no reportFederationExecutionMembers for {federation} after listFederationExecutionMembers"
+                    )));
+                }
+                _ => self.read_some(Duration::from_millis(100))?,
+            }
+        }
     }
 
     /// Sends without waiting; a failure is returned by a later call.

@@ -521,6 +521,8 @@ pub fn callback_from_pb(cb: pb::CallbackRequest, time: TimeImpl) -> Result<Optio
             Callback::TimeConstrainedEnabled { time: time.time(c.time.as_ref())? }
         }
         C::TimeAdvanceGrant(c) => Callback::TimeAdvanceGrant { time: time.time(c.time.as_ref())? },
-        C::ReportFederationExecutions(_) => return Ok(None),
+        C::ReportFederationExecutions(_)
+        | C::ReportFederationExecutionMembers(_)
+        | C::ReportFederationExecutionDoesNotExist(_) => return Ok(None),
     }))
 }

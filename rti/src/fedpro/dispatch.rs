@@ -185,6 +185,7 @@ fn prepare(call: Call) -> Result<Prepared, Fault> {
         Call::Connect => Prepared::Connect,
         Call::Disconnect => Prepared::Disconnect,
         Call::ListFederations => Prepared::List,
+        Call::ListMembers { federation } => Prepared::ListMembers(federation),
         Call::Core(r) => Prepared::Core(r),
         Call::Accept => Prepared::Accept,
         Call::Join { federate_name, federate_type, federation, modules } => {
@@ -203,6 +204,7 @@ enum Prepared {
     Create { name: String, model: Arc<cb3a_fom::ObjectModel>, time: TimeImpl },
     Join { federate_name: String, federate_type: String, federation: String, modules: Vec<FomModule> },
     List,
+    ListMembers(String),
     Core(Request),
     Accept,
 }
@@ -283,6 +285,11 @@ fn run(core: &mut Core, state: &mut State, id: u64, call: Prepared, _answer: Ans
             };
             let report = callbacks::report_federations(list, |n| state.time_of(n));
             Ok((Reply::Done, Some(report)))
+        }
+        Prepared::ListMembers(federation) => {
+            slot.conn.ok_or_else(|| not_connected("list_federation_execution_members"))?;
+            let members = core.federation_members(&federation);
+            Ok((Reply::Done, Some(callbacks::report_members(federation, members))))
         }
         Prepared::Core(req) => {
             let conn = slot.conn.ok_or_else(|| not_connected(req.service()))?;
