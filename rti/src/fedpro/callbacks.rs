@@ -136,6 +136,62 @@ pub fn to_pb(cb: Callback, time: TimeImpl) -> Option<pb::CallbackRequest> {
                 user_supplied_tag: tag,
             })
         }
+        Callback::RequestAttributeOwnershipRelease { object, attributes, tag } => {
+            C::RequestAttributeOwnershipRelease(pb::RequestAttributeOwnershipRelease {
+                object_instance: Some(enc::object_to_pb(object)),
+                candidate_attributes: Some(enc::attribute_set_to_pb(&attributes)),
+                user_supplied_tag: tag,
+            })
+        }
+        Callback::AttributeOwnershipAcquisitionNotification { object, attributes, tag } => {
+            C::AttributeOwnershipAcquisitionNotification(pb::AttributeOwnershipAcquisitionNotification {
+                object_instance: Some(enc::object_to_pb(object)),
+                secured_attributes: Some(enc::attribute_set_to_pb(&attributes)),
+                user_supplied_tag: tag,
+            })
+        }
+        Callback::AttributeOwnershipUnavailable { object, attributes } => {
+            C::AttributeOwnershipUnavailable(pb::AttributeOwnershipUnavailable {
+                object_instance: Some(enc::object_to_pb(object)),
+                attributes: Some(enc::attribute_set_to_pb(&attributes)),
+                user_supplied_tag: Default::default(),
+            })
+        }
+        Callback::ConfirmAttributeOwnershipAcquisitionCancellation { object, attributes } => {
+            C::ConfirmAttributeOwnershipAcquisitionCancellation(
+                pb::ConfirmAttributeOwnershipAcquisitionCancellation {
+                    object_instance: Some(enc::object_to_pb(object)),
+                    attributes: Some(enc::attribute_set_to_pb(&attributes)),
+                },
+            )
+        }
+        Callback::RequestAttributeOwnershipAssumption { object, attributes, tag } => {
+            C::RequestAttributeOwnershipAssumption(pb::RequestAttributeOwnershipAssumption {
+                object_instance: Some(enc::object_to_pb(object)),
+                offered_attributes: Some(enc::attribute_set_to_pb(&attributes)),
+                user_supplied_tag: tag,
+            })
+        }
+        Callback::RequestDivestitureConfirmation { object, attributes } => {
+            C::RequestDivestitureConfirmation(pb::RequestDivestitureConfirmation {
+                object_instance: Some(enc::object_to_pb(object)),
+                released_attributes: Some(enc::attribute_set_to_pb(&attributes)),
+                user_supplied_tag: Default::default(),
+            })
+        }
+        Callback::InformAttributeOwnership { object, attribute, owner: Some(owner) } => {
+            C::InformAttributeOwnership(pb::InformAttributeOwnership {
+                object_instance: Some(enc::object_to_pb(object)),
+                attributes: Some(enc::attribute_set_to_pb(&[attribute])),
+                federate: Some(enc::federate_to_pb(owner)),
+            })
+        }
+        Callback::InformAttributeOwnership { object, attribute, owner: None } => {
+            C::AttributeIsNotOwned(pb::AttributeIsNotOwned {
+                object_instance: Some(enc::object_to_pb(object)),
+                attributes: Some(enc::attribute_set_to_pb(&[attribute])),
+            })
+        }
         Callback::TimeRegulationEnabled { time: t } => {
             C::TimeRegulationEnabled(pb::TimeRegulationEnabled { time: Some(time.time_to_pb(t)) })
         }
@@ -144,10 +200,6 @@ pub fn to_pb(cb: Callback, time: TimeImpl) -> Option<pb::CallbackRequest> {
         }
         Callback::TimeAdvanceGrant { time: t } => {
             C::TimeAdvanceGrant(pb::TimeAdvanceGrant { time: Some(time.time_to_pb(t)) })
-        }
-        other => {
-            tracing::debug!(callback = ?other, "not carried over the Federate Protocol; dropped");
-            return None;
         }
     };
     Some(pb::CallbackRequest { callback_request: Some(c) })

@@ -30,6 +30,9 @@ pub enum Call {
     ListMembers { federation: String },
     /// One core service.
     Core(Request),
+    /// Core services run in order, answered once (`queryAttributeOwnership` of a set:
+    /// the core asks about one attribute at a time).
+    Cores(Vec<Request>),
     /// Answered without touching the core: `disableAsynchronousDelivery`, the core's only
     /// mode (receive-order messages to a constrained federate wait for its next grant).
     Accept,
@@ -104,6 +107,16 @@ pub enum Answer {
     GetParameterHandle,
     GetParameterName,
     SetAutomaticResignDirective,
+    UnconditionalDivest,
+    NegotiatedDivest,
+    ConfirmDivestiture,
+    Acquire,
+    AcquireIfAvailable,
+    DivestIfWanted,
+    CancelNegotiatedDivest,
+    CancelAcquisition,
+    QueryOwnership,
+    IsOwned,
 }
 
 fn one(q: Option<pb::FomModule>) -> Option<pb::FomModuleSet> {
@@ -371,6 +384,80 @@ pub fn decode(request: pb::CallRequest, time: TimeImpl) -> Result<(Call, Answer)
         )),
         Q::DisableAsynchronousDeliveryRequest(_) => Ok((Call::Accept, N::DisableAsync)),
         Q::QueryGaltRequest(_) => core(R::QueryGalt, N::QueryGalt),
+        Q::UnconditionalAttributeOwnershipDivestitureRequest(r) => core(
+            R::UnconditionalAttributeOwnershipDivestiture {
+                object: enc::object(r.object_instance.as_ref())?,
+                attributes: enc::attribute_set(r.attributes.as_ref())?,
+            },
+            N::UnconditionalDivest,
+        ),
+        Q::NegotiatedAttributeOwnershipDivestitureRequest(r) => core(
+            R::NegotiatedAttributeOwnershipDivestiture {
+                object: enc::object(r.object_instance.as_ref())?,
+                attributes: enc::attribute_set(r.attributes.as_ref())?,
+                tag: r.user_supplied_tag,
+            },
+            N::NegotiatedDivest,
+        ),
+        Q::ConfirmDivestitureRequest(r) => core(
+            R::ConfirmDivestiture {
+                object: enc::object(r.object_instance.as_ref())?,
+                attributes: enc::attribute_set(r.confirmed_attributes.as_ref())?,
+                tag: r.user_supplied_tag,
+            },
+            N::ConfirmDivestiture,
+        ),
+        Q::AttributeOwnershipAcquisitionRequest(r) => core(
+            R::AttributeOwnershipAcquisition {
+                object: enc::object(r.object_instance.as_ref())?,
+                attributes: enc::attribute_set(r.desired_attributes.as_ref())?,
+                tag: r.user_supplied_tag,
+            },
+            N::Acquire,
+        ),
+        Q::AttributeOwnershipAcquisitionIfAvailableRequest(r) => core(
+            R::AttributeOwnershipAcquisitionIfAvailable {
+                object: enc::object(r.object_instance.as_ref())?,
+                attributes: enc::attribute_set(r.desired_attributes.as_ref())?,
+            },
+            N::AcquireIfAvailable,
+        ),
+        Q::AttributeOwnershipDivestitureIfWantedRequest(r) => core(
+            R::AttributeOwnershipDivestitureIfWanted {
+                object: enc::object(r.object_instance.as_ref())?,
+                attributes: enc::attribute_set(r.attributes.as_ref())?,
+            },
+            N::DivestIfWanted,
+        ),
+        Q::CancelNegotiatedAttributeOwnershipDivestitureRequest(r) => core(
+            R::CancelNegotiatedAttributeOwnershipDivestiture {
+                object: enc::object(r.object_instance.as_ref())?,
+                attributes: enc::attribute_set(r.attributes.as_ref())?,
+            },
+            N::CancelNegotiatedDivest,
+        ),
+        Q::CancelAttributeOwnershipAcquisitionRequest(r) => core(
+            R::CancelAttributeOwnershipAcquisition {
+                object: enc::object(r.object_instance.as_ref())?,
+                attributes: enc::attribute_set(r.attributes.as_ref())?,
+            },
+            N::CancelAcquisition,
+        ),
+        Q::QueryAttributeOwnershipRequest(r) => {
+            let object = enc::object(r.object_instance.as_ref())?;
+            let queries = enc::attribute_set(r.attributes.as_ref())?
+                .into_iter()
+                .map(|attribute| R::QueryAttributeOwnership { object, attribute })
+                .collect();
+            Ok((Call::Cores(queries), N::QueryOwnership))
+        }
+        Q::IsAttributeOwnedByFederateRequest(r) => core(
+            R::IsAttributeOwnedByFederate {
+                object: enc::object(r.object_instance.as_ref())?,
+                attribute: enc::attribute(r.attribute.as_ref())?,
+            },
+            N::IsOwned,
+        ),
         Q::QueryLogicalTimeRequest(_) => core(R::QueryLogicalTime, N::QueryLogicalTime),
         Q::QueryLitsRequest(_) => core(R::QueryLits, N::QueryLits),
         Q::ModifyLookaheadRequest(r) => {
@@ -589,6 +676,32 @@ fn response(answer: Answer, reply: Reply, time: TimeImpl) -> Result<A, Fault> {
         N::Fqr => A::FlushQueueRequestResponse(Default::default()),
         N::DisableAsync => A::DisableAsynchronousDeliveryResponse(Default::default()),
         N::QueryGalt => A::QueryGaltResponse(pb::QueryGaltResponse { result: query(&reply)? }),
+        N::UnconditionalDivest => A::UnconditionalAttributeOwnershipDivestitureResponse(Default::default()),
+        N::NegotiatedDivest => A::NegotiatedAttributeOwnershipDivestitureResponse(Default::default()),
+        N::ConfirmDivestiture => A::ConfirmDivestitureResponse(Default::default()),
+        N::Acquire => A::AttributeOwnershipAcquisitionResponse(Default::default()),
+        N::AcquireIfAvailable => A::AttributeOwnershipAcquisitionIfAvailableResponse(Default::default()),
+        N::DivestIfWanted => {
+            let Reply::Attributes(divested) = &reply else {
+                return Err(Fault::new("RTIinternalError", "divestiture if wanted gave no attribute set"));
+            };
+            A::AttributeOwnershipDivestitureIfWantedResponse(
+                pb::AttributeOwnershipDivestitureIfWantedResponse {
+                    result: Some(enc::attribute_set_to_pb(divested)),
+                },
+            )
+        }
+        N::CancelNegotiatedDivest => {
+            A::CancelNegotiatedAttributeOwnershipDivestitureResponse(Default::default())
+        }
+        N::CancelAcquisition => A::CancelAttributeOwnershipAcquisitionResponse(Default::default()),
+        N::QueryOwnership => A::QueryAttributeOwnershipResponse(Default::default()),
+        N::IsOwned => {
+            let Reply::Owned(result) = reply else {
+                return Err(Fault::new("RTIinternalError", "isAttributeOwnedByFederate gave no answer"));
+            };
+            A::IsAttributeOwnedByFederateResponse(pb::IsAttributeOwnedByFederateResponse { result })
+        }
         N::QueryLits => A::QueryLitsResponse(pb::QueryLitsResponse { result: query(&reply)? }),
         N::QueryLogicalTime => {
             let Reply::Time(t) = reply else { return Err(unexpected(answer, &reply)) };

@@ -317,8 +317,84 @@ pub fn request_to_pb(req: Request, time: TimeImpl) -> Result<pb::CallRequest, Rt
                 "{service} is a cb3a extension the Federate Protocol does not carry"
             )));
         }
-        // Ownership and the newer declaration services are not mapped onto the Federate
-        // Protocol by this client yet (docs/fedpro.md); they work over inproc and tcp.
+        R::UnconditionalAttributeOwnershipDivestiture { object, attributes } => {
+            Q::UnconditionalAttributeOwnershipDivestitureRequest(
+                pb::UnconditionalAttributeOwnershipDivestitureRequest {
+                    object_instance: Some(enc::object_to_pb(object)),
+                    attributes: Some(enc::attribute_set_to_pb(&attributes)),
+                    user_supplied_tag: Default::default(),
+                },
+            )
+        }
+        R::NegotiatedAttributeOwnershipDivestiture { object, attributes, tag } => {
+            Q::NegotiatedAttributeOwnershipDivestitureRequest(
+                pb::NegotiatedAttributeOwnershipDivestitureRequest {
+                    object_instance: Some(enc::object_to_pb(object)),
+                    attributes: Some(enc::attribute_set_to_pb(&attributes)),
+                    user_supplied_tag: tag,
+                },
+            )
+        }
+        R::ConfirmDivestiture { object, attributes, tag } => {
+            Q::ConfirmDivestitureRequest(pb::ConfirmDivestitureRequest {
+                object_instance: Some(enc::object_to_pb(object)),
+                confirmed_attributes: Some(enc::attribute_set_to_pb(&attributes)),
+                user_supplied_tag: tag,
+            })
+        }
+        R::AttributeOwnershipAcquisition { object, attributes, tag } => {
+            Q::AttributeOwnershipAcquisitionRequest(pb::AttributeOwnershipAcquisitionRequest {
+                object_instance: Some(enc::object_to_pb(object)),
+                desired_attributes: Some(enc::attribute_set_to_pb(&attributes)),
+                user_supplied_tag: tag,
+            })
+        }
+        R::AttributeOwnershipAcquisitionIfAvailable { object, attributes } => {
+            Q::AttributeOwnershipAcquisitionIfAvailableRequest(
+                pb::AttributeOwnershipAcquisitionIfAvailableRequest {
+                    object_instance: Some(enc::object_to_pb(object)),
+                    desired_attributes: Some(enc::attribute_set_to_pb(&attributes)),
+                    user_supplied_tag: Default::default(),
+                },
+            )
+        }
+        R::AttributeOwnershipDivestitureIfWanted { object, attributes } => {
+            Q::AttributeOwnershipDivestitureIfWantedRequest(
+                pb::AttributeOwnershipDivestitureIfWantedRequest {
+                    object_instance: Some(enc::object_to_pb(object)),
+                    attributes: Some(enc::attribute_set_to_pb(&attributes)),
+                    user_supplied_tag: Default::default(),
+                },
+            )
+        }
+        R::CancelNegotiatedAttributeOwnershipDivestiture { object, attributes } => {
+            Q::CancelNegotiatedAttributeOwnershipDivestitureRequest(
+                pb::CancelNegotiatedAttributeOwnershipDivestitureRequest {
+                    object_instance: Some(enc::object_to_pb(object)),
+                    attributes: Some(enc::attribute_set_to_pb(&attributes)),
+                },
+            )
+        }
+        R::CancelAttributeOwnershipAcquisition { object, attributes } => {
+            Q::CancelAttributeOwnershipAcquisitionRequest(pb::CancelAttributeOwnershipAcquisitionRequest {
+                object_instance: Some(enc::object_to_pb(object)),
+                attributes: Some(enc::attribute_set_to_pb(&attributes)),
+            })
+        }
+        R::QueryAttributeOwnership { object, attribute } => {
+            Q::QueryAttributeOwnershipRequest(pb::QueryAttributeOwnershipRequest {
+                object_instance: Some(enc::object_to_pb(object)),
+                attributes: Some(enc::attribute_set_to_pb(&[attribute])),
+            })
+        }
+        R::IsAttributeOwnedByFederate { object, attribute } => {
+            Q::IsAttributeOwnedByFederateRequest(pb::IsAttributeOwnedByFederateRequest {
+                object_instance: Some(enc::object_to_pb(object)),
+                attribute: Some(enc::attribute_to_pb(attribute)),
+            })
+        }
+        // The newer declaration services are not mapped onto the Federate Protocol by
+        // this client yet (docs/fedpro.md); they work over inproc and tcp.
         _ => {
             return Err(RtiError::RTIinternalError(format!(
                 "{service} is not carried over the Federate Protocol by cb3a's client yet"
@@ -386,6 +462,10 @@ pub fn reply_from_pb(
         }
         A::QueryLogicalTimeResponse(r) => Reply::Time(time.time(r.result.as_ref()).map_err(f)?),
         A::QueryLookaheadResponse(r) => Reply::Lookahead(time.interval(r.result.as_ref()).map_err(f)?),
+        A::AttributeOwnershipDivestitureIfWantedResponse(r) => {
+            Reply::Attributes(enc::attribute_set(r.result.as_ref()).map_err(f)?)
+        }
+        A::IsAttributeOwnedByFederateResponse(r) => Reply::Owned(r.result),
         _ => Reply::Done,
     };
     Ok((reply, None))
@@ -426,6 +506,17 @@ fn order(code: i32) -> OrderType {
 
 fn producer(h: Option<pb::FederateHandle>) -> Result<crate::types::FederateHandle, Fault> {
     enc::federate(&h.unwrap_or_default())
+}
+
+/// The one attribute of an ownership report.
+fn single(set: Vec<crate::types::AttributeHandle>) -> Result<crate::types::AttributeHandle, Fault> {
+    match set.as_slice() {
+        [one] => Ok(*one),
+        other => Err(Fault::new(
+            "FederateInternalError",
+            format!("an ownership report of {} attributes (cb3a reports one at a time)", other.len()),
+        )),
+    }
 }
 
 /// The [`Callback`] in a `CallbackRequest`; `None` for one the core never sends.
@@ -521,6 +612,48 @@ pub fn callback_from_pb(cb: pb::CallbackRequest, time: TimeImpl) -> Result<Optio
             Callback::TimeConstrainedEnabled { time: time.time(c.time.as_ref())? }
         }
         C::TimeAdvanceGrant(c) => Callback::TimeAdvanceGrant { time: time.time(c.time.as_ref())? },
+        C::RequestAttributeOwnershipRelease(c) => Callback::RequestAttributeOwnershipRelease {
+            object: enc::object(c.object_instance.as_ref())?,
+            attributes: enc::attribute_set(c.candidate_attributes.as_ref())?,
+            tag: c.user_supplied_tag,
+        },
+        C::AttributeOwnershipAcquisitionNotification(c) => {
+            Callback::AttributeOwnershipAcquisitionNotification {
+                object: enc::object(c.object_instance.as_ref())?,
+                attributes: enc::attribute_set(c.secured_attributes.as_ref())?,
+                tag: c.user_supplied_tag,
+            }
+        }
+        C::AttributeOwnershipUnavailable(c) => Callback::AttributeOwnershipUnavailable {
+            object: enc::object(c.object_instance.as_ref())?,
+            attributes: enc::attribute_set(c.attributes.as_ref())?,
+        },
+        C::ConfirmAttributeOwnershipAcquisitionCancellation(c) => {
+            Callback::ConfirmAttributeOwnershipAcquisitionCancellation {
+                object: enc::object(c.object_instance.as_ref())?,
+                attributes: enc::attribute_set(c.attributes.as_ref())?,
+            }
+        }
+        C::RequestAttributeOwnershipAssumption(c) => Callback::RequestAttributeOwnershipAssumption {
+            object: enc::object(c.object_instance.as_ref())?,
+            attributes: enc::attribute_set(c.offered_attributes.as_ref())?,
+            tag: c.user_supplied_tag,
+        },
+        C::RequestDivestitureConfirmation(c) => Callback::RequestDivestitureConfirmation {
+            object: enc::object(c.object_instance.as_ref())?,
+            attributes: enc::attribute_set(c.released_attributes.as_ref())?,
+        },
+        // One callback per attribute, as the core's `InformAttributeOwnership` is.
+        C::InformAttributeOwnership(c) => Callback::InformAttributeOwnership {
+            object: enc::object(c.object_instance.as_ref())?,
+            attribute: single(enc::attribute_set(c.attributes.as_ref())?)?,
+            owner: Some(producer(c.federate)?),
+        },
+        C::AttributeIsNotOwned(c) => Callback::InformAttributeOwnership {
+            object: enc::object(c.object_instance.as_ref())?,
+            attribute: single(enc::attribute_set(c.attributes.as_ref())?)?,
+            owner: None,
+        },
         C::ReportFederationExecutions(_)
         | C::ReportFederationExecutionMembers(_)
         | C::ReportFederationExecutionDoesNotExist(_) => return Ok(None),

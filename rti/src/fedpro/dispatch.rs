@@ -187,6 +187,7 @@ fn prepare(call: Call) -> Result<Prepared, Fault> {
         Call::ListFederations => Prepared::List,
         Call::ListMembers { federation } => Prepared::ListMembers(federation),
         Call::Core(r) => Prepared::Core(r),
+        Call::Cores(rs) => Prepared::Cores(rs),
         Call::Accept => Prepared::Accept,
         Call::Join { federate_name, federate_type, federation, modules } => {
             Prepared::Join { federate_name, federate_type, federation, modules }
@@ -206,6 +207,7 @@ enum Prepared {
     List,
     ListMembers(String),
     Core(Request),
+    Cores(Vec<Request>),
     Accept,
 }
 
@@ -290,6 +292,13 @@ fn run(core: &mut Core, state: &mut State, id: u64, call: Prepared, _answer: Ans
             slot.conn.ok_or_else(|| not_connected("list_federation_execution_members"))?;
             let members = core.federation_members(&federation);
             Ok((Reply::Done, Some(callbacks::report_members(federation, members))))
+        }
+        Prepared::Cores(reqs) => {
+            let conn = slot.conn.ok_or_else(|| not_connected("query_attribute_ownership"))?;
+            for req in reqs {
+                core.handle(conn, req)?;
+            }
+            Ok((Reply::Done, None))
         }
         Prepared::Core(req) => {
             let conn = slot.conn.ok_or_else(|| not_connected(req.service()))?;
