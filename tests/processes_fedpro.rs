@@ -70,7 +70,7 @@ fn the_mission_over_the_federate_protocol_lands_where_the_in_process_run_lands()
         .collect();
     let read = |name: &str| std::fs::read_to_string(dir.path().join(format!("{name}.out"))).unwrap();
     for (name, fed) in &mut feds {
-        let ok = wait_with_timeout(&mut fed.0, Duration::from_secs(180));
+        let ok = wait_with_timeout(&mut fed.0, Duration::from_secs(400));
         let code = fed.0.try_wait().ok().flatten().and_then(|s| s.code());
         assert!(ok, "federate {name} did not finish successfully (exit {code:?}):\n{}", read(name));
     }

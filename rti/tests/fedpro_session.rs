@@ -139,7 +139,9 @@ fn calls_the_rti_lacks_and_bad_handles_are_answered_with_named_exceptions() {
     }));
     assert_eq!(exception(r), "InvalidObjectClassHandle");
     let r = c.call(Q::EnableAsynchronousDeliveryRequest(pb::EnableAsynchronousDeliveryRequest {}));
-    assert_eq!(exception(r), "RTIinternalError");
+    assert!(matches!(r, A::EnableAsynchronousDeliveryResponse(_)), "{r:?}");
+    let r = c.call(Q::EnableAsynchronousDeliveryRequest(pb::EnableAsynchronousDeliveryRequest {}));
+    assert_eq!(exception(r), "AsynchronousDeliveryAlreadyEnabled");
     // An alternative outside our schema decodes as an empty CallRequest.
     let mut unknown = Vec::new();
     prost::encoding::message::encode(150u32, &pb::QueryGaltRequest {}, &mut unknown);

@@ -33,9 +33,6 @@ pub enum Call {
     /// Core services run in order, answered once (`queryAttributeOwnership` of a set:
     /// the core asks about one attribute at a time).
     Cores(Vec<Request>),
-    /// Answered without touching the core: `disableAsynchronousDelivery`, the core's only
-    /// mode (receive-order messages to a constrained federate wait for its next grant).
-    Accept,
 }
 
 /// Which `CallResponse` alternative answers the call.
@@ -89,6 +86,7 @@ pub enum Answer {
     Nmr,
     Nmra,
     Fqr,
+    EnableAsync,
     DisableAsync,
     QueryGalt,
     QueryLogicalTime,
@@ -377,12 +375,8 @@ pub fn decode(request: pb::CallRequest, time: TimeImpl) -> Result<(Call, Answer)
             advance(AdvanceKind::Nmra, time.time(r.time.as_ref())?, N::Nmra)
         }
         Q::FlushQueueRequestRequest(r) => advance(AdvanceKind::Fqr, time.time(r.time.as_ref())?, N::Fqr),
-        Q::EnableAsynchronousDeliveryRequest(_) => Err(Fault::new(
-            "RTIinternalError",
-            "asynchronous delivery is not implemented: receive-order messages to a time-constrained \
-             federate are delivered at its next grant",
-        )),
-        Q::DisableAsynchronousDeliveryRequest(_) => Ok((Call::Accept, N::DisableAsync)),
+        Q::EnableAsynchronousDeliveryRequest(_) => core(R::EnableAsynchronousDelivery, N::EnableAsync),
+        Q::DisableAsynchronousDeliveryRequest(_) => core(R::DisableAsynchronousDelivery, N::DisableAsync),
         Q::QueryGaltRequest(_) => core(R::QueryGalt, N::QueryGalt),
         Q::UnconditionalAttributeOwnershipDivestitureRequest(r) => core(
             R::UnconditionalAttributeOwnershipDivestiture {
@@ -674,6 +668,7 @@ fn response(answer: Answer, reply: Reply, time: TimeImpl) -> Result<A, Fault> {
         N::Nmr => A::NextMessageRequestResponse(Default::default()),
         N::Nmra => A::NextMessageRequestAvailableResponse(Default::default()),
         N::Fqr => A::FlushQueueRequestResponse(Default::default()),
+        N::EnableAsync => A::EnableAsynchronousDeliveryResponse(Default::default()),
         N::DisableAsync => A::DisableAsynchronousDeliveryResponse(Default::default()),
         N::QueryGalt => A::QueryGaltResponse(pb::QueryGaltResponse { result: query(&reply)? }),
         N::UnconditionalDivest => A::UnconditionalAttributeOwnershipDivestitureResponse(Default::default()),

@@ -294,6 +294,12 @@ pub fn request_to_pb(req: Request, time: TimeImpl) -> Result<pb::CallRequest, Rt
         R::DisableTimeRegulation => Q::DisableTimeRegulationRequest(pb::DisableTimeRegulationRequest {}),
         R::EnableTimeConstrained => Q::EnableTimeConstrainedRequest(pb::EnableTimeConstrainedRequest {}),
         R::DisableTimeConstrained => Q::DisableTimeConstrainedRequest(pb::DisableTimeConstrainedRequest {}),
+        R::EnableAsynchronousDelivery => {
+            Q::EnableAsynchronousDeliveryRequest(pb::EnableAsynchronousDeliveryRequest {})
+        }
+        R::DisableAsynchronousDelivery => {
+            Q::DisableAsynchronousDeliveryRequest(pb::DisableAsynchronousDeliveryRequest {})
+        }
         R::TimeAdvance { kind, time: x } => match kind {
             AdvanceKind::Tar => Q::TimeAdvanceRequestRequest(pb::TimeAdvanceRequestRequest { time: t(x) }),
             AdvanceKind::Tara => {

@@ -1,7 +1,7 @@
 //! One Federate Protocol connection: its opening message (a new session or a resume),
-//! then its messages read in batches under the server's [`ServerLimits`] (read
-//! deadlines, the shared budget for partial messages), and the outlet its session's
-//! bytes leave through.
+//! then its messages read in batches under the server's
+//! [`ServerLimits`](crate::server::ServerLimits) (read deadlines, the shared budget for
+//! partial messages), and the outlet its session's bytes leave through.
 
 use std::io::ErrorKind;
 use std::sync::Arc;

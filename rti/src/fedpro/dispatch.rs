@@ -188,7 +188,6 @@ fn prepare(call: Call) -> Result<Prepared, Fault> {
         Call::ListMembers { federation } => Prepared::ListMembers(federation),
         Call::Core(r) => Prepared::Core(r),
         Call::Cores(rs) => Prepared::Cores(rs),
-        Call::Accept => Prepared::Accept,
         Call::Join { federate_name, federate_type, federation, modules } => {
             Prepared::Join { federate_name, federate_type, federation, modules }
         }
@@ -208,7 +207,6 @@ enum Prepared {
     ListMembers(String),
     Core(Request),
     Cores(Vec<Request>),
-    Accept,
 }
 
 fn execute(
@@ -311,10 +309,6 @@ fn run(core: &mut Core, state: &mut State, id: u64, call: Prepared, _answer: Ans
                 state.times.remove(&name);
             }
             Ok((reply, None))
-        }
-        Prepared::Accept => {
-            slot.conn.ok_or_else(|| not_connected("enable_asynchronous_delivery"))?;
-            Ok((Reply::Done, None))
         }
     }
 }
