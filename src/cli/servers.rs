@@ -96,7 +96,9 @@ pub fn run_rti(args: RtiArgs) -> Result<ExitCode, CliError> {
         _ => None,
     };
     let (native, fedpro_scheme) = if tls.is_some() { ("tls", "fedpros") } else { ("tcp", "fedpro") };
-    let fedpro_config = cb3a_rti::fedpro::FedproConfig { tls: tls.clone(), ..Default::default() };
+    // The Federate Protocol server keeps the same limits.
+    let fedpro_config =
+        cb3a_rti::fedpro::FedproConfig { limits: limits.clone(), tls: tls.clone(), ..Default::default() };
     let config = cb3a_rti::ServerConfig { limits, secret: args.secret, tls, ..Default::default() };
     let rti = cb3a_rti::InProcessRti::new();
     let server = cb3a_rti::spawn_server_for(&args.listen, config, rti.clone())?;

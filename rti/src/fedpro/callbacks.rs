@@ -13,6 +13,34 @@ use crate::types::FederationExecutionInformation;
 pub fn to_pb(cb: Callback, time: TimeImpl) -> Option<pb::CallbackRequest> {
     let fed = |h| Some(enc::federate_to_pb(h));
     let c = match cb {
+        Callback::StartRegistrationForObjectClass { class } => {
+            C::StartRegistrationForObjectClass(pb::StartRegistrationForObjectClass {
+                object_class: Some(enc::object_class_to_pb(class)),
+            })
+        }
+        Callback::StopRegistrationForObjectClass { class } => {
+            C::StopRegistrationForObjectClass(pb::StopRegistrationForObjectClass {
+                object_class: Some(enc::object_class_to_pb(class)),
+            })
+        }
+        Callback::TurnInteractionsOn { class } => C::TurnInteractionsOn(pb::TurnInteractionsOn {
+            interaction_class: Some(enc::interaction_class_to_pb(class)),
+        }),
+        Callback::TurnInteractionsOff { class } => C::TurnInteractionsOff(pb::TurnInteractionsOff {
+            interaction_class: Some(enc::interaction_class_to_pb(class)),
+        }),
+        Callback::TurnUpdatesOnForObjectInstance { object, attributes } => {
+            C::TurnUpdatesOnForObjectInstance(pb::TurnUpdatesOnForObjectInstance {
+                object_instance: Some(enc::object_to_pb(object)),
+                attributes: Some(enc::attribute_set_to_pb(&attributes)),
+            })
+        }
+        Callback::TurnUpdatesOffForObjectInstance { object, attributes } => {
+            C::TurnUpdatesOffForObjectInstance(pb::TurnUpdatesOffForObjectInstance {
+                object_instance: Some(enc::object_to_pb(object)),
+                attributes: Some(enc::attribute_set_to_pb(&attributes)),
+            })
+        }
         Callback::SynchronizationPointRegistrationSucceeded { label } => {
             C::SynchronizationPointRegistrationSucceeded(pb::SynchronizationPointRegistrationSucceeded {
                 synchronization_point_label: label,
@@ -136,6 +164,62 @@ pub fn to_pb(cb: Callback, time: TimeImpl) -> Option<pb::CallbackRequest> {
                 user_supplied_tag: tag,
             })
         }
+        Callback::RequestAttributeOwnershipRelease { object, attributes, tag } => {
+            C::RequestAttributeOwnershipRelease(pb::RequestAttributeOwnershipRelease {
+                object_instance: Some(enc::object_to_pb(object)),
+                candidate_attributes: Some(enc::attribute_set_to_pb(&attributes)),
+                user_supplied_tag: tag,
+            })
+        }
+        Callback::AttributeOwnershipAcquisitionNotification { object, attributes, tag } => {
+            C::AttributeOwnershipAcquisitionNotification(pb::AttributeOwnershipAcquisitionNotification {
+                object_instance: Some(enc::object_to_pb(object)),
+                secured_attributes: Some(enc::attribute_set_to_pb(&attributes)),
+                user_supplied_tag: tag,
+            })
+        }
+        Callback::AttributeOwnershipUnavailable { object, attributes } => {
+            C::AttributeOwnershipUnavailable(pb::AttributeOwnershipUnavailable {
+                object_instance: Some(enc::object_to_pb(object)),
+                attributes: Some(enc::attribute_set_to_pb(&attributes)),
+                user_supplied_tag: Default::default(),
+            })
+        }
+        Callback::ConfirmAttributeOwnershipAcquisitionCancellation { object, attributes } => {
+            C::ConfirmAttributeOwnershipAcquisitionCancellation(
+                pb::ConfirmAttributeOwnershipAcquisitionCancellation {
+                    object_instance: Some(enc::object_to_pb(object)),
+                    attributes: Some(enc::attribute_set_to_pb(&attributes)),
+                },
+            )
+        }
+        Callback::RequestAttributeOwnershipAssumption { object, attributes, tag } => {
+            C::RequestAttributeOwnershipAssumption(pb::RequestAttributeOwnershipAssumption {
+                object_instance: Some(enc::object_to_pb(object)),
+                offered_attributes: Some(enc::attribute_set_to_pb(&attributes)),
+                user_supplied_tag: tag,
+            })
+        }
+        Callback::RequestDivestitureConfirmation { object, attributes } => {
+            C::RequestDivestitureConfirmation(pb::RequestDivestitureConfirmation {
+                object_instance: Some(enc::object_to_pb(object)),
+                released_attributes: Some(enc::attribute_set_to_pb(&attributes)),
+                user_supplied_tag: Default::default(),
+            })
+        }
+        Callback::InformAttributeOwnership { object, attribute, owner: Some(owner) } => {
+            C::InformAttributeOwnership(pb::InformAttributeOwnership {
+                object_instance: Some(enc::object_to_pb(object)),
+                attributes: Some(enc::attribute_set_to_pb(&[attribute])),
+                federate: Some(enc::federate_to_pb(owner)),
+            })
+        }
+        Callback::InformAttributeOwnership { object, attribute, owner: None } => {
+            C::AttributeIsNotOwned(pb::AttributeIsNotOwned {
+                object_instance: Some(enc::object_to_pb(object)),
+                attributes: Some(enc::attribute_set_to_pb(&[attribute])),
+            })
+        }
         Callback::TimeRegulationEnabled { time: t } => {
             C::TimeRegulationEnabled(pb::TimeRegulationEnabled { time: Some(time.time_to_pb(t)) })
         }
@@ -144,10 +228,6 @@ pub fn to_pb(cb: Callback, time: TimeImpl) -> Option<pb::CallbackRequest> {
         }
         Callback::TimeAdvanceGrant { time: t } => {
             C::TimeAdvanceGrant(pb::TimeAdvanceGrant { time: Some(time.time_to_pb(t)) })
-        }
-        other => {
-            tracing::debug!(callback = ?other, "not carried over the Federate Protocol; dropped");
-            return None;
         }
     };
     Some(pb::CallbackRequest { callback_request: Some(c) })
@@ -173,4 +253,27 @@ pub fn report_federations(
             report: Some(report),
         })),
     }
+}
+
+/// The callback answering `listFederationExecutionMembers`: the members' names and types,
+/// or that no such federation exists.
+pub fn report_members(federation: String, members: Option<Vec<(String, String)>>) -> pb::CallbackRequest {
+    let callback = match members {
+        Some(members) => C::ReportFederationExecutionMembers(pb::ReportFederationExecutionMembers {
+            federation_name: federation,
+            report: Some(pb::FederationExecutionMemberInformationSet {
+                federation_execution_member_information: members
+                    .into_iter()
+                    .map(|(federate_name, federate_type)| pb::FederationExecutionMemberInformation {
+                        federate_name,
+                        federate_type,
+                    })
+                    .collect(),
+            }),
+        }),
+        None => C::ReportFederationExecutionDoesNotExist(pb::ReportFederationExecutionDoesNotExist {
+            federation_name: federation,
+        }),
+    };
+    pb::CallbackRequest { callback_request: Some(callback) }
 }

@@ -14,7 +14,8 @@ use prost::bytes::Bytes;
 use super::client_map::{callback_from_pb, error_from_pb, reply_from_pb, request_to_pb};
 use super::encoding::TimeImpl;
 use super::header::{
-    DEFAULT_MAX_PACKET, Header, MessageReader, MessageType, NO_SEQ, encode_message, read_i32,
+    DEFAULT_MAX_PACKET, Header, MessageReader, MessageType, NO_SEQ, encode_message, encode_message_with,
+    read_i32,
 };
 use super::pb;
 use super::pb::callback_request::CallbackRequest as C;
@@ -35,7 +36,10 @@ fn failed(reason: impl Into<String>) -> RtiError {
 #[derive(Debug)]
 pub(crate) struct FedproLink {
     stream: crate::tls::client::Transport,
+    /// The socket's settings as last set: each change is a syscall, so they change only
+    /// when they must (the read timeout survives a switch to non-blocking and back).
     nonblocking: bool,
+    read_timeout: Option<Duration>,
     reader: MessageReader,
     chunk: Vec<u8>,
     session: u64,
@@ -47,6 +51,9 @@ pub(crate) struct FedproLink {
     callbacks: VecDeque<Callback>,
     response: Option<(i32, pb::CallResponse)>,
     report: Option<Vec<FederationExecutionInformation>>,
+    /// The last `reportFederationExecutionMembers`: federation and member count (`None`:
+    /// it does not exist).
+    members: Option<(String, Option<u32>)>,
     pending_casts: VecDeque<(i32, &'static str)>,
     deferred: VecDeque<RtiError>,
     closed: Option<String>,
@@ -59,6 +66,7 @@ impl FedproLink {
         let mut link = FedproLink {
             stream,
             nonblocking: false,
+            read_timeout: None,
             reader: MessageReader::new(DEFAULT_MAX_PACKET),
             chunk: vec![0u8; 256 * 1024],
             session: 0,
@@ -70,6 +78,7 @@ impl FedproLink {
             callbacks: VecDeque::new(),
             response: None,
             report: None,
+            members: None,
             pending_casts: VecDeque::new(),
             deferred: VecDeque::new(),
             closed: None,
@@ -107,15 +116,29 @@ impl FedproLink {
     }
 
     fn send(&mut self, kind: MessageType, payload: &[u8]) -> i32 {
+        self.send_with(kind, |o| o.extend_from_slice(payload))
+    }
+
+    /// Sends a message whose payload `write` encodes straight into the outgoing buffer.
+    fn send_with(&mut self, kind: MessageType, write: impl FnOnce(&mut Vec<u8>)) -> i32 {
         self.seq = super::header::next_seq(self.seq);
-        encode_message(&mut self.out, kind, self.seq, self.session, self.last_received, payload);
+        encode_message_with(&mut self.out, kind, self.seq, self.session, self.last_received, write);
         self.seq
+    }
+
+    /// Sends an HLA call.
+    fn send_call(&mut self, req: &pb::CallRequest) -> i32 {
+        // Encoding into a Vec cannot run out of room.
+        self.send_with(MessageType::HlaCallRequest, |o| {
+            let _ = req.encode(o);
+        })
     }
 
     pub fn flush(&mut self) -> Result<(), RtiError> {
         if self.out.is_empty() {
             return Ok(());
         }
+        // Writes block: the server reads independently.
         self.set_nonblocking(false)?;
         let r = self.stream.write_all(&self.out);
         self.out.clear();
@@ -130,6 +153,19 @@ impl FedproLink {
         if self.nonblocking != on {
             self.stream.set_nonblocking(on).map_err(|e| failed(format!("socket mode: {e}")))?;
             self.nonblocking = on;
+        }
+        Ok(())
+    }
+
+    /// A blocking read that gives up after `wait`, rounded up to a power of two
+    /// milliseconds so that the shrinking remainders of one deadline reuse the setting.
+    fn set_blocking_for(&mut self, wait: Duration) -> Result<(), RtiError> {
+        self.set_nonblocking(false)?;
+        let ms = u64::try_from(wait.as_millis()).unwrap_or(u64::MAX).max(1).next_power_of_two();
+        let timeout = Some(Duration::from_millis(ms));
+        if self.read_timeout != timeout {
+            self.stream.set_read_timeout(timeout).map_err(|e| failed(format!("socket mode: {e}")))?;
+            self.read_timeout = timeout;
         }
         Ok(())
     }
@@ -153,8 +189,7 @@ impl FedproLink {
         if wait.is_zero() {
             self.set_nonblocking(true)?;
         } else {
-            self.set_nonblocking(false)?;
-            self.stream.set_read_timeout(Some(wait)).map_err(|e| failed(format!("socket mode: {e}")))?;
+            self.set_blocking_for(wait)?;
         }
         match self.stream.read(&mut self.chunk) {
             Ok(0) => {
@@ -206,6 +241,16 @@ impl FedproLink {
                         );
                         pb::callback_response::CallbackResponse::CallbackSucceeded(pb::CallbackSucceeded {})
                     }
+                    Some(C::ReportFederationExecutionMembers(r)) => {
+                        let count = r.report.map_or(0, |r| r.federation_execution_member_information.len());
+                        self.members =
+                            Some((r.federation_name, Some(u32::try_from(count).unwrap_or(u32::MAX))));
+                        pb::callback_response::CallbackResponse::CallbackSucceeded(pb::CallbackSucceeded {})
+                    }
+                    Some(C::ReportFederationExecutionDoesNotExist(r)) => {
+                        self.members = Some((r.federation_name, None));
+                        pb::callback_response::CallbackResponse::CallbackSucceeded(pb::CallbackSucceeded {})
+                    }
                     _ => match callback_from_pb(cb, self.time) {
                         Ok(Some(c)) => {
                             self.callbacks.push_back(c);
@@ -222,9 +267,11 @@ impl FedproLink {
                         Err(f) => pb::callback_response::CallbackResponse::CallbackFailed(f.to_pb()),
                     },
                 };
-                let mut payload = h.seq.to_be_bytes().to_vec();
-                let _ = pb::CallbackResponse { callback_response: Some(answer) }.encode(&mut payload);
-                self.send(MessageType::HlaCallbackResponse, &payload);
+                let response = pb::CallbackResponse { callback_response: Some(answer) };
+                self.send_with(MessageType::HlaCallbackResponse, |o| {
+                    o.extend_from_slice(&h.seq.to_be_bytes());
+                    let _ = response.encode(o);
+                });
             }
             MessageType::SessionTerminated => self.closed = Some("session terminated".into()),
             _ => {}
@@ -238,7 +285,7 @@ impl FedproLink {
         federation: &str,
         req: pb::CallRequest,
     ) -> Result<(Reply, Option<String>), RtiError> {
-        let seq = self.send(MessageType::HlaCallRequest, &req.encode_to_vec());
+        let seq = self.send_call(&req);
         self.flush()?;
         let deadline = Instant::now() + CALL_TIMEOUT;
         loop {
@@ -284,9 +331,43 @@ impl FedproLink {
                 self.read_some(Duration::from_millis(100))?;
             }
             self.flush()?;
-            return Ok(Reply::Federations(self.report.take().unwrap_or_default()));
+            let mut list = self.report.take().unwrap_or_default();
+            // The report names federations only; their member counts come from one
+            // listFederationExecutionMembers each (what the RTI wrapper's start barrier
+            // waits on). A federation destroyed in between is left out.
+            for f in &mut list {
+                f.federate_count = self.member_count(&f.name)?.unwrap_or(u32::MAX);
+            }
+            list.retain(|f| f.federate_count != u32::MAX);
+            return Ok(Reply::Federations(list));
         }
         Ok(reply)
+    }
+
+    /// How many federates `federation` has (`None`: it no longer exists).
+    fn member_count(&mut self, federation: &str) -> Result<Option<u32>, RtiError> {
+        let req = pb::CallRequest {
+            call_request: Some(pb::call_request::CallRequest::ListFederationExecutionMembersRequest(
+                pb::ListFederationExecutionMembersRequest { federation_name: federation.to_string() },
+            )),
+        };
+        self.members = None;
+        self.roundtrip("list_federation_execution_members", federation, req)?;
+        let deadline = Instant::now() + CALL_TIMEOUT;
+        loop {
+            match self.members.take() {
+                Some((name, count)) if name == federation => {
+                    self.flush()?;
+                    return Ok(count);
+                }
+                _ if Instant::now() >= deadline => {
+                    return Err(failed(format!(
+                        "no reportFederationExecutionMembers for {federation} after listFederationExecutionMembers"
+                    )));
+                }
+                _ => self.read_some(Duration::from_millis(100))?,
+            }
+        }
     }
 
     /// Sends without waiting; a failure is returned by a later call.
@@ -296,7 +377,7 @@ impl FedproLink {
         }
         let service = req.service();
         let wire = request_to_pb(req, self.time)?;
-        let seq = self.send(MessageType::HlaCallRequest, &wire.encode_to_vec());
+        let seq = self.send_call(&wire);
         self.pending_casts.push_back((seq, service));
         if self.out.len() >= FLUSH_AT {
             self.flush()?;
@@ -310,16 +391,21 @@ impl FedproLink {
             self.send(MessageType::Heartbeat, &[]);
         }
         self.flush()?;
-        self.read_some(Duration::ZERO)?;
+        if max_wait.is_zero() {
+            self.read_some(Duration::ZERO)?;
+        }
         let deadline = Instant::now() + max_wait;
         while self.callbacks.is_empty() {
             let now = Instant::now();
             if now >= deadline {
                 break;
             }
+            // Our answers to callbacks go out before we wait, not after every read.
+            self.flush()?;
             self.read_some(deadline - now)?;
         }
-        self.flush()?;
+        // The answers to the callbacks handed over now leave with the federate's next
+        // message (the server does not wait for them), saving a write per delivery.
         into.extend(self.callbacks.drain(..));
         Ok(())
     }

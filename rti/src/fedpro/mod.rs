@@ -22,6 +22,8 @@ pub mod pb {
 
 mod callbacks;
 mod calls;
+mod conn;
+mod dispatch;
 mod encoding;
 mod server;
 
