@@ -8,25 +8,17 @@
 #[path = "../rti/tests/fedpro_support/mod.rs"]
 mod fedpro_support;
 
-use std::io::{BufRead, BufReader};
-use std::process::{Child, Command, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 use cb3a_rti::*;
 use fedpro_support::Java;
 
-const BIN: &str = env!("CARGO_BIN_EXE_cb3a");
-const MISSION: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/federations/geosurv2/mission.toml");
+mod common;
+
+use common::{BIN, Guard, MISSION, start_rti_with_fedpro};
+
 const ATTRIBUTES: [&str; 6] = ["Longitude", "Latitude", "Altitude", "Heading", "GroundSpeed", "Track"];
-
-struct Guard(Child);
-
-impl Drop for Guard {
-    fn drop(&mut self) {
-        let _ = self.0.kill();
-        let _ = self.0.wait();
-    }
-}
 
 /// A line as the Java monitor prints it, from raw HLAfloat64BE attribute values.
 fn gps_line(values: &[(AttributeHandle, prost::bytes::Bytes)], handles: &[AttributeHandle]) -> String {
@@ -52,20 +44,8 @@ fn bits_only(java: &str) -> String {
 fn a_java_monitor_decodes_the_running_missions_gpsensor_exactly_as_the_rust_federate_sent_it() {
     let java_dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("rti/tests/java");
     let Some(java) = Java::compile_in(&java_dir, &["GpsMonitor.java"]) else { return };
-    let mut rti = Guard(
-        Command::new(BIN)
-            .args(["rti", "--listen", "127.0.0.1:0", "--fedpro", "127.0.0.1:0"])
-            .stdout(Stdio::piped())
-            .stderr(Stdio::null())
-            .spawn()
-            .unwrap(),
-    );
-    let mut out = BufReader::new(rti.0.stdout.take().unwrap());
-    let (mut native, mut fedpro) = (String::new(), String::new());
-    out.read_line(&mut native).unwrap();
-    out.read_line(&mut fedpro).unwrap();
-    let native = native.trim().rsplit(' ').next().unwrap().to_string();
-    let fedpro = fedpro.trim().rsplit("fedpro://").next().unwrap().to_string();
+    let (_rti, native, fedpro) = start_rti_with_fedpro();
+    let fedpro = fedpro.trim_start_matches("fedpro://").to_string();
 
     let mut monitor = java.spawn("GpsMonitor", &[fedpro], &[]);
     // The monitor polls for the mission's federation; the mission starts now.

@@ -2,23 +2,12 @@
 //! the mission ends as it does in one process, to the same landing point.
 #![allow(clippy::unwrap_used)]
 
-use std::process::{Child, Command, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 mod common;
 
-use common::{BIN, COMPONENTS, Guard, MISSION, in_process_landing_line, start_rti};
-
-fn wait_with_timeout(child: &mut Child, timeout: Duration) -> bool {
-    let deadline = Instant::now() + timeout;
-    while Instant::now() < deadline {
-        if let Ok(Some(status)) = child.try_wait() {
-            return status.success();
-        }
-        std::thread::sleep(Duration::from_millis(50));
-    }
-    false
-}
+use common::{BIN, COMPONENTS, Guard, MISSION, in_process_landing_line, start_rti, wait_with_timeout};
 
 /// Starts one `cb3a federate` process per component, logging to files in `dir`.
 fn start_federates(addr: &str, dir: &std::path::Path) -> Vec<(String, Guard)> {

@@ -3,44 +3,12 @@
 //! in-process run does, to the same landing point, with the same SBED state transitions.
 #![allow(clippy::unwrap_used)]
 
-use std::io::{BufRead, BufReader};
-use std::process::{Child, Command, Stdio};
-use std::time::{Duration, Instant};
+use std::process::{Command, Stdio};
+use std::time::Duration;
 
 mod common;
 
-use common::{BIN, COMPONENTS, Guard, MISSION};
-
-/// `cb3a rti` on free loopback ports for both protocols; its `fedpro://` address.
-fn start_rti_with_fedpro() -> (Guard, String) {
-    let mut rti = Guard(
-        Command::new(BIN)
-            .args(["rti", "--listen", "127.0.0.1:0", "--fedpro", "127.0.0.1:0"])
-            .env_remove(cb3a_rti::SECRET_ENV)
-            .stdout(Stdio::piped())
-            .stderr(Stdio::null())
-            .spawn()
-            .unwrap(),
-    );
-    let mut out = BufReader::new(rti.0.stdout.take().unwrap());
-    let (mut native, mut fedpro) = (String::new(), String::new());
-    out.read_line(&mut native).unwrap();
-    out.read_line(&mut fedpro).unwrap();
-    let addr = fedpro.trim().rsplit(' ').next().unwrap().to_string();
-    assert!(addr.starts_with("fedpro://127.0.0.1:"), "unexpected banner {native:?} {fedpro:?}");
-    (rti, addr)
-}
-
-fn wait_with_timeout(child: &mut Child, timeout: Duration) -> bool {
-    let deadline = Instant::now() + timeout;
-    while Instant::now() < deadline {
-        if let Ok(Some(status)) = child.try_wait() {
-            return status.success();
-        }
-        std::thread::sleep(Duration::from_millis(50));
-    }
-    false
-}
+use common::{BIN, COMPONENTS, Guard, MISSION, start_rti_with_fedpro, wait_with_timeout};
 
 /// SBED's state transitions ("<time>  sbed  <time> <event>: <from> -> <to> ..."), in
 /// order: the one-process run and the SBED process print them alike.
@@ -53,7 +21,7 @@ fn transitions(text: &str) -> Vec<String> {
 
 #[test]
 fn the_mission_over_the_federate_protocol_lands_where_the_in_process_run_lands() {
-    let (_rti, addr) = start_rti_with_fedpro();
+    let (_rti, _, addr) = start_rti_with_fedpro();
     let dir = tempfile::tempdir().unwrap();
     let mut feds: Vec<(String, Guard)> = COMPONENTS
         .iter()

@@ -10,11 +10,6 @@ use cb3a_rti::fedpro::FedproConfig;
 use cb3a_rti::*;
 use fedpro_support::*;
 
-fn lock_step_fom() -> FomModule {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/java/LockStep.xml");
-    FomModule::new("LockStep.xml", std::fs::read_to_string(path).unwrap())
-}
-
 /// The next callback matching `pred`; the others are kept, in order, in `seen`.
 fn next_seen(
     a: &mut RtiAmbassador,

@@ -19,16 +19,6 @@ use fedpro_support::raw::Raw;
 use fedpro_support::*;
 use prost::bytes::Bytes;
 
-fn lock_step_fom() -> FomModule {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/java/LockStep.xml");
-    FomModule::new("LockStep.xml", std::fs::read_to_string(path).unwrap())
-}
-
-fn federates_in(a: &mut RtiAmbassador, federation: &str) -> u32 {
-    let list = a.list_federation_executions().unwrap();
-    list.iter().find(|f| f.name == federation).map_or(0, |f| f.federate_count)
-}
-
 fn server_with(limits: ServerLimits) -> (InProcessRti, fedpro::FedproServer) {
     let rti = InProcessRti::new();
     let server = fedpro_server(&rti, FedproConfig { limits, ..Default::default() });

@@ -11,11 +11,6 @@ use cb3a_rti::fedpro::FedproConfig;
 use cb3a_rti::*;
 use fedpro_support::*;
 
-fn lock_step_fom() -> FomModule {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/java/LockStep.xml");
-    FomModule::new("LockStep.xml", std::fs::read_to_string(path).unwrap())
-}
-
 fn next(a: &mut RtiAmbassador, what: &str, mut pred: impl FnMut(&Callback) -> bool) -> Callback {
     a.wait_for(Duration::from_secs(20), &mut pred, |_| {}).unwrap().unwrap_or_else(|| panic!("no {what}"))
 }

@@ -18,16 +18,6 @@ use fedpro_support::*;
 
 const MAX_PACKET: usize = 64 * 1024;
 
-fn lock_step_fom() -> FomModule {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/java/LockStep.xml");
-    FomModule::new("LockStep.xml", std::fs::read_to_string(path).unwrap())
-}
-
-fn federates_in(a: &mut RtiAmbassador, federation: &str) -> u32 {
-    let list = a.list_federation_executions().unwrap();
-    list.iter().find(|f| f.name == federation).map_or(0, |f| f.federate_count)
-}
-
 /// One bad message from one of two joined sessions.
 fn bad_input_ends_only_that_session(case: &str, bad_bytes: impl FnOnce(u64, i32) -> Vec<u8>, logged: &str) {
     logs::capture();

@@ -52,6 +52,43 @@ pub fn start_rti(extra: &[&str]) -> (Guard, String) {
     (rti, addr)
 }
 
+/// Starts `cb3a rti` on ephemeral loopback ports for both protocols, without a secret
+/// inherited from the environment; returns it with its `tcp://` and `fedpro://` addresses.
+pub fn start_rti_with_fedpro() -> (Guard, String, String) {
+    let mut rti = Guard(
+        Command::new(BIN)
+            .args(["rti", "--listen", "127.0.0.1:0", "--fedpro", "127.0.0.1:0"])
+            .env_remove(cb3a_rti::SECRET_ENV)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap(),
+    );
+    let mut out = BufReader::new(rti.0.stdout.take().unwrap());
+    let (mut native, mut fedpro) = (String::new(), String::new());
+    out.read_line(&mut native).unwrap();
+    out.read_line(&mut fedpro).unwrap();
+    let last = |line: &str| line.trim().rsplit(' ').next().unwrap_or_default().to_string();
+    let (native, fedpro) = (last(&native), last(&fedpro));
+    assert!(
+        native.starts_with("tcp://127.0.0.1:") && fedpro.starts_with("fedpro://127.0.0.1:"),
+        "unexpected banner {native:?} {fedpro:?}"
+    );
+    (rti, native, fedpro)
+}
+
+/// Waits for `child` to exit, at most `timeout`; true if it exited successfully.
+pub fn wait_with_timeout(child: &mut Child, timeout: Duration) -> bool {
+    let deadline = Instant::now() + timeout;
+    while Instant::now() < deadline {
+        if let Ok(Some(status)) = child.try_wait() {
+            return status.success();
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    false
+}
+
 /// Runs `c` to the end, within `limit`.
 pub fn finish(mut c: Command, limit: Duration) -> Output {
     let child = c.stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();

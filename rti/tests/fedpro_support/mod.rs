@@ -8,8 +8,8 @@ use std::process::{Child, Command, Stdio};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
-use cb3a_rti::InProcessRti;
 use cb3a_rti::fedpro::{FedproConfig, FedproServer, spawn_fedpro_server};
+use cb3a_rti::{FomModule, InProcessRti, RtiAmbassador};
 
 fn ci() -> bool {
     std::env::var("CI").as_deref() == Ok("true")
@@ -447,4 +447,16 @@ impl CuttingProxy {
     pub fn has_cut(&self) -> bool {
         self.cut.load(std::sync::atomic::Ordering::SeqCst)
     }
+}
+
+/// The lock-step FOM the Java test federates use (`tests/java/LockStep.xml`).
+pub fn lock_step_fom() -> FomModule {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/java/LockStep.xml");
+    FomModule::new("LockStep.xml", std::fs::read_to_string(path).unwrap())
+}
+
+/// How many federates `federation` has, as the RTI lists it (0: it does not exist).
+pub fn federates_in(a: &mut RtiAmbassador, federation: &str) -> u32 {
+    let list = a.list_federation_executions().unwrap();
+    list.iter().find(|f| f.name == federation).map_or(0, |f| f.federate_count)
 }
