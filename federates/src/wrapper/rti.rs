@@ -95,22 +95,29 @@ struct Joined {
 /// A wrapper over the RTI, in process (`inproc`) or over TCP (`tcp://HOST:PORT`).
 #[derive(Debug)]
 pub struct RtiWrapper {
-    endpoint: String,
-    /// Set when the runner hands every member one RTI of its own (see [`RtiWrapper::on`]).
-    rti: Option<Endpoint>,
+    endpoint: Target,
     name: String,
     joined: Option<Joined>,
 }
 
+/// Where a wrapper joins.
+#[derive(Debug)]
+enum Target {
+    /// An endpoint's text (`inproc`, `tcp://…`, `fedpro://…`), parsed when it connects.
+    Named(String),
+    /// An RTI handed in: the runner gives each one-process run its own (see [`RtiWrapper::on`]).
+    Given(Endpoint),
+}
+
 impl RtiWrapper {
     pub fn new(endpoint: impl Into<String>) -> Self {
-        RtiWrapper { endpoint: endpoint.into(), rti: None, name: String::new(), joined: None }
+        RtiWrapper { endpoint: Target::Named(endpoint.into()), name: String::new(), joined: None }
     }
 
     /// A wrapper joining through `rti`: the runner gives each one-process run its own
     /// in-process RTI, so runs in parallel (a batch) never wait on each other's lock.
     pub fn on(rti: Endpoint) -> Self {
-        RtiWrapper { endpoint: rti.to_string(), rti: Some(rti), name: String::new(), joined: None }
+        RtiWrapper { endpoint: Target::Given(rti), name: String::new(), joined: None }
     }
 
     fn err(&self, source: RtiError) -> WrapperError {
@@ -169,9 +176,9 @@ impl Wrapper for RtiWrapper {
 
     fn connect(&mut self, me: &Declaration, federation: &FederationInfo) -> Result<(), WrapperError> {
         self.name = me.component.clone();
-        let amb = match &self.rti {
-            Some(rti) => RtiAmbassador::connect(rti),
-            None => RtiAmbassador::connect_str(&self.endpoint),
+        let amb = match &self.endpoint {
+            Target::Given(rti) => RtiAmbassador::connect(rti),
+            Target::Named(text) => RtiAmbassador::connect_str(text),
         };
         let mut amb = amb.map_err(|e| self.err(e))?;
         let fom = FomModule::new(federation.fom_name.clone(), federation.fom_xml.clone());
