@@ -513,12 +513,8 @@ impl Builder<'_> {
             if d.is_empty() || d.split('.').any(str::is_empty) {
                 return Err(self.err(el.pos, bad_attr("transition", "event", d, "not an event descriptor")));
             }
-            // Usually the whole attribute: then the descriptor shares its text.
-            events.push(if *d == *event_text.as_deref().unwrap_or("") {
-                event_text.clone().unwrap_or_else(|| self.sym(d))
-            } else {
-                self.sym(d)
-            });
+            // Interned like the attribute: a one-descriptor event shares its text.
+            events.push(self.sym(d));
         }
         if event_text.is_some() && events.is_empty() {
             return Err(self.err(
