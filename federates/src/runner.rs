@@ -356,9 +356,12 @@ fn run_with(
             }
         }
         for m in &mut members {
-            for msg in std::mem::take(&mut m.inbox) {
+            // Drained, not taken: the inbox keeps its allocation from step to step.
+            let mut inbox = std::mem::take(&mut m.inbox);
+            for msg in inbox.drain(..) {
                 m.component.handle(&msg, now, &mut m.outbox);
             }
+            m.inbox = inbox;
             m.component.step(now, &mut m.outbox);
             if let Some(obs) = options.observer.as_deref_mut() {
                 for msg in &m.outbox {

@@ -62,6 +62,25 @@ proptest! {
         }
     }
 
+    /// What the detector does: the obstacles near the sensor first, then every ray against
+    /// those only; the hits must be the ones a scan of every obstacle finds.
+    #[test]
+    fn ray_casts_among_the_near_obstacles_match_a_scan_of_every_obstacle(
+        world in field(),
+        origin in (-900.0..900.0f64, -900.0..900.0f64, 1.0..100.0f64),
+        reach in 50.0..600.0f64,
+        azimuths in prop::collection::vec((0.0..std::f64::consts::TAU, -0.3..0.3f64), 40),
+    ) {
+        let o = Point3::new(origin.0, origin.1, origin.2);
+        let near = world.obstacles_near(&o, reach);
+        prop_assert!(near.windows(2).all(|w| w[0] < w[1]), "near obstacles ascend: {:?}", near);
+        for (az, el) in azimuths {
+            let dir = Vector3::new(az.sin() * el.cos(), az.cos() * el.cos(), el.sin());
+            let got = world.cast_ray_among(&near, &o, &dir, reach).map(|h| (h.index, h.distance));
+            prop_assert_eq!(got, brute_ray(&world, &o, &dir, reach));
+        }
+    }
+
     #[test]
     fn sweeps_find_the_first_contact_a_scan_finds(
         world in field(),

@@ -37,6 +37,10 @@ pub struct AutopilotComponent {
     acceptance_radius: f64,
     max_climb_rate: f64,
     state: Option<AircraftState>,
+    /// Latitude and longitude the aircraft reported with `state`: the aircraft computes
+    /// them from the same position in the same frame, so the positionUpdate reuses them
+    /// instead of converting again. Not saved: after a restore they are recomputed.
+    reported_fix: Option<(f64, f64)>,
     /// A command that came before the first aircraft state; engaged as soon as one arrives.
     pending: Option<Message>,
     /// Target altitude and climb rate of a wings-level climb or an orbit.
@@ -57,6 +61,7 @@ impl AutopilotComponent {
             acceptance_radius: scenario.autopilot.acceptance_radius,
             max_climb_rate: scenario.aircraft.max_climb_rate,
             state: None,
+            reported_fix: None,
             pending: None,
             climb: None,
             target: None,
@@ -169,7 +174,10 @@ impl AutopilotComponent {
     }
 
     fn position_update(&self, s: &AircraftState) -> objects::PositionUpdate {
-        let (latitude, longitude) = to_lat_lon(&self.frame, s.position.x, s.position.y, s.position.z);
+        let (latitude, longitude) = match self.reported_fix {
+            Some(fix) => fix,
+            None => to_lat_lon(&self.frame, s.position.x, s.position.y, s.position.z),
+        };
         objects::PositionUpdate {
             latitude,
             longitude,
@@ -209,7 +217,10 @@ impl Component for AutopilotComponent {
 
     fn handle(&mut self, msg: &Message, now: SimTime, _out: &mut Vec<Message>) {
         match msg {
-            Message::AircraftState(s) if state_is_finite(s) => self.state = Some(model_state(s)),
+            Message::AircraftState(s) if state_is_finite(s) => {
+                self.state = Some(model_state(s));
+                self.reported_fix = Some((s.latitude, s.longitude));
+            }
             Message::AircraftState(_) => {
                 self.note(now, "ignored aircraft state with non-finite values".into())
             }
@@ -279,6 +290,7 @@ impl Component for AutopilotComponent {
         let pending = s.pending.map(|m| m.restore(NAME)).transpose()?;
         self.autopilot.set_guidance(s.autopilot);
         self.state = s.state;
+        self.reported_fix = None;
         self.pending = pending;
         self.climb = s.climb;
         self.target = s.target;
