@@ -11,12 +11,12 @@ use std::collections::BTreeMap;
 
 use nalgebra::Point3;
 
-use super::{BuildError, component_seed, fom_phase, geo_frame, to_lat_lon};
+use super::{BuildError, component_seed, fom_phase, geo_frame};
 use crate::component::{Component, Layer, LogLine, SimTime};
 use crate::messages::{Message, MessageKind, interactions, objects, types};
 use crate::models::{
     Aircraft, AircraftCommand, AircraftDynamics, AircraftEvent, ClearanceProgress, ClearanceTracker,
-    GeoFrame, Hit, HitTarget, Phase, Vertical, World,
+    GeoFrame, Geodetic, Hit, HitTarget, Phase, Vertical, World,
 };
 use crate::scenario::Scenario;
 use crate::state::{self, StateError};
@@ -58,6 +58,9 @@ pub struct AircraftComponent {
     clearance: ClearanceTracker,
     reported_end: bool,
     log: Vec<LogLine>,
+    /// The position last published and its geodetic form: a recorder sampling the same
+    /// step reads it instead of converting again.
+    fix: Option<(Point3<f64>, Geodetic)>,
 }
 
 impl AircraftComponent {
@@ -87,6 +90,7 @@ impl AircraftComponent {
             clearance,
             reported_end: false,
             log: Vec::new(),
+            fix: None,
         })
     }
 
@@ -104,6 +108,13 @@ impl AircraftComponent {
     /// The airframe model (state, parameters).
     pub fn aircraft(&self) -> &Aircraft {
         &self.aircraft
+    }
+
+    /// Latitude, longitude and ellipsoid height of the aircraft as last published, while
+    /// it has not moved since (`None` before the first step).
+    pub fn geodetic(&self) -> Option<&Geodetic> {
+        let now = self.aircraft.state().position;
+        self.fix.as_ref().filter(|(p, _)| *p == now).map(|(_, g)| g)
     }
 
     /// The world model.
@@ -126,9 +137,9 @@ impl AircraftComponent {
         Some(AircraftCommand { bank: s.bank, airspeed: s.airspeed, vertical: Vertical::ClimbRate(rate) })
     }
 
-    fn state_message(&self) -> objects::AircraftState {
+    fn state_message(&self, fix: &Geodetic) -> objects::AircraftState {
         let s = self.aircraft.state();
-        let (latitude, longitude) = to_lat_lon(&self.frame, s.position.x, s.position.y, s.position.z);
+        let (latitude, longitude) = (fix.lat_deg, fix.lon_deg);
         objects::AircraftState {
             position: types::LocalPosition { east: s.position.x, north: s.position.y, up: s.position.z },
             latitude,
@@ -263,7 +274,10 @@ impl Component for AircraftComponent {
             heading_deg: s.heading.to_degrees(),
             phase: fom_phase(&s.phase),
         });
-        out.push(Message::AircraftState(self.state_message()));
+        let fix = self.frame.to_geodetic(&s.position);
+        let msg = self.state_message(&fix);
+        self.fix = Some((s.position, fix));
+        out.push(Message::AircraftState(msg));
     }
 
     fn drain_log(&mut self) -> Vec<LogLine> {

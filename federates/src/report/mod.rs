@@ -316,7 +316,8 @@ impl Observer for Recorder {
         if let (Phase::Crashed(hit), None) = (&s.phase, self.crash) {
             self.crash = Some((hit.point.x, hit.point.y, hit.point.z));
         }
-        let g = self.frame.to_geodetic(&s.position);
+        // The aircraft converted this very position when it published it.
+        let g = aircraft.geodetic().copied().unwrap_or_else(|| self.frame.to_geodetic(&s.position));
         let terrain = self.world.as_ref().map_or(0.0, |w| w.terrain().height_at(s.position.x, s.position.y));
         self.samples.push(Sample {
             time,
