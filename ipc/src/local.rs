@@ -8,7 +8,7 @@
 //! the runner of a one-process federation publishes and the step's messages are already
 //! in every subscriber's inbox.
 
-use std::collections::{HashMap, HashSet};
+use foldhash::{HashMap, HashSet};
 use std::sync::{Arc, Condvar, Mutex, MutexGuard};
 use std::time::{Duration, Instant};
 

@@ -19,7 +19,9 @@
 //! A subscriber that dies costs its publishers only that peer: the failed write is
 //! logged, the peer is dropped, and central's next `V_watch_` list confirms it left.
 
-use std::collections::{HashMap, VecDeque};
+use std::collections::VecDeque;
+
+use foldhash::{HashMap, HashMapExt};
 use std::io::{ErrorKind, Read, Write};
 use std::net::{Ipv4Addr, SocketAddr, TcpStream, ToSocketAddrs};
 use std::time::Duration;

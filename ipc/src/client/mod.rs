@@ -7,7 +7,10 @@ mod direct;
 mod io;
 mod queries;
 
-use std::collections::{HashMap, VecDeque};
+use std::collections::VecDeque;
+
+// foldhash, not SipHash: every publish and delivery looks a message name or id up here.
+use foldhash::{HashMap, HashMapExt};
 use std::net::{Shutdown, TcpStream, ToSocketAddrs};
 use std::time::{Duration, Instant};
 
