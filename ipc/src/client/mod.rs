@@ -539,10 +539,11 @@ impl Module {
         let Some(sub) = self.subs.get(&hid) else {
             return Err(IpcError::Unexpected(format!("delivery for unknown handler id {hid}")));
         };
-        let (msg, handler_name, asked) = (sub.msg.clone(), sub.handler_name.clone(), sub.asked_info);
-        if !asked {
+        let msg = sub.msg.clone();
+        if !sub.asked_info {
             // Like the C library: look the message up (with our handler name) on its first
             // delivery to this handler.
+            let handler_name = sub.handler_name.clone();
             self.msg_id_query(&msg, &handler_name)?;
             if let Some(s) = self.subs.get_mut(&hid) {
                 s.asked_info = true;
