@@ -25,7 +25,7 @@ use nalgebra::Point3;
 use crate::component::{LogLine, Outcome, SimTime};
 use crate::components::{AircraftComponent, SbedComponent};
 use crate::flight_plan::PlanWaypoint;
-use crate::messages::Message;
+use crate::messages::{Message, MessageKind};
 use crate::models::{GeoFrame, Geodetic, Mode, Phase, World};
 use crate::runner::{Observer, StepView};
 use crate::scenario::Scenario;
@@ -119,8 +119,9 @@ pub struct Recorder {
     state_names: Vec<String>,
     orbits: Vec<OrbitEntry>,
     plan: Vec<PlanWaypoint>,
-    published: BTreeMap<&'static str, u64>,
-    delivered: BTreeMap<&'static str, u64>,
+    /// Counts per kind, indexed as `MessageKind::ALL` (every message passes here: no map).
+    published: Vec<u64>,
+    delivered: Vec<u64>,
     trace: Option<Vec<TraceEntry>>,
     crash: Option<(f64, f64, f64)>,
     temporary: Vec<[f64; 3]>,
@@ -141,8 +142,8 @@ impl Recorder {
             state_names: Vec::new(),
             orbits: Vec::new(),
             plan: plan.waypoints().to_vec(),
-            published: BTreeMap::new(),
-            delivered: BTreeMap::new(),
+            published: vec![0; MessageKind::ALL.len()],
+            delivered: vec![0; MessageKind::ALL.len()],
             trace: trace.then(Vec::new),
             crash: None,
             temporary: Vec::new(),
@@ -170,13 +171,13 @@ impl Recorder {
     }
 
     /// Messages published per kind.
-    pub fn published(&self) -> &BTreeMap<&'static str, u64> {
-        &self.published
+    pub fn published(&self) -> BTreeMap<&'static str, u64> {
+        by_name(&self.published)
     }
 
     /// Messages delivered per kind (one per subscriber).
-    pub fn delivered(&self) -> &BTreeMap<&'static str, u64> {
-        &self.delivered
+    pub fn delivered(&self) -> BTreeMap<&'static str, u64> {
+        by_name(&self.delivered)
     }
 
     /// Every temporary waypoint the planner sent (m, ENU: east, north, altitude).
@@ -242,10 +243,23 @@ fn cross_track(a: &Point3<f64>, b: &Point3<f64>, p: &Point3<f64>) -> Option<f64>
     Some((d.y * r.x - d.x * r.y) / len)
 }
 
+/// One more message of `kind` in a table indexed as `MessageKind::ALL`.
+fn count(table: &mut [u64], kind: MessageKind) {
+    // The enum's variants are declared in the order of `ALL`, so its discriminant indexes it.
+    if let Some(n) = table.get_mut(kind as usize) {
+        *n += 1;
+    }
+}
+
+/// The kinds that were counted at least once, by name.
+fn by_name(table: &[u64]) -> BTreeMap<&'static str, u64> {
+    MessageKind::ALL.iter().zip(table).filter(|(_, n)| **n > 0).map(|(k, n)| (k.name(), *n)).collect()
+}
+
 impl Observer for Recorder {
     fn on_publish(&mut self, time: SimTime, sender: &str, msg: &Message) {
         let kind = msg.kind();
-        *self.published.entry(kind.name()).or_default() += 1;
+        count(&mut self.published, kind);
         if let Message::UpdateRoute(r) = msg {
             let home = self.frame.home().alt_m;
             for w in &r.waypoints {
@@ -269,7 +283,7 @@ impl Observer for Recorder {
     }
 
     fn on_deliver(&mut self, time: SimTime, receiver: &str, msg: &Message) {
-        *self.delivered.entry(msg.kind().name()).or_default() += 1;
+        count(&mut self.delivered, msg.kind());
         // Object updates reach every subscriber every step: their publication is traced,
         // their deliveries would only multiply the file.
         let interaction = msg.kind().class_kind() == crate::messages::ClassKind::Interaction;

@@ -147,10 +147,10 @@ impl Summary {
 
         let mut messages: BTreeMap<&'static str, (u64, u64)> = BTreeMap::new();
         for (k, n) in rec.published() {
-            messages.entry(k).or_default().0 = *n;
+            messages.entry(k).or_default().0 = n;
         }
         for (k, n) in rec.delivered() {
-            messages.entry(k).or_default().1 = *n;
+            messages.entry(k).or_default().1 = n;
         }
         Summary {
             outcome,
