@@ -426,6 +426,7 @@ fn deliver_all<'o>(
 ) -> Result<Tick, RunError> {
     for m in members.iter_mut() {
         m.ready = false;
+        m.wrapper.request_advance(now)?;
     }
     let mut last_progress = Instant::now();
     let mut idle_rounds: u32 = 0;

@@ -144,6 +144,14 @@ pub trait Wrapper {
     /// Publishes everything the component sent in the step that started at `now`.
     fn publish_all(&mut self, now: SimTime, msgs: &[Message]) -> Result<(), WrapperError>;
 
+    /// Asks the middleware to move on to `until`, without delivering anything yet (the
+    /// RTI's time advance request). The runner asks every member before it ticks any, so
+    /// in one process the first tick of each member finds its grant already there.
+    /// `tick` asks by itself if this was not called.
+    fn request_advance(&mut self, _until: SimTime) -> Result<(), WrapperError> {
+        Ok(())
+    }
+
     /// Lets the middleware deliver what is due at `until` to `deliver`, in order.
     fn tick(&mut self, until: SimTime, deliver: &mut dyn FnMut(Message)) -> Result<Tick, WrapperError>;
 

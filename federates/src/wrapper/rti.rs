@@ -356,18 +356,21 @@ impl Wrapper for RtiWrapper {
         j.amb.flush().map_err(|source| WrapperError::Rti { component: j.component.clone(), source })
     }
 
+    fn request_advance(&mut self, until: SimTime) -> Result<(), WrapperError> {
+        let j = self.joined()?;
+        match j.started {
+            true => j.request_advance(LogicalTime(until.micros())),
+            false => Ok(()),
+        }
+    }
+
     fn tick(&mut self, until: SimTime, deliver: &mut dyn FnMut(Message)) -> Result<Tick, WrapperError> {
         let j = self.joined()?;
         if !j.started {
             return j.wait_for_start(deliver);
         }
         let target = LogicalTime(until.micros());
-        if j.granted < target && j.requested != Some(target) {
-            j.amb
-                .time_advance_request(target)
-                .map_err(|source| WrapperError::Rti { component: j.component.clone(), source })?;
-            j.requested = Some(target);
-        }
+        j.request_advance(target)?;
         // The buffer is kept between ticks: a step's callbacks need no allocation.
         let mut callbacks = std::mem::take(&mut j.callbacks);
         j.amb
@@ -439,6 +442,15 @@ impl Joined {
         if let Message::MissionEvent(e) = msg {
             self.mission_over |= self.separate_processes && matches!(e.kind, K::Shutdown | K::Crashed);
         }
+    }
+
+    /// A time advance request to `target`, unless granted or asked already.
+    fn request_advance(&mut self, target: LogicalTime) -> Result<(), WrapperError> {
+        if self.granted < target && self.requested != Some(target) {
+            self.amb.time_advance_request(target).map_err(|e| self.rti_err(e))?;
+            self.requested = Some(target);
+        }
+        Ok(())
     }
 
     fn rti_err(&self, source: RtiError) -> WrapperError {
