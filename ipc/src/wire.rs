@@ -142,7 +142,7 @@ pub fn encode_parts(h: &Header, class_data: &[u8], msg_data: &[u8], out: &mut Ve
     out.reserve(HEADER_LEN + class_data.len() + msg_data.len());
     // Section lengths are bounded by DEFAULT_MAX_SECTION on receive and by our own
     // marshaller on send, so they always fit an i32.
-    for v in [
+    let words = [
         class_data.len() as i32,
         msg_data.len() as i32,
         h.parent_ref,
@@ -150,9 +150,14 @@ pub fn encode_parts(h: &Header, class_data: &[u8], msg_data: &[u8], out: &mut Ve
         h.class_id.to_word() as i32,
         h.dispatch_ref,
         h.msg_ref,
-    ] {
-        out.extend_from_slice(&v.to_be_bytes());
+    ];
+    // The header is built on the stack and appended at once: every routed message and
+    // every acknowledgement passes here, and seven 4-byte appends cost several times one.
+    let mut header = [0u8; HEADER_LEN];
+    for (slot, v) in header.chunks_exact_mut(4).zip(words) {
+        slot.copy_from_slice(&v.to_be_bytes());
     }
+    out.extend_from_slice(&header);
     out.extend_from_slice(class_data);
     out.extend_from_slice(msg_data);
 }
