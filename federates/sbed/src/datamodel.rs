@@ -25,6 +25,15 @@ impl VarRef {
     pub(crate) fn new(name: impl Into<Sym>) -> VarRef {
         VarRef { name: name.into(), slot: UNRESOLVED }
     }
+
+    /// One of the read-only [`SYSTEM_VARS`]: a resolved name by its slot (they hold the
+    /// first ones), an unresolved one by its text.
+    pub(crate) fn is_system(&self) -> bool {
+        match self.slot {
+            UNRESOLVED => SYSTEM_VARS.contains(&&*self.name),
+            slot => (slot as usize) < SYSTEM_VARS.len(),
+        }
+    }
 }
 
 /// The system variables, in the first slots of every chart.
@@ -40,12 +49,19 @@ pub(crate) struct Vars {
     slots: SlotMap,
     values: Vec<Option<Value>>,
     others: BTreeMap<String, Value>,
+    /// `_event`'s slot, looked up once: every event rewrites it.
+    event_slot: Option<usize>,
 }
 
 impl Vars {
     pub(crate) fn new(slots: SlotMap) -> Vars {
         let values = vec![None; slots.len()];
-        Vars { slots, values, others: BTreeMap::new() }
+        let event_slot = slots.get("_event").map(|&s| s as usize);
+        Vars { slots, values, others: BTreeMap::new(), event_slot }
+    }
+
+    fn event_value(&mut self) -> Option<&mut Option<Value>> {
+        self.event_slot.and_then(|i| self.values.get_mut(i))
     }
 
     fn slot_of(&self, name: &str) -> Option<usize> {
@@ -97,8 +113,8 @@ impl Vars {
     /// Takes the `_event` object out (an empty one if it is not an object), to refill it in
     /// place and hand back with [`Vars::put_event`]: its keys are kept between events.
     pub(crate) fn take_event(&mut self) -> BTreeMap<String, Value> {
-        let slot = match self.slot_of("_event") {
-            Some(i) => self.values.get_mut(i).and_then(Option::as_mut),
+        let slot = match self.event_slot {
+            Some(_) => self.event_value().and_then(Option::as_mut),
             None => self.others.get_mut("_event"),
         };
         match slot.map(std::mem::take) {
@@ -108,7 +124,10 @@ impl Vars {
     }
 
     pub(crate) fn put_event(&mut self, map: BTreeMap<String, Value>) {
-        self.insert("_event", Value::Object(map));
+        match self.event_value() {
+            Some(slot) => *slot = Some(Value::Object(map)),
+            None => self.insert("_event", Value::Object(map)),
+        }
     }
 
     /// The values, for a snapshot: the slots in order and the names outside them.

@@ -62,6 +62,39 @@ impl Value {
         Value::Object(pairs.into_iter().map(|(k, v)| (k.into(), v)).collect())
     }
 
+    /// Makes this value the object of `pairs` (as [`Value::object`] builds it), reusing its
+    /// map, keys and nodes when it already is an object with exactly these keys: a host that
+    /// refreshes the same fields every step then allocates nothing. Fastest with `pairs` in key
+    /// order (the map's own order): the keys are then checked in one walk, not looked up.
+    pub fn refill_object<const N: usize>(&mut self, pairs: [(&str, Value); N]) {
+        let Value::Object(map) = self else {
+            *self = Value::object(pairs);
+            return;
+        };
+        let in_order = map.len() == N
+            && pairs.windows(2).all(|w| w[0].0 < w[1].0)
+            && map.keys().zip(&pairs).all(|(k, (p, _))| k == p);
+        if in_order {
+            for (slot, (_, v)) in map.values_mut().zip(pairs) {
+                *slot = v;
+            }
+            return;
+        }
+        let keys = pairs.each_ref().map(|(k, _)| *k);
+        for (k, v) in pairs {
+            match map.get_mut(k) {
+                Some(slot) => *slot = v,
+                None => {
+                    map.insert(k.to_owned(), v);
+                }
+            }
+        }
+        if map.len() != N {
+            // Keys of an earlier object (or a key given twice, where the last value won).
+            map.retain(|k, _| keys.contains(&k.as_str()));
+        }
+    }
+
     /// The name of this value's type, for error messages.
     pub fn type_name(&self) -> &'static str {
         match self {
@@ -154,5 +187,36 @@ impl From<&str> for Value {
 impl From<String> for Value {
     fn from(s: String) -> Self {
         Value::String(s)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn refill_object_gives_the_object_of_its_pairs_whatever_was_there() {
+        let pairs = || [("b", Value::from(2.0)), ("a", Value::from("x")), ("c", Value::Null)];
+        let sorted = || [("a", Value::from("x")), ("b", Value::from(2.0)), ("c", Value::Null)];
+        let want = Value::object(pairs());
+        let before = [
+            Value::Undefined,
+            Value::from(3.0),
+            Value::object([("a", Value::from(1.0)), ("b", Value::from(1.0)), ("c", Value::from(1.0))]),
+            Value::object([("a", Value::from(1.0)), ("z", Value::from(1.0)), ("c", Value::from(1.0))]),
+            Value::object([("a", Value::from(1.0)), ("q", Value::from(1.0))]),
+            Value::object([("a", Value::from(1.0)), ("b", Value::from(1.0)), ("c", Value::from(1.0)), ("d", Value::Null)]),
+        ];
+        for old in before {
+            let mut v = old.clone();
+            v.refill_object(pairs());
+            assert_eq!(v, want, "refilled from {old:?}");
+            let mut v = old.clone();
+            v.refill_object(sorted());
+            assert_eq!(v, want, "refilled in key order from {old:?}");
+        }
+        let mut v = Value::object([("a", Value::from(1.0)), ("b", Value::from(1.0))]);
+        v.refill_object([("a", Value::from(5.0)), ("a", Value::from(6.0))]);
+        assert_eq!(v, Value::object([("a", Value::from(5.0)), ("a", Value::from(6.0))]));
     }
 }

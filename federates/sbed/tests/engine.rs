@@ -225,6 +225,71 @@ fn host_functions_and_variables_are_visible_to_the_chart() {
 }
 
 #[test]
+fn a_host_function_shadows_the_built_in_of_its_name() {
+    let body = r#"
+      <datamodel><data id="m" expr="0"/><data id="s" expr="0"/></datamodel>
+      <state id="S"><transition event="go" target="T">
+        <assign location="m" expr="max(1, 2)"/>
+        <assign location="s" expr="Math.sqrt(16)"/>
+      </transition></state>
+      <state id="T"/>"#;
+    let mut plain = chart(body);
+    plain.start(Time::ZERO);
+    plain.send_external(ev("go"), Time::ZERO);
+    assert_eq!((plain.get_var("m"), plain.get_var("s")), (Some(&Value::from(2.0)), Some(&Value::from(4.0))));
+
+    let mut shadowed = chart(body);
+    shadowed.register_function("max", Box::new(|_| Ok(Value::from(-1.0))));
+    shadowed.start(Time::ZERO);
+    shadowed.send_external(ev("go"), Time::ZERO);
+    // `max` is the host's; `Math.sqrt` is still the built-in.
+    assert_eq!(shadowed.get_var("m"), Some(&Value::from(-1.0)));
+    assert_eq!(shadowed.get_var("s"), Some(&Value::from(4.0)));
+}
+
+#[test]
+fn built_in_arity_errors_name_the_function() {
+    let body = r#"
+      <datamodel><data id="r" expr="''"/></datamodel>
+      <state id="S">
+        <transition event="go"><assign location="r" expr="pow(2)"/></transition>
+        <transition event="none"><assign location="r" expr="Math.min()"/></transition>
+        <transition event="error.execution"><assign location="r" expr="_event.data.message"/></transition>
+      </state>"#;
+    let mut sbed = chart(body);
+    sbed.start(Time::ZERO);
+    sbed.send_external(ev("go"), Time::ZERO);
+    let r = sbed.get_var("r").and_then(Value::as_str).unwrap_or_default().to_owned();
+    assert!(r.contains("pow() takes 2 arguments, got 1"), "{r}");
+    sbed.send_external(ev("none"), Time::ZERO);
+    let r = sbed.get_var("r").and_then(Value::as_str).unwrap_or_default().to_owned();
+    assert!(r.contains("unknown function `Math.min`"), "{r}");
+}
+
+#[test]
+fn data_sent_with_a_recycled_value_is_exactly_what_the_host_filled_in() {
+    let body = r#"
+      <datamodel><data id="a" expr="0"/><data id="keys" expr="''"/></datamodel>
+      <state id="S">
+        <transition event="pos"><assign location="a" expr="_event.data.altitude"/></transition>
+        <transition event="other"><assign location="keys" expr="_event.data"/></transition>
+      </state>"#;
+    let mut sbed = chart(body);
+    sbed.start(Time::ZERO);
+    sbed.send_external(Event::new("other", Value::object([("x", Value::from(1.0))])), Time::ZERO);
+    for altitude in [10.0, 20.0] {
+        sbed.send_external_with("pos", Time::ZERO, |d| {
+            d.refill_object([("altitude", Value::from(altitude)), ("east", Value::from(1.0))])
+        });
+        assert_eq!(sbed.get_var("a"), Some(&Value::from(altitude)));
+    }
+    // The recycled value held the first event's `{x: 1}`: none of it leaks into the new data.
+    sbed.send_external_with("other", Time::ZERO, |d| d.refill_object([("y", Value::from(2.0))]));
+    assert_eq!(sbed.get_var("keys"), Some(&Value::object([("y", Value::from(2.0))])));
+    assert_eq!(sbed.get_var("_event").map(|e| e.field("name")), Some(Value::from("other")));
+}
+
+#[test]
 fn done_events_and_top_level_final() {
     let body = r#"
       <state id="Work" initial="W1">

@@ -439,15 +439,16 @@ impl Component for SbedComponent {
         match msg {
             Message::Launch(_) => self.deliver("launch", Value::Undefined, now, out),
             Message::PositionUpdate(p) => {
+                // In key order: `refill_object` then checks the keys in one walk.
                 let fields = [
+                    ("altitude", p.altitude),
+                    ("east", p.east),
+                    ("groundSpeed", p.ground_speed),
+                    ("heading", p.heading),
                     ("latitude", p.latitude),
                     ("longitude", p.longitude),
-                    ("altitude", p.altitude),
-                    ("heading", p.heading),
-                    ("groundSpeed", p.ground_speed),
-                    ("track", p.track),
-                    ("east", p.east),
                     ("north", p.north),
+                    ("track", p.track),
                 ];
                 if !fields.iter().all(|(_, v)| v.is_finite()) {
                     self.note(now, "ignored position update with non-finite values".into());
@@ -467,8 +468,13 @@ impl Component for SbedComponent {
                         host.wind.2 += 1;
                     }
                 }
-                let data = Value::object(fields.iter().map(|(k, v)| (*k, Value::from(*v))));
-                self.deliver("positionUpdate", data, now, out);
+                // Sent every step: the data refills the last one's map rather than building one.
+                self.ensure_started(now, out);
+                let outputs =
+                    self.interp.send_external_with("positionUpdate", Time::from_micros(now.micros()), |data| {
+                        data.refill_object(fields.map(|(k, v)| (k, Value::from(v))))
+                    });
+                self.process(outputs, now, out);
                 self.watch_progress(now, out);
             }
             Message::AircraftState(s) => {

@@ -5,17 +5,16 @@
 //! ECMAScript datamodel run unchanged.
 
 use std::borrow::Cow;
-use std::collections::HashMap;
 
+use super::call::{Callee, Functions, MathFn};
 use super::{BinOp, Expr, UnOp};
 use crate::Value;
 use crate::datamodel::Vars;
-use crate::interp::SharedFn;
 
 /// Everything an expression can see.
 pub(crate) struct EvalContext<'a> {
     pub(crate) vars: &'a Vars,
-    pub(crate) functions: &'a HashMap<String, SharedFn>,
+    pub(crate) functions: &'a Functions,
     pub(crate) in_state: &'a dyn Fn(&str) -> bool,
 }
 
@@ -58,43 +57,44 @@ fn compare(op: BinOp, a: &Value, b: &Value) -> bool {
     }
 }
 
-fn number_fn(name: &str, args: &[Value]) -> Option<Result<Value, String>> {
-    let name = name.strip_prefix("Math.").unwrap_or(name);
-    let nums: Vec<f64> = args.iter().map(to_number).collect();
-    let unary = |f: fn(f64) -> f64| match nums.as_slice() {
-        [x] => Ok(Value::Number(f(*x))),
-        _ => Err(format!("{name}() takes 1 argument, got {}", nums.len())),
-    };
-    let binary = |f: fn(f64, f64) -> f64| match nums.as_slice() {
-        [x, y] => Ok(Value::Number(f(*x, *y))),
-        _ => Err(format!("{name}() takes 2 arguments, got {}", nums.len())),
-    };
-    Some(match name {
-        "sqrt" => unary(f64::sqrt),
-        "abs" => unary(f64::abs),
-        "sin" => unary(f64::sin),
-        "cos" => unary(f64::cos),
-        "tan" => unary(f64::tan),
-        "atan" => unary(f64::atan),
-        "floor" => unary(f64::floor),
-        "ceil" => unary(f64::ceil),
-        "round" => unary(f64::round),
-        "toRadians" => unary(f64::to_radians),
-        "toDegrees" => unary(f64::to_degrees),
-        "atan2" => binary(f64::atan2),
-        "pow" => binary(f64::powf),
-        "hypot" => binary(f64::hypot),
-        "min" if !nums.is_empty() => Ok(Value::Number(nums.iter().copied().fold(f64::INFINITY, f64::min))),
-        "max" if !nums.is_empty() => {
-            Ok(Value::Number(nums.iter().copied().fold(f64::NEG_INFINITY, f64::max)))
-        }
-        _ => return None,
-    })
-}
-
 /// Evaluates `expr`; the error text becomes the data of the `error.execution` event.
 pub(crate) fn eval(expr: &Expr, cx: &EvalContext<'_>) -> Result<Value, String> {
+    if let Some(n) = number(expr, cx) {
+        return Ok(Value::Number(n));
+    }
     eval_ref(expr, cx).map(Cow::into_owned)
+}
+
+/// The value of an expression that is arithmetic on numbers all the way down (number
+/// literals, variables and paths holding numbers, `+ - * / %`, unary minus and plus, the
+/// unshadowed math built-ins), computed as the general evaluation would, without its
+/// borrowed-or-owned values and error texts. None for anything else (a string, an undefined
+/// name, any other operator), which the general evaluation then does from the start.
+fn number(expr: &Expr, cx: &EvalContext<'_>) -> Option<f64> {
+    match expr {
+        Expr::Literal(v) => v.as_f64(),
+        Expr::Var(var) => cx.vars.get(var)?.as_f64(),
+        Expr::Field(..) => borrowed_path(expr, cx.vars)?.as_f64(),
+        Expr::Unary(UnOp::Neg, e) => number(e, cx).map(|x| -x),
+        Expr::Unary(UnOp::Plus, e) => number(e, cx),
+        Expr::Binary(op @ (BinOp::Add | BinOp::Sub | BinOp::Mul | BinOp::Div | BinOp::Rem), a, b) => {
+            let (a, b) = (number(a, cx)?, number(b, cx)?);
+            Some(match op {
+                BinOp::Add => a + b,
+                BinOp::Sub => a - b,
+                BinOp::Mul => a * b,
+                BinOp::Div => a / b,
+                _ => a % b,
+            })
+        }
+        Expr::Call(callee, args) => {
+            let f = cx.functions.unshadowed(callee)?;
+            math(f, &callee.name, args.iter().map(|a| number(a, cx).ok_or(String::new())))
+                .ok()?
+                .as_f64()
+        }
+        _ => None,
+    }
 }
 
 /// A field of a value that may be borrowed from the datamodel: borrowing in, borrowing out, so
@@ -106,6 +106,20 @@ fn field<'a>(base: Cow<'a, Value>, name: &str) -> Cow<'a, Value> {
         }
         Cow::Owned(Value::Object(mut map)) => Cow::Owned(map.remove(name).unwrap_or_default()),
         other => Cow::Owned(other.field(name)),
+    }
+}
+
+/// A plain path (`_event.data.altitude`) read in place: the value it names in the datamodel,
+/// or None when it is anything else on the way (a missing variable or key, a non-object),
+/// which the general evaluation then handles with its errors and `undefined`s.
+fn borrowed_path<'a>(expr: &'a Expr, vars: &'a Vars) -> Option<&'a Value> {
+    match expr {
+        Expr::Var(var) => vars.get(var),
+        Expr::Field(inner, name) => match borrowed_path(inner, vars)? {
+            Value::Object(map) => map.get(&**name),
+            _ => None,
+        },
+        _ => None,
     }
 }
 
@@ -124,6 +138,9 @@ pub(crate) fn eval_ref<'a>(expr: &'a Expr, cx: &EvalContext<'a>) -> Result<Cow<'
             None => return Err(format!("`{}` is not defined", var.name)),
         },
         Expr::Field(inner, name) => {
+            if let Some(v) = borrowed_path(expr, cx.vars) {
+                return Ok(Cow::Borrowed(v));
+            }
             let base = eval_ref(inner, cx)?;
             if matches!(*base, Value::Undefined | Value::Null) {
                 return Err(format!("cannot read field `{name}` of {}", base.type_name()));
@@ -193,26 +210,49 @@ fn eval_owned(expr: &Expr, cx: &EvalContext<'_>) -> Result<Value, String> {
                 BinOp::And | BinOp::Or => Value::Undefined,
             }
         }
-        Expr::Call(name, args) => {
-            if &**name == "In" {
-                return match &args[..] {
-                    [arg] => match &*eval_ref(arg, cx)? {
-                        Value::String(id) => Ok(Value::Bool((cx.in_state)(id))),
-                        _ => Err("In() takes one state id string".into()),
-                    },
-                    _ => Err("In() takes one state id string".into()),
-                };
-            }
-            let args: Vec<Value> = args.iter().map(|a| eval(a, cx)).collect::<Result<_, _>>()?;
-            if let Some(f) = cx.functions.get(&**name) {
-                return f(&args).map_err(|e| format!("{name}(): {e}"));
-            }
-            match number_fn(name, &args) {
-                Some(result) => result?,
-                None => return Err(format!("unknown function `{name}`")),
-            }
-        }
+        Expr::Call(callee, args) => return call(callee, args, cx),
     })
+}
+
+fn call(callee: &Callee, args: &[Expr], cx: &EvalContext<'_>) -> Result<Value, String> {
+    let name = &*callee.name;
+    if name == "In" {
+        return match args {
+            [arg] => match &*eval_ref(arg, cx)? {
+                Value::String(id) => Ok(Value::Bool((cx.in_state)(id))),
+                _ => Err("In() takes one state id string".into()),
+            },
+            _ => Err("In() takes one state id string".into()),
+        };
+    }
+    if let Some(f) = cx.functions.unshadowed(callee) {
+        return math(f, name, args.iter().map(|a| eval_ref(a, cx).map(|v| to_number(&v))));
+    }
+    let values: Vec<Value> = args.iter().map(|a| eval(a, cx)).collect::<Result<_, _>>()?;
+    if let Some(f) = cx.functions.get(name) {
+        return f(&values).map_err(|e| format!("{name}(): {e}"));
+    }
+    match callee.math {
+        Some(f) => math(f, name, values.iter().map(|v| Ok(to_number(v)))),
+        None => Err(format!("unknown function `{name}`")),
+    }
+}
+
+/// A built-in over its arguments as numbers, taken one by one (an error in any is the call's
+/// error): no argument list is built.
+fn math(f: MathFn, name: &str, numbers: impl Iterator<Item = Result<f64, String>>) -> Result<Value, String> {
+    let mut first = [f64::NAN; 2];
+    let mut fold = f.fold_start();
+    let mut count = 0;
+    for x in numbers {
+        let x = x?;
+        if let Some(slot) = first.get_mut(count) {
+            *slot = x;
+        }
+        fold = f.fold(fold, x);
+        count += 1;
+    }
+    f.apply(name, count, first, fold)
 }
 
 /// Evaluates a guard to its truthiness.
@@ -235,7 +275,7 @@ mod tests {
                 ("data", Value::object([("altitude", Value::from(120.0))])),
             ]),
         );
-        let functions = HashMap::new();
+        let functions = Functions::default();
         let in_state = |s: &str| s == "s1";
         let cx = EvalContext { vars: &vars, functions: &functions, in_state: &in_state };
         eval(&parse_expr(text).unwrap(), &cx)

@@ -6,9 +6,11 @@
 use crate::datamodel::VarRef;
 use crate::model::Sym;
 
+mod call;
 mod eval;
 mod parse;
 
+pub(crate) use call::{Callee, Functions};
 pub(crate) use eval::{EvalContext, eval, eval_bool};
 pub(crate) use parse::{parse_expr, parse_location};
 
@@ -22,8 +24,8 @@ pub(crate) enum Expr {
     Array(Vec<Expr>),
     Unary(UnOp, Box<Expr>),
     Binary(BinOp, Box<Expr>, Box<Expr>),
-    /// A call of a built-in or host-registered function; `name` may be dotted (`plan.kindOf`).
-    Call(Sym, Box<[Expr]>),
+    /// A call of a built-in or host-registered function; the name may be dotted (`plan.kindOf`).
+    Call(Callee, Box<[Expr]>),
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -74,8 +76,8 @@ impl std::fmt::Display for Location {
 /// loader can check the state exists.
 pub(crate) fn in_literals<'a>(expr: &'a Expr, visit: &mut dyn FnMut(&'a str)) {
     match expr {
-        Expr::Call(name, args) => {
-            if &**name == "In"
+        Expr::Call(callee, args) => {
+            if &*callee.name == "In"
                 && let [Expr::Literal(crate::Value::String(s))] = &args[..]
             {
                 visit(s);
@@ -112,8 +114,8 @@ pub(crate) fn vars_mut(expr: &mut Expr, visit: &mut dyn FnMut(&mut VarRef)) {
 /// Calls `visit` on every field and function name, so the loader can share their text.
 pub(crate) fn syms_mut(expr: &mut Expr, visit: &mut dyn FnMut(&mut Sym)) {
     match expr {
-        Expr::Call(name, items) => {
-            visit(name);
+        Expr::Call(callee, items) => {
+            visit(&mut callee.name);
             items.iter_mut().for_each(|i| syms_mut(i, visit));
         }
         Expr::Array(items) => items.iter_mut().for_each(|i| syms_mut(i, visit)),

@@ -1,6 +1,6 @@
 //! Lexer and precedence-climbing parser for the expression language.
 
-use super::{BinOp, Expr, Location, UnOp};
+use super::{BinOp, Callee, Expr, Location, UnOp};
 use crate::Value;
 use crate::datamodel::VarRef;
 
@@ -233,7 +233,7 @@ impl Parser {
                     self.at += 1;
                     let (args, ah) = self.args()?;
                     h = self.grow(h.max(ah) + 1, at)?;
-                    e = Expr::Call(format!("{prefix}.{name}").into(), args.into());
+                    e = Expr::Call(Callee::new(format!("{prefix}.{name}").into()), args.into());
                 } else {
                     h = self.grow(h + 1, at)?;
                     e = Expr::Field(Box::new(e), name.into());
@@ -289,7 +289,7 @@ impl Parser {
                 "undefined" => (Expr::Literal(Value::Undefined), 1),
                 _ if self.eat("(") => {
                     let (args, h) = self.args()?;
-                    (Expr::Call(name.into(), args.into()), self.grow(h + 1, at)?)
+                    (Expr::Call(Callee::new(name.into()), args.into()), self.grow(h + 1, at)?)
                 }
                 _ => (Expr::Var(VarRef::new(name)), 1),
             }),
@@ -364,9 +364,9 @@ mod tests {
         let e = parse_expr("1 + 2 * 3 == 7 && In('s1')").unwrap();
         let Expr::Binary(BinOp::And, lhs, rhs) = e else { panic!("top is &&") };
         assert!(matches!(*lhs, Expr::Binary(BinOp::Eq, _, _)));
-        assert_eq!(*rhs, Expr::Call("In".into(), vec![Expr::Literal(Value::from("s1"))].into()));
+        assert_eq!(*rhs, Expr::Call(Callee::new("In".into()), vec![Expr::Literal(Value::from("s1"))].into()));
         let call = parse_expr("plan.kindOf(plan.currentId())").unwrap();
-        assert!(matches!(call, Expr::Call(ref n, ref a) if &**n == "plan.kindOf" && a.len() == 1));
+        assert!(matches!(call, Expr::Call(ref c, ref a) if &*c.name == "plan.kindOf" && c.math.is_none() && a.len() == 1));
     }
 
     #[test]

@@ -1,7 +1,7 @@
 //! The SCXML 1.0 step algorithm (spec Appendix D, informal semantics), written over the chart's
 //! index arena: state indices are document order, so ordered sets are `BTreeSet<usize>`.
 
-use std::collections::{BTreeMap, BTreeSet, HashMap};
+use std::collections::{BTreeSet, HashMap};
 
 use super::{Interpreter, MAX_MICROSTEPS, QueuedEvent, SCXML_PROCESSOR};
 use crate::Value;
@@ -9,24 +9,25 @@ use crate::expr::{EvalContext, eval, eval_bool};
 use crate::log::TransitionRecord;
 use crate::model::{Chart, DataInit, Payload, StateKind};
 
-fn set_field(map: &mut BTreeMap<String, Value>, key: &str, value: Value) {
-    match map.get_mut(key) {
-        Some(slot) => *slot = value,
-        None => {
-            map.insert(key.to_owned(), value);
-        }
-    }
-}
+/// The fields of `_event`, in key order (the order of its map).
+const EVENT_FIELDS: [&str; 7] = ["data", "invokeid", "name", "origin", "origintype", "sendid", "type"];
 
 /// Sets a field to a constant string (or undefined), allocating only when it changes.
-fn set_str(map: &mut BTreeMap<String, Value>, key: &str, value: Option<&str>) {
-    let same = match (map.get(key), value) {
-        (Some(Value::String(old)), Some(new)) => old == new,
-        (Some(Value::Undefined), None) => true,
+fn set_str(slot: &mut Value, value: Option<&str>) {
+    let same = match (&*slot, value) {
+        (Value::String(old), Some(new)) => old == new,
+        (Value::Undefined, None) => true,
         _ => false,
     };
     if !same {
-        set_field(map, key, value.map_or(Value::Undefined, Value::from));
+        *slot = value.map_or(Value::Undefined, Value::from);
+    }
+}
+
+/// Sets a field to an optional string, leaving an unchanged `undefined` alone.
+fn set_opt(slot: &mut Value, value: Option<String>) {
+    if !(value.is_none() && matches!(slot, Value::Undefined)) {
+        *slot = value.map_or(Value::Undefined, Value::String);
     }
 }
 
@@ -121,18 +122,12 @@ impl Interpreter {
         eval(e, &EvalContext { vars: &self.vars, functions: &self.functions, in_state: &in_state })
     }
 
-    pub(super) fn guard_holds(&mut self, t: usize) -> bool {
-        let chart = self.chart.clone();
-        let Some(cond) = chart.transitions.get(t).and_then(|t| t.cond.as_ref()) else { return true };
+    /// Whether transition `t`'s guard holds (true without one); the error names the guard.
+    pub(super) fn guard_holds(&self, t: usize) -> Result<bool, String> {
+        let Some(cond) = self.chart.transitions.get(t).and_then(|t| t.cond.as_ref()) else { return Ok(true) };
         let in_state = |id: &str| self.chart.ids.get(id).is_some_and(|s| self.config.contains(s));
         let cx = EvalContext { vars: &self.vars, functions: &self.functions, in_state: &in_state };
-        match eval_bool(&cond.expr, &cx) {
-            Ok(b) => b,
-            Err(message) => {
-                self.raise_error(format!("guard `{}`: {message}", cond.text));
-                false
-            }
-        }
+        eval_bool(&cond.expr, &cx).map_err(|message| format!("guard `{}`: {message}", cond.text))
     }
 
     pub(super) fn enter_initial(&mut self) {
@@ -159,8 +154,8 @@ impl Interpreter {
                 self.current_event = None;
             } else {
                 let Some(event) = self.internal.pop_front() else { return };
-                let name = self.set_event(event);
-                enabled = self.select_transitions(Some(&name));
+                self.set_event(event);
+                enabled = self.select_for_current_event();
             }
             if !enabled.is_empty() {
                 self.microstep(&enabled);
@@ -171,34 +166,57 @@ impl Interpreter {
     pub(super) fn process_event(&mut self, event: QueuedEvent) {
         // `<finalize>` sees the event as `_event`; autoforwarded copies go out after it ran.
         let copy = (!self.invocations.is_empty()).then(|| event.clone());
-        let name = self.set_event(event);
+        self.set_event(event);
         if let Some(copy) = copy {
             self.finalize_and_forward(&copy);
         }
-        let enabled = self.select_transitions(Some(&name));
+        let enabled = self.select_for_current_event();
         if !enabled.is_empty() {
             self.microstep(&enabled);
         }
     }
 
-    /// Makes `event` the current `_event`, returning its name. The `_event` object is updated
-    /// in place (its keys and unchanged strings are kept) and the data moved in, not copied:
-    /// this runs for every event.
-    fn set_event(&mut self, event: QueuedEvent) -> String {
+    /// The transitions the event just made current enables. Its name is lent out of
+    /// `current_event` meanwhile, so matching copies nothing.
+    fn select_for_current_event(&mut self) -> Vec<usize> {
+        let name = self.current_event.take().unwrap_or_default();
+        let enabled = self.select_transitions(Some(&name));
+        self.current_event = Some(name);
+        enabled
+    }
+
+    /// Makes `event` the current `_event`. The `_event` object is updated in place (its keys
+    /// and unchanged strings are kept) and the data moved in, not copied: this runs for every
+    /// event. The data it replaces is kept for [`Interpreter::send_external_with`] to refill.
+    fn set_event(&mut self, event: QueuedEvent) {
         let QueuedEvent { name, data, kind, sendid, origin, invokeid } = event;
-        self.current_event = Some(name.clone());
         let origintype = origin.as_ref().map(|_| SCXML_PROCESSOR);
-        let opt = |s: Option<String>| s.map_or(Value::Undefined, Value::String);
         let mut map = self.vars.take_event();
-        set_field(&mut map, "name", Value::String(name.clone()));
-        set_str(&mut map, "type", Some(kind));
-        set_field(&mut map, "sendid", opt(sendid));
-        set_field(&mut map, "origin", opt(origin));
-        set_str(&mut map, "origintype", origintype);
-        set_field(&mut map, "invokeid", opt(invokeid));
-        set_field(&mut map, "data", data);
+        if !map.keys().map(String::as_str).eq(EVENT_FIELDS) {
+            // The first event (or a restored `_event` of another shape): the keys, once.
+            map = EVENT_FIELDS.iter().map(|k| (k.to_string(), Value::Undefined)).collect();
+        }
+        // Written in place, in the map's (key) order: no lookups, no allocation when unchanged.
+        let mut slots = map.values_mut();
+        if let (Some(d), Some(i), Some(n), Some(o), Some(ot), Some(s), Some(t)) = (
+            slots.next(),
+            slots.next(),
+            slots.next(),
+            slots.next(),
+            slots.next(),
+            slots.next(),
+            slots.next(),
+        ) {
+            self.spare_data = std::mem::replace(d, data);
+            set_opt(i, invokeid);
+            set_str(n, Some(&name));
+            set_opt(o, origin);
+            set_str(ot, origintype);
+            set_opt(s, sendid);
+            set_str(t, Some(kind));
+        }
         self.vars.put_event(map);
-        name
+        self.current_event = Some(name);
     }
 
     fn microstep(&mut self, enabled: &[usize]) {

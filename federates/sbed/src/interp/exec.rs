@@ -3,7 +3,6 @@
 
 use super::{Dest, Interpreter, Output, PendingSend, QueuedEvent, SCXML_PROCESSOR};
 use crate::Value;
-use crate::datamodel::SYSTEM_VARS;
 use crate::expr::{Expr, Location};
 use crate::model::{Attr, Block, Delay, ExecKind, Foreach, Payload, SendSpec};
 use crate::time::{Time, parse_delay};
@@ -17,8 +16,8 @@ impl Interpreter {
     }
 
     fn exec_block(&mut self, block: &Block) -> Result<(), String> {
+        let origin = self.chart.clone();
         for item in block {
-            let origin = self.chart.clone();
             let at = |m: String| format!("{}:{}:{}: {m}", origin.origin, item.pos.line, item.pos.col);
             let result = match &item.kind {
                 ExecKind::Raise(name) => {
@@ -86,7 +85,7 @@ impl Interpreter {
     }
 
     fn declare(&mut self, var: &Location, value: Value) -> Result<(), String> {
-        if SYSTEM_VARS.contains(&&*var.var.name) {
+        if var.var.is_system() {
             return Err(format!("`{}` is a read-only system variable", var.var.name));
         }
         self.vars.insert(&var.var.name, value);
@@ -103,7 +102,7 @@ impl Interpreter {
     /// Writes `value` at `location`; the variable must be declared (spec: assigning to an
     /// undeclared location is an error) and system variables are read-only.
     pub(super) fn assign(&mut self, location: &Location, value: Value) -> Result<(), String> {
-        if SYSTEM_VARS.contains(&&*location.var.name) {
+        if location.var.is_system() {
             return Err(format!("`{}` is a read-only system variable", location.var.name));
         }
         let Some(mut slot) = self.vars.get_mut(&location.var) else {

@@ -17,6 +17,7 @@ use std::sync::Arc;
 
 use crate::Value;
 use crate::datamodel::Vars;
+use crate::expr::Functions;
 use crate::log::TransitionRecord;
 use crate::model::{Chart, StateKind};
 use crate::time::Time;
@@ -110,7 +111,7 @@ pub struct Interpreter {
     config: BTreeSet<usize>,
     history: HashMap<usize, Vec<usize>>,
     vars: Vars,
-    functions: Rc<HashMap<String, SharedFn>>,
+    functions: Rc<Functions>,
     internal: VecDeque<QueuedEvent>,
     external: VecDeque<QueuedEvent>,
     timers: BTreeMap<(Time, u64), PendingSend>,
@@ -141,6 +142,10 @@ pub struct Interpreter {
     to_parent: Vec<QueuedEvent>,
     /// The `<donedata>` of the top-level final state reached: `done.invoke`'s data.
     done_data: Value,
+    /// The data of the event before the current one: storage for
+    /// [`Interpreter::send_external_with`] to refill, so a host sending the same shape of data
+    /// every step allocates nothing. Never seen by the chart, not part of a snapshot.
+    spare_data: Value,
 }
 
 impl std::fmt::Debug for Interpreter {
@@ -170,7 +175,7 @@ impl Interpreter {
             config: BTreeSet::new(),
             history: HashMap::new(),
             vars,
-            functions: Rc::new(HashMap::new()),
+            functions: Rc::new(Functions::default()),
             internal: VecDeque::new(),
             external: VecDeque::new(),
             timers: BTreeMap::new(),
@@ -193,6 +198,7 @@ impl Interpreter {
             parent_session: None,
             to_parent: Vec::new(),
             done_data: Value::Undefined,
+            spare_data: Value::Undefined,
         };
         interp.init_system_vars();
         interp
@@ -252,6 +258,16 @@ impl Interpreter {
     /// `start` wait in the queue.
     pub fn send_external(&mut self, event: Event, now: Time) -> Vec<Output> {
         self.receive(QueuedEvent::new(event.name, event.data, "external"), now)
+    }
+
+    /// [`Interpreter::send_external`] with the data written by `fill` into a value recycled
+    /// from an earlier event (whatever data that event carried: `fill` must set all of it, e.g.
+    /// with [`Value::refill_object`]). For a host that sends the same kind of event every step,
+    /// the data's maps and keys are then reused rather than built and freed each time.
+    pub fn send_external_with(&mut self, name: &str, now: Time, fill: impl FnOnce(&mut Value)) -> Vec<Output> {
+        let mut data = std::mem::take(&mut self.spare_data);
+        fill(&mut data);
+        self.receive(QueuedEvent::new(name.to_owned(), data, "external"), now)
     }
 
     /// An external event from the host, the parent or a child.

@@ -21,14 +21,12 @@ impl Interpreter {
     /// The optimal enabled transition set for `event` (None: eventless transitions). Walks the
     /// configuration and the parent links in place: this runs at least twice per event.
     pub(super) fn select_transitions(&mut self, event: Option<&str>) -> Vec<usize> {
-        let chart = self.chart.clone();
+        let chart = &self.chart;
         let mut enabled: Vec<usize> = Vec::new();
-        let mut cursor = 0;
-        while let Some(&s) = self.config.range(cursor..).next() {
-            cursor = s + 1;
-            if !self.is_atomic(s) {
-                continue;
-            }
+        // A guard that fails to evaluate is false; its error is raised once all are chosen
+        // (guards cannot see the queues it goes to), so the configuration is walked in place.
+        let mut errors = Vec::new();
+        for &s in self.config.iter().filter(|&&s| self.is_atomic(s)) {
             let mut state = Some(s);
             'search: while let Some(at) = state {
                 let Some(node) = chart.state(at) else { break };
@@ -39,14 +37,24 @@ impl Interpreter {
                         None => tx.events.is_empty(),
                         Some(name) => tx.events.iter().any(|d| descriptor_matches(d, name)),
                     };
-                    if event_ok && self.guard_holds(t) {
-                        if !enabled.contains(&t) {
-                            enabled.push(t);
+                    if !event_ok {
+                        continue;
+                    }
+                    match self.guard_holds(t) {
+                        Ok(true) => {
+                            if !enabled.contains(&t) {
+                                enabled.push(t);
+                            }
+                            break 'search;
                         }
-                        break 'search;
+                        Ok(false) => {}
+                        Err(message) => errors.push(message),
                     }
                 }
             }
+        }
+        for message in errors {
+            self.raise_error(message);
         }
         if enabled.len() < 2 {
             return enabled;
