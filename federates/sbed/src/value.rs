@@ -71,16 +71,22 @@ impl Value {
             *self = Value::object(pairs);
             return;
         };
-        let in_order = map.len() == N
-            && pairs.windows(2).all(|w| w[0].0 < w[1].0)
-            && map.keys().zip(&pairs).all(|(k, (p, _))| k == p);
-        if in_order {
-            for (slot, (_, v)) in map.values_mut().zip(pairs) {
-                *slot = v;
+        let keys = pairs.each_ref().map(|(k, _)| *k);
+        let mut pairs = pairs.into_iter();
+        if map.len() == N {
+            // While the map's keys (in order) are the pairs' keys, the values go in on the walk.
+            for (key, slot) in map.iter_mut() {
+                if pairs.as_slice().first().is_none_or(|(k, _)| key != k) {
+                    break;
+                }
+                if let Some((_, v)) = pairs.next() {
+                    *slot = v;
+                }
             }
+        }
+        if pairs.len() == 0 {
             return;
         }
-        let keys = pairs.each_ref().map(|(k, _)| *k);
         for (k, v) in pairs {
             match map.get_mut(k) {
                 Some(slot) => *slot = v,
@@ -89,10 +95,8 @@ impl Value {
                 }
             }
         }
-        if map.len() != N {
-            // Keys of an earlier object (or a key given twice, where the last value won).
-            map.retain(|k, _| keys.contains(&k.as_str()));
-        }
+        // Keys of an earlier object go (a key given twice keeps its last value).
+        map.retain(|k, _| keys.contains(&k.as_str()));
     }
 
     /// The name of this value's type, for error messages.

@@ -97,34 +97,52 @@ impl MathFn {
     /// Applies the function to `count` arguments: `first` holds the first two (as numbers),
     /// `fold` the running min or max of all of them. `name` is the call's name, for errors.
     pub(crate) fn apply(self, name: &str, count: usize, first: [f64; 2], fold: f64) -> Result<Value, String> {
-        let short = name.strip_prefix("Math.").unwrap_or(name);
-        let unary = |f: fn(f64) -> f64| match count {
-            1 => Ok(Value::Number(f(first[0]))),
-            _ => Err(format!("{short}() takes 1 argument, got {count}")),
-        };
-        let binary = |f: fn(f64, f64) -> f64| match count {
-            2 => Ok(Value::Number(f(first[0], first[1]))),
-            _ => Err(format!("{short}() takes 2 arguments, got {count}")),
-        };
-        match self {
-            MathFn::Sqrt => unary(f64::sqrt),
-            MathFn::Abs => unary(f64::abs),
-            MathFn::Sin => unary(f64::sin),
-            MathFn::Cos => unary(f64::cos),
-            MathFn::Tan => unary(f64::tan),
-            MathFn::Atan => unary(f64::atan),
-            MathFn::Floor => unary(f64::floor),
-            MathFn::Ceil => unary(f64::ceil),
-            MathFn::Round => unary(f64::round),
-            MathFn::ToRadians => unary(f64::to_radians),
-            MathFn::ToDegrees => unary(f64::to_degrees),
-            MathFn::Atan2 => binary(f64::atan2),
-            MathFn::Pow => binary(f64::powf),
-            MathFn::Hypot => binary(f64::hypot),
-            // ECMAScript's Math.min() is +Infinity; this language has always refused it.
-            MathFn::Min | MathFn::Max if count == 0 => Err(format!("unknown function `{name}`")),
-            MathFn::Min | MathFn::Max => Ok(Value::Number(fold)),
+        if let Some(n) = self.number(count, first, fold) {
+            return Ok(Value::Number(n));
         }
+        let short = name.strip_prefix("Math.").unwrap_or(name);
+        Err(match self.arity() {
+            Some(1) => format!("{short}() takes 1 argument, got {count}"),
+            Some(n) => format!("{short}() takes {n} arguments, got {count}"),
+            // ECMAScript's Math.min() is +Infinity; this language has always refused it.
+            None => format!("unknown function `{name}`"),
+        })
+    }
+
+    /// The number of arguments the function takes; None for min and max (one or more).
+    fn arity(self) -> Option<usize> {
+        match self {
+            MathFn::Atan2 | MathFn::Pow | MathFn::Hypot => Some(2),
+            MathFn::Min | MathFn::Max => None,
+            _ => Some(1),
+        }
+    }
+
+    /// [`MathFn::apply`]'s result when the arguments fit; None when their count is wrong.
+    pub(crate) fn number(self, count: usize, first: [f64; 2], fold: f64) -> Option<f64> {
+        let [x, y] = first;
+        match self.arity() {
+            Some(n) if n != count => return None,
+            None if count == 0 => return None,
+            _ => {}
+        }
+        Some(match self {
+            MathFn::Sqrt => x.sqrt(),
+            MathFn::Abs => x.abs(),
+            MathFn::Sin => x.sin(),
+            MathFn::Cos => x.cos(),
+            MathFn::Tan => x.tan(),
+            MathFn::Atan => x.atan(),
+            MathFn::Floor => x.floor(),
+            MathFn::Ceil => x.ceil(),
+            MathFn::Round => x.round(),
+            MathFn::ToRadians => x.to_radians(),
+            MathFn::ToDegrees => x.to_degrees(),
+            MathFn::Atan2 => x.atan2(y),
+            MathFn::Pow => x.powf(y),
+            MathFn::Hypot => x.hypot(y),
+            MathFn::Min | MathFn::Max => fold,
+        })
     }
 
     /// The start of the fold over the arguments: min and max fold from the infinities.

@@ -89,9 +89,16 @@ fn number(expr: &Expr, cx: &EvalContext<'_>) -> Option<f64> {
         }
         Expr::Call(callee, args) => {
             let f = cx.functions.unshadowed(callee)?;
-            math(f, &callee.name, args.iter().map(|a| number(a, cx).ok_or(String::new())))
-                .ok()?
-                .as_f64()
+            let mut first = [f64::NAN; 2];
+            let mut fold = f.fold_start();
+            for (i, arg) in args.iter().enumerate() {
+                let x = number(arg, cx)?;
+                if let Some(slot) = first.get_mut(i) {
+                    *slot = x;
+                }
+                fold = f.fold(fold, x);
+            }
+            f.number(args.len(), first, fold)
         }
         _ => None,
     }
@@ -116,12 +123,25 @@ fn borrowed_path<'a>(expr: &'a Expr, vars: &'a Vars) -> Option<&'a Value> {
     match expr {
         Expr::Var(var) => vars.get(var),
         Expr::Field(inner, name) => match borrowed_path(inner, vars)? {
-            Value::Object(map) => map.get(&**name),
+            Value::Object(map) => small_map_get(map, name),
             _ => None,
         },
         _ => None,
     }
 }
+
+/// A key's value in a map of a few keys (an event's data, `_event` itself): a walk comparing
+/// for equality, which mostly stops at the length, is cheaper there than the ordered search of
+/// `get`, whose every step compares the text.
+fn small_map_get<'a>(map: &'a std::collections::BTreeMap<String, Value>, name: &str) -> Option<&'a Value> {
+    if map.len() > SMALL_MAP {
+        return map.get(name);
+    }
+    map.iter().find_map(|(k, v)| (k == name).then_some(v))
+}
+
+/// Up to this many keys a map is searched by [`small_map_get`]'s walk.
+const SMALL_MAP: usize = 16;
 
 /// The slot a numeric index names in an array of `len` items (a whole number in range).
 fn array_slot(len: usize, n: f64) -> Option<usize> {

@@ -231,8 +231,11 @@ impl Interpreter {
                 }
             }
             let none = BTreeSet::new();
-            for &t in enabled {
-                self.record(&chart, t, &before, &none, &none);
+            let mut before = Some(before);
+            for (i, &t) in enabled.iter().enumerate() {
+                // The last record takes the list; earlier ones (parallel regions) copy it.
+                let from = if i + 1 == enabled.len() { before.take() } else { before.clone() };
+                self.record(&chart, t, from.unwrap_or_default(), &none, &none);
             }
             return;
         }
@@ -246,7 +249,7 @@ impl Interpreter {
         }
         let entries: Vec<BTreeSet<usize>> = enabled.iter().map(|&t| self.entry_set(&[t]).states).collect();
         for ((&t, exited), entered) in enabled.iter().zip(exits).zip(entries) {
-            self.record(&chart, t, &before, &exited, &entered);
+            self.record(&chart, t, before.clone(), &exited, &entered);
         }
         self.enter_states(enabled);
     }
@@ -255,7 +258,7 @@ impl Interpreter {
         self.config
             .iter()
             .filter(|&&s| self.is_atomic(s))
-            .filter_map(|&s| self.chart.state(s).map(|n| n.id.to_string()))
+            .filter_map(|&s| self.chart.state(s).map(|n| String::from(&*n.id)))
             .collect()
     }
 
@@ -263,19 +266,19 @@ impl Interpreter {
         &mut self,
         chart: &Chart,
         t: usize,
-        before: &[String],
+        from: Vec<String>,
         exited: &BTreeSet<usize>,
         entered: &BTreeSet<usize>,
     ) {
         let Some(tx) = chart.transitions.get(t) else { return };
-        let name = |s: &usize| chart.state(*s).map(|n| n.id.to_string()).unwrap_or_default();
+        let name = |s: &usize| chart.state(*s).map(|n| String::from(&*n.id)).unwrap_or_default();
         self.log.push(TransitionRecord {
             time: self.now,
             event: if tx.is_default && tx.source == 0 { None } else { self.current_event.clone() },
             source: name(&tx.source),
-            from: before.to_vec(),
+            from,
             targets: tx.targets.iter().map(name).collect(),
-            guard: tx.cond.as_ref().map(|c| c.text.to_string()),
+            guard: tx.cond.as_ref().map(|c| String::from(&*c.text)),
             guard_value: tx.cond.as_ref().map(|_| true),
             exited: exited.iter().rev().map(name).collect(),
             entered: entered.iter().map(name).collect(),

@@ -388,12 +388,12 @@ impl Interpreter {
     /// Sets (or declares) a datamodel variable, e.g. a parameter such as `OperationalAltitude`.
     /// Set before `start`, the value overrides the `<data>` initial value of the same name, so a
     /// scenario can configure a chart without editing it.
-    pub fn set_var(&mut self, name: impl Into<String>, value: Value) {
-        let name = name.into();
+    pub fn set_var(&mut self, name: impl AsRef<str>, value: Value) {
+        let name = name.as_ref();
         if !self.started {
-            self.preset.insert(name.clone());
+            self.preset.insert(name.to_owned());
         }
-        self.vars.insert(&name, value);
+        self.vars.insert(name, value);
     }
 
     /// Every transition taken so far.
