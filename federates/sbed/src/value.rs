@@ -209,7 +209,12 @@ mod tests {
             Value::object([("a", Value::from(1.0)), ("b", Value::from(1.0)), ("c", Value::from(1.0))]),
             Value::object([("a", Value::from(1.0)), ("z", Value::from(1.0)), ("c", Value::from(1.0))]),
             Value::object([("a", Value::from(1.0)), ("q", Value::from(1.0))]),
-            Value::object([("a", Value::from(1.0)), ("b", Value::from(1.0)), ("c", Value::from(1.0)), ("d", Value::Null)]),
+            Value::object([
+                ("a", Value::from(1.0)),
+                ("b", Value::from(1.0)),
+                ("c", Value::from(1.0)),
+                ("d", Value::Null),
+            ]),
         ];
         for old in before {
             let mut v = old.clone();

@@ -470,10 +470,11 @@ impl Component for SbedComponent {
                 }
                 // Sent every step: the data refills the last one's map rather than building one.
                 self.ensure_started(now, out);
-                let outputs =
-                    self.interp.send_external_with("positionUpdate", Time::from_micros(now.micros()), |data| {
-                        data.refill_object(fields.map(|(k, v)| (k, Value::from(v))))
-                    });
+                let outputs = self.interp.send_external_with(
+                    "positionUpdate",
+                    Time::from_micros(now.micros()),
+                    |data| data.refill_object(fields.map(|(k, v)| (k, Value::from(v)))),
+                );
                 self.process(outputs, now, out);
                 self.watch_progress(now, out);
             }

@@ -366,7 +366,9 @@ mod tests {
         assert!(matches!(*lhs, Expr::Binary(BinOp::Eq, _, _)));
         assert_eq!(*rhs, Expr::Call(Callee::new("In".into()), vec![Expr::Literal(Value::from("s1"))].into()));
         let call = parse_expr("plan.kindOf(plan.currentId())").unwrap();
-        assert!(matches!(call, Expr::Call(ref c, ref a) if &*c.name == "plan.kindOf" && c.math.is_none() && a.len() == 1));
+        assert!(
+            matches!(call, Expr::Call(ref c, ref a) if &*c.name == "plan.kindOf" && c.math.is_none() && a.len() == 1)
+        );
     }
 
     #[test]

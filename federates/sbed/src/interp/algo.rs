@@ -198,15 +198,9 @@ impl Interpreter {
         }
         // Written in place, in the map's (key) order: no lookups, no allocation when unchanged.
         let mut slots = map.values_mut();
-        if let (Some(d), Some(i), Some(n), Some(o), Some(ot), Some(s), Some(t)) = (
-            slots.next(),
-            slots.next(),
-            slots.next(),
-            slots.next(),
-            slots.next(),
-            slots.next(),
-            slots.next(),
-        ) {
+        if let (Some(d), Some(i), Some(n), Some(o), Some(ot), Some(s), Some(t)) =
+            (slots.next(), slots.next(), slots.next(), slots.next(), slots.next(), slots.next(), slots.next())
+        {
             self.spare_data = std::mem::replace(d, data);
             set_opt(i, invokeid);
             set_str(n, Some(&name));

@@ -264,7 +264,12 @@ impl Interpreter {
     /// from an earlier event (whatever data that event carried: `fill` must set all of it, e.g.
     /// with [`Value::refill_object`]). For a host that sends the same kind of event every step,
     /// the data's maps and keys are then reused rather than built and freed each time.
-    pub fn send_external_with(&mut self, name: &str, now: Time, fill: impl FnOnce(&mut Value)) -> Vec<Output> {
+    pub fn send_external_with(
+        &mut self,
+        name: &str,
+        now: Time,
+        fill: impl FnOnce(&mut Value),
+    ) -> Vec<Output> {
         let mut data = std::mem::take(&mut self.spare_data);
         fill(&mut data);
         self.receive(QueuedEvent::new(name.to_owned(), data, "external"), now)
