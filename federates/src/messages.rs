@@ -105,6 +105,31 @@ macro_rules! messages {
             }
         }
 
+        impl MessageKind {
+            /// As [`MessageKind::decode`], onto `state` in place (an instance's kept last
+            /// state, `None` before its first update): no copy of the whole message per
+            /// update. When the values do not decode, `state` is left as it was.
+            pub fn decode_onto(self, values: &[(usize, &[u8])], state: &mut Option<Message>) -> Result<(), DecodeError> {
+                match self {
+                    $(MessageKind::$ov => {
+                        let update = <<$ot as HlaObjectClass>::Update as HlaAttributeUpdate>::decode_attributes(values)?;
+                        match state {
+                            Some(Message::$ov(prev)) => prev.apply(&update),
+                            _ => {
+                                let mut fresh = <$ot>::default();
+                                fresh.apply(&update);
+                                *state = Some(Message::$ov(fresh));
+                            }
+                        }
+                    })*
+                    $(MessageKind::$iv => {
+                        *state = Some(Message::$iv(<$it as HlaInteractionClass>::decode_parameters(values)?));
+                    })*
+                }
+                Ok(())
+            }
+        }
+
         impl Message {
             pub fn kind(&self) -> MessageKind {
                 match self {
@@ -206,6 +231,38 @@ mod tests {
                 let packed: Vec<(usize, Vec<u8>)> =
                     spans.iter().map(|(i, r)| (*i, enc.as_bytes()[r.clone()].to_vec())).collect();
                 assert_eq!(packed, separate, "{kind:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn decoding_onto_the_kept_state_equals_decoding_on_top_of_it() {
+        let mut rng = cb3a_test_support::Rng::new(11);
+        for &kind in MessageKind::ALL {
+            let mut wire = Vec::new();
+            kind.decode(&[], None).unwrap().encode(&mut wire);
+            let mut kept: Option<Message> = None;
+            for round in 0..40 {
+                // A random subset of the fields with random bytes: some decode, some not.
+                let mut values: Vec<(usize, Vec<u8>)> = Vec::new();
+                for (i, bytes) in &wire {
+                    if rng.next_u64() % 2 == 0 {
+                        values.push((*i, bytes.iter().map(|_| rng.next_u64() as u8).collect()));
+                    }
+                }
+                let borrowed: Vec<(usize, &[u8])> = values.iter().map(|(i, b)| (*i, b.as_slice())).collect();
+                let expected = kind.decode(&borrowed, kept.as_ref());
+                let before = kept.clone();
+                let got = kind.decode_onto(&borrowed, &mut kept);
+                // Compared as text: random bytes may decode to NaN, which is not equal to itself.
+                match expected {
+                    Ok(m) => assert_eq!(format!("{kept:?}"), format!("{:?}", Some(m)), "{kind:?} round {round}"),
+                    Err(_) => {
+                        assert!(got.is_err(), "{kind:?} round {round}");
+                        let (kept, before) = (format!("{kept:?}"), format!("{before:?}"));
+                        assert_eq!(kept, before, "{kind:?} round {round}: a failed decode changed the state");
+                    }
+                }
             }
         }
     }

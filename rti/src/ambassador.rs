@@ -404,6 +404,18 @@ impl RtiAmbassador {
         time: Option<LogicalTime>,
     ) -> Result<(), RtiError> {
         let tag = if tag.is_empty() { Bytes::new() } else { Bytes::copy_from_slice(tag) };
+        self.update_attribute_values_tagged(object, values, tag, time)
+    }
+
+    /// As [`Self::update_attribute_values`], the tag given as [`Bytes`]: a tag made by
+    /// `Bytes::from_static` reaches every receiver without a copy or a reference count.
+    pub fn update_attribute_values_tagged(
+        &mut self,
+        object: ObjectInstanceHandle,
+        values: AttributeValues,
+        tag: Bytes,
+        time: Option<LogicalTime>,
+    ) -> Result<(), RtiError> {
         let safe = self.guard.update_is_safe(object, &values, time);
         self.cast(Request::UpdateAttributeValues { object, values, tag, time }, safe)
     }
@@ -417,6 +429,18 @@ impl RtiAmbassador {
         time: Option<LogicalTime>,
     ) -> Result<(), RtiError> {
         let tag = if tag.is_empty() { Bytes::new() } else { Bytes::copy_from_slice(tag) };
+        self.send_interaction_tagged(class, parameters, tag, time)
+    }
+
+    /// As [`Self::send_interaction`], the tag given as [`Bytes`] (see
+    /// [`Self::update_attribute_values_tagged`]).
+    pub fn send_interaction_tagged(
+        &mut self,
+        class: InteractionClassHandle,
+        parameters: ParameterValues,
+        tag: Bytes,
+        time: Option<LogicalTime>,
+    ) -> Result<(), RtiError> {
         let safe = self.guard.send_is_safe(class, &parameters, time);
         self.cast(Request::SendInteraction { class, parameters, tag, time }, safe)
     }

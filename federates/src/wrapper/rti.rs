@@ -106,6 +106,9 @@ struct Joined {
     requested: Option<LogicalTime>,
     /// Callbacks of one tick (kept for its allocation).
     callbacks: Vec<Callback>,
+    /// The `(field index, bytes)` pairs of one received message, kept empty between
+    /// messages only for its allocation (see [`recycle`]).
+    pairs: Vec<(usize, &'static [u8])>,
     /// Reused for every message sent: the packed values and where each lies.
     encoder: cb3a_fom::codec::Encoder,
     spans: cb3a_fom::typed::PackedSpans,
@@ -313,6 +316,7 @@ impl Wrapper for RtiWrapper {
             granted,
             requested: None,
             callbacks: Vec::new(),
+            pairs: Vec::new(),
             encoder: cb3a_fom::codec::Encoder::new(),
             spans: Vec::new(),
             peers,
@@ -488,6 +492,8 @@ impl Joined {
         // reflection of it to every subscriber shares it too.
         let bytes = Bytes::copy_from_slice(self.encoder.as_bytes());
         let spans = &self.spans;
+        // The kind's name is the tag: static, so no receiver copies or counts it.
+        let tag = Bytes::from_static(kind.name().as_bytes());
         let result = match self.bindings.get(&kind) {
             Some(Binding::Object(b)) => {
                 let Some(&object) = self.instances.get(&kind) else {
@@ -497,14 +503,14 @@ impl Joined {
                 values.extend(
                     spans.iter().filter_map(|(i, r)| b.handles.get(*i).map(|h| (*h, bytes.slice(r.clone())))),
                 );
-                self.amb.update_attribute_values(object, values, kind.name().as_bytes(), time)
+                self.amb.update_attribute_values_tagged(object, values, tag, time)
             }
             Some(Binding::Interaction(b)) => {
                 let mut values = Vec::with_capacity(spans.len());
                 values.extend(
                     spans.iter().filter_map(|(i, r)| b.handles.get(*i).map(|h| (*h, bytes.slice(r.clone())))),
                 );
-                self.amb.send_interaction(b.class, values, kind.name().as_bytes(), time)
+                self.amb.send_interaction_tagged(b.class, values, tag, time)
             }
             None => return Err(WrapperError::NotDeclared { component: self.component.clone(), kind }),
         };
@@ -548,13 +554,17 @@ impl Joined {
                 };
                 let kind = *kind;
                 let Some(Binding::Object(b)) = self.bindings.get(&kind) else { return Ok(()) };
-                let mut pairs: Vec<(usize, &[u8])> = Vec::with_capacity(values.len());
+                let mut pairs = recycle(std::mem::take(&mut self.pairs));
                 pairs.extend(values.iter().filter_map(|(h, v)| b.index_of.get(h.0).map(|i| (i, v.as_ref()))));
+                // Decoded onto the kept state, which the next (maybe partial) update builds on.
+                let decoded = kind.decode_onto(&pairs, previous);
+                self.pairs = recycle(pairs);
                 // A peer's bad update costs that update, not the mission: warn and drop it.
-                match kind.decode(&pairs, previous.as_ref()) {
-                    Ok(msg) => {
-                        *previous = Some(msg.clone());
-                        deliver(msg);
+                match decoded {
+                    Ok(()) => {
+                        if let Some(msg) = previous {
+                            deliver(msg.clone());
+                        }
                     }
                     Err(error) => tracing::warn!(
                         component = %self.component, ?kind, %object, %producer, %error,
@@ -565,11 +575,13 @@ impl Joined {
             Callback::ReceiveInteraction { class, parameters, producer, .. } => {
                 let Some(&kind) = self.interaction_kinds.get(&class) else { return Ok(()) };
                 let Some(Binding::Interaction(b)) = self.bindings.get(&kind) else { return Ok(()) };
-                let mut pairs: Vec<(usize, &[u8])> = Vec::with_capacity(parameters.len());
+                let mut pairs = recycle(std::mem::take(&mut self.pairs));
                 pairs.extend(
                     parameters.iter().filter_map(|(h, v)| b.index_of.get(h.0).map(|i| (i, v.as_ref()))),
                 );
-                match kind.decode(&pairs, None) {
+                let decoded = kind.decode(&pairs, None);
+                self.pairs = recycle(pairs);
+                match decoded {
                     Ok(msg) => {
                         self.note_mission_end(&msg);
                         if self.watch_only != Some(kind) {
@@ -600,4 +612,12 @@ impl Joined {
         }
         Ok(())
     }
+}
+
+/// An empty pairs buffer with the allocation of `pairs`, for borrows of another lifetime:
+/// the message being decoded borrows its callback, the kept buffer outlives it. Collecting
+/// an emptied vector into one of the same layout reuses its allocation.
+fn recycle<'a, 'b>(mut pairs: Vec<(usize, &'a [u8])>) -> Vec<(usize, &'b [u8])> {
+    pairs.clear();
+    pairs.into_iter().filter_map(|_| None).collect()
 }
