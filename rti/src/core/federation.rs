@@ -128,20 +128,20 @@ impl Federation {
         fed
     }
 
+    // The error is built only on the failing branch (not `ok_or`): these run several
+    // times per update and time advance, and an eager error is built and dropped each time.
     pub fn fed(&self, h: FederateHandle) -> Result<&Federate, RtiError> {
-        (h.0 as usize)
-            .checked_sub(1)
-            .and_then(|i| self.federates.get(i))
-            .and_then(Option::as_ref)
-            .ok_or(RtiError::InvalidFederateHandle { federate: h })
+        match (h.0 as usize).checked_sub(1).and_then(|i| self.federates.get(i)).and_then(Option::as_ref) {
+            Some(f) => Ok(f),
+            None => Err(RtiError::InvalidFederateHandle { federate: h }),
+        }
     }
 
     pub fn fed_mut(&mut self, h: FederateHandle) -> Result<&mut Federate, RtiError> {
-        (h.0 as usize)
-            .checked_sub(1)
-            .and_then(|i| self.federates.get_mut(i))
-            .and_then(Option::as_mut)
-            .ok_or(RtiError::InvalidFederateHandle { federate: h })
+        match (h.0 as usize).checked_sub(1).and_then(|i| self.federates.get_mut(i)).and_then(Option::as_mut) {
+            Some(f) => Ok(f),
+            None => Err(RtiError::InvalidFederateHandle { federate: h }),
+        }
     }
 
     /// Queues a callback for federate `h` (ignored when it has resigned).

@@ -215,12 +215,19 @@ impl FomTables {
         Ok(FomTables { classes, attributes, interactions, parameters, privilege, any_best_effort })
     }
 
+    // The errors are built only when failing (as `Federation::fed`): these run per message.
     pub fn class(&self, class: ObjectClassHandle) -> Result<&ClassInfo, RtiError> {
-        self.classes.get(class.0 as usize).ok_or(RtiError::ObjectClassNotDefined { class })
+        match self.classes.get(class.0 as usize) {
+            Some(c) => Ok(c),
+            None => Err(RtiError::ObjectClassNotDefined { class }),
+        }
     }
 
     pub fn interaction(&self, class: InteractionClassHandle) -> Result<&InteractionInfo, RtiError> {
-        self.interactions.get(class.0 as usize).ok_or(RtiError::InteractionClassNotDefined { class })
+        match self.interactions.get(class.0 as usize) {
+            Some(i) => Ok(i),
+            None => Err(RtiError::InteractionClassNotDefined { class }),
+        }
     }
 
     /// Checks every attribute is available at `class`.

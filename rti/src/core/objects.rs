@@ -87,7 +87,10 @@ impl Federation {
         h: FederateHandle,
         object: ObjectInstanceHandle,
     ) -> Result<&ObjectInstance, RtiError> {
-        self.object(object).filter(|o| o.known_to(h)).ok_or(RtiError::ObjectInstanceNotKnown { object })
+        match self.object(object).filter(|o| o.known_to(h)) {
+            Some(o) => Ok(o),
+            None => Err(RtiError::ObjectInstanceNotKnown { object }),
+        }
     }
 
     pub fn register(
@@ -209,14 +212,8 @@ impl Federation {
         let class = self.known_class(h, object)?;
         let info = self.tables.class(class)?;
         let class_attributes = info.attributes.len();
-        for (a, _) in &values {
-            if info.attributes.binary_search(a).is_err() {
-                return Err(RtiError::AttributeNotDefined { class, attribute: *a });
-            }
-            if obj.owner(*a) != Some(h) {
-                return Err(RtiError::AttributeNotOwned { object, attribute: *a });
-            }
-        }
+        check_updatable(&info.attributes, obj, h, &values)
+            .map_err(|e| e.into_error(class, object))?;
         let tso = self.timestamp_order(h, time)?;
         self.rediscover(out, object);
         // Split by order type (the FOM's, or the owner's change) only when the message
@@ -535,6 +532,60 @@ impl Federation {
     }
 }
 
+/// Why an update is refused: the first of its attributes (in the order given) that is not
+/// defined at the class `h` knows the object as, or that `h` does not own.
+#[derive(Debug, PartialEq, Eq)]
+enum Unupdatable {
+    NotDefined(AttributeHandle),
+    NotOwned(AttributeHandle),
+}
+
+impl Unupdatable {
+    fn into_error(self, class: ObjectClassHandle, object: ObjectInstanceHandle) -> RtiError {
+        match self {
+            Unupdatable::NotDefined(attribute) => RtiError::AttributeNotDefined { class, attribute },
+            Unupdatable::NotOwned(attribute) => RtiError::AttributeNotOwned { object, attribute },
+        }
+    }
+}
+
+/// Checks that every attribute of an update is `defined` (sorted) and owned by `h`.
+/// Updates name their attributes in handle order as a rule, and `defined` and the owner
+/// table are sorted too, so cursors that only move forward replace two binary searches
+/// per attribute; an attribute out of order places the cursors by search instead.
+fn check_updatable(
+    defined: &[AttributeHandle],
+    obj: &ObjectInstance,
+    h: FederateHandle,
+    values: &AttributeValues,
+) -> Result<(), Unupdatable> {
+    let owners = &obj.owners;
+    let (mut d, mut o) = (0, 0);
+    let mut last: Option<AttributeHandle> = None;
+    for &(a, _) in values {
+        if last.is_some_and(|l| a <= l) {
+            d = defined.partition_point(|x| *x < a);
+            o = owners.partition_point(|(x, _)| *x < a);
+        } else {
+            while defined.get(d).is_some_and(|x| *x < a) {
+                d += 1;
+            }
+            while owners.get(o).is_some_and(|(x, _)| *x < a) {
+                o += 1;
+            }
+        }
+        last = Some(a);
+        if defined.get(d) != Some(&a) {
+            return Err(Unupdatable::NotDefined(a));
+        }
+        let owner = owners.get(o).filter(|(x, _)| *x == a).and_then(|(_, w)| *w);
+        if owner != Some(h) {
+            return Err(Unupdatable::NotOwned(a));
+        }
+    }
+    Ok(())
+}
+
 /// The requested attributes of `o` grouped by their owner, leaving out the asker's own
 /// and unowned ones (owners in handle order, so callbacks go out deterministically).
 fn by_owner(
@@ -552,4 +603,70 @@ fn by_owner(
     }
     groups.sort_by_key(|(w, _)| *w);
     groups
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// The plain rule: per attribute in the order given, defined first, then owned by `h`.
+    fn by_search(
+        defined: &[AttributeHandle],
+        obj: &ObjectInstance,
+        h: FederateHandle,
+        values: &AttributeValues,
+    ) -> Result<(), Unupdatable> {
+        for &(a, _) in values {
+            if defined.binary_search(&a).is_err() {
+                return Err(Unupdatable::NotDefined(a));
+            }
+            if obj.owner(a) != Some(h) {
+                return Err(Unupdatable::NotOwned(a));
+            }
+        }
+        Ok(())
+    }
+
+    proptest! {
+        /// The forward walk refuses the same attribute for the same reason as searching
+        /// each one, whatever the order of the update (sorted, repeated or shuffled).
+        #[test]
+        fn the_walk_refuses_what_searching_refuses(
+            defined in proptest::collection::btree_set(0u32..24, 0..16),
+            owner_of in proptest::collection::vec(0u32..3, 24),
+            values in proptest::collection::vec(0u32..26, 0..12),
+            sort in any::<bool>(),
+        ) {
+            let defined: Vec<AttributeHandle> = defined.into_iter().map(AttributeHandle).collect();
+            // The table may lack an attribute (0: absent) or hold it unowned (1) or owned by 1 or 2.
+            let owners = defined
+                .iter()
+                .filter_map(|a| match owner_of.get(a.0 as usize).copied().unwrap_or(0) {
+                    0 => None,
+                    1 => Some((*a, None)),
+                    w => Some((*a, Some(FederateHandle(w - 1)))),
+                })
+                .collect();
+            let obj = ObjectInstance {
+                handle: ObjectInstanceHandle(1),
+                class: 0,
+                name: "o".into(),
+                owners,
+                deleter: None,
+                producer: FederateHandle(1),
+                known_by: Vec::new(),
+                acquiring: Vec::new(),
+                divesting: Vec::new(),
+            };
+            let mut values: Vec<u32> = values;
+            if sort {
+                values.sort_unstable();
+                values.dedup();
+            }
+            let values: AttributeValues = values.into_iter().map(|a| (AttributeHandle(a), Bytes::new())).collect();
+            let h = FederateHandle(1);
+            prop_assert_eq!(check_updatable(&defined, &obj, h, &values), by_search(&defined, &obj, h, &values));
+        }
+    }
 }
