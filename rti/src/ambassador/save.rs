@@ -15,7 +15,9 @@ impl RtiAmbassador {
     /// `SaveInProgress` (`RestoreInProgress`) until the outcome: the same error on the same
     /// call over every transport, never a pipelined update refused later by the RTI.
     pub(super) fn refuse_while_frozen(&self, req: &Request) -> Result<(), RtiError> {
-        if allowed_while_frozen(req) {
+        // Unfrozen (every call outside a save or restore), nothing is refused: decided
+        // before looking at the request.
+        if self.frozen.is_none() || allowed_while_frozen(req) {
             return Ok(());
         }
         let service = req.service();

@@ -246,17 +246,13 @@ impl Federation {
     /// The least and second-least promises, for every federate's GALT at once. Lock step's
     /// usual case (nothing to relax) reads each federate's promise in place, without the
     /// vector [`Self::promises`] builds: this runs on every time advance request.
+    /// The same pass notes what is pending (see [`Galts::surely_no_grant`]).
     fn galts(&self) -> Galts {
-        let relaxable = self.federates.iter().flatten().any(|f| f.time.relaxable());
-        if relaxable {
-            return Galts::of(&self.promises());
+        match Galts::of_states(self.federates.iter().map(|f| f.as_ref().map(|f| &f.time))) {
+            Some(galts) => galts,
+            // A constrained next-message request is pending: relax, and never short-cut.
+            None => Galts { other_pending: true, ..Galts::of(&self.promises()) },
         }
-        let mut galts = Galts::default();
-        for (i, f) in self.federates.iter().enumerate() {
-            let Some(t) = f.as_ref().map(|f| &f.time).filter(|t| t.regulating) else { continue };
-            galts.add(i, t.promise_from(Bound::closed(t.earliest())));
-        }
-        galts
     }
 
     pub fn galt(&self, h: FederateHandle) -> Option<LogicalTime> {
@@ -272,6 +268,11 @@ impl Federation {
     pub fn try_grants(&mut self, out: &mut Outbox) {
         for _ in 0..=self.federates.len() {
             let galts = self.galts();
+            // Lock step's usual case: most requests wait for others still to ask; nobody
+            // can be granted, so there is no need to look at each federate.
+            if galts.surely_no_grant() && self.save.is_idle() {
+                break;
+            }
             let mut granted_any = false;
             for i in 0..self.federates.len() {
                 let galt = galts.excluding(i);
@@ -503,6 +504,11 @@ fn galt_of(p: &[Option<Bound>], me: usize) -> Option<Bound> {
 struct Galts {
     least: Option<(usize, Bound)>,
     second: Option<Bound>,
+    /// The least time requested by a pending TAR of a constrained federate (closed).
+    tar_floor: Option<Bound>,
+    /// Something else is pending: another kind of advance, the advance of a federate that
+    /// is not constrained, or a constrained enable.
+    other_pending: bool,
 }
 
 impl Galts {
@@ -524,6 +530,53 @@ impl Galts {
                 self.second = self.least.map(|(_, l)| l).or(self.second);
                 self.least = Some((i, b));
             }
+        }
+    }
+
+    /// From each federate slot's time state, when nothing is to relax (each promise
+    /// follows from its federate's own state); `None` at the first state to relax. One
+    /// pass, since it runs on every time advance request.
+    fn of_states<'a>(states: impl Iterator<Item = Option<&'a TimeState>>) -> Option<Galts> {
+        let mut galts = Galts::default();
+        for (i, t) in states.enumerate() {
+            let Some(t) = t else { continue };
+            if t.relaxable() {
+                return None;
+            }
+            galts.pending(t);
+            if t.regulating {
+                galts.add(i, t.promise_from(Bound::closed(t.earliest())));
+            }
+        }
+        Some(galts)
+    }
+
+    /// Takes what federate `t` has pending into account.
+    fn pending(&mut self, t: &TimeState) {
+        if t.constrained_pending {
+            self.other_pending = true;
+        }
+        match t.advancing {
+            None => {}
+            Some((AdvanceKind::Tar, req)) if t.constrained => {
+                let req = Bound::closed(req);
+                self.tar_floor = Some(self.tar_floor.map_or(req, |f| f.min(req)));
+            }
+            Some(_) => self.other_pending = true,
+        }
+    }
+
+    /// Whether no pending advance can be granted and no enable completed with these GALTs.
+    /// Every GALT is the least promise or the second least, so none exceeds the second;
+    /// when the second is no later than every pending TAR's time, no TAR may be granted
+    /// (a TAR needs a GALT beyond its time).
+    fn surely_no_grant(&self) -> bool {
+        if self.other_pending {
+            return false;
+        }
+        match self.tar_floor {
+            None => true,
+            Some(floor) => self.second.is_some_and(|s| s <= floor),
         }
     }
 
@@ -604,7 +657,51 @@ mod tests {
         )
     }
 
+    /// A federate's time state, never relaxable (no next-message request while constrained).
+    fn state() -> impl Strategy<Value = TimeState> {
+        let kind = prop_oneof![Just(AdvanceKind::Tar), Just(AdvanceKind::Tara), Just(AdvanceKind::Fqr)];
+        (
+            (0i64..4, any::<bool>(), 0i64..3, any::<bool>()),
+            (any::<bool>(), proptest::option::of((kind, 0i64..6)), proptest::option::of(Just(AdvanceKind::Tar))),
+        )
+            .prop_map(|((logical, regulating, lookahead, constrained), (pending_enable, advancing, last))| {
+                let advancing = advancing
+                    .map(|(k, r)| (k, LogicalTime(logical + r)))
+                    .filter(|(k, _)| !(constrained && *k == AdvanceKind::Fqr));
+                TimeState {
+                    logical: LogicalTime(logical),
+                    regulating,
+                    lookahead: LogicalTimeInterval(lookahead),
+                    constrained: constrained && !pending_enable,
+                    constrained_pending: pending_enable && advancing.is_none(),
+                    advancing,
+                    last_grant: last,
+                    ..TimeState::default()
+                }
+            })
+    }
+
     proptest! {
+        /// When the short cut says nobody can be granted, the full check grants nobody and
+        /// completes no constrained enable.
+        #[test]
+        fn the_short_cut_skips_only_what_would_not_be_granted(
+            states in proptest::collection::vec(proptest::option::of(state()), 0..9),
+        ) {
+            let Some(galts) = Galts::of_states(states.iter().map(Option::as_ref)) else {
+                return Err(TestCaseError::fail("a generated state is relaxable"));
+            };
+            if galts.surely_no_grant() {
+                for (i, t) in states.iter().enumerate() {
+                    let Some(t) = t else { continue };
+                    let galt = galts.excluding(i);
+                    prop_assert_eq!(grant_time(t, galt), None, "federate {} {:?}", i, t);
+                    let enables = t.constrained_pending && galt.is_none_or(|g| g >= Bound::closed(t.logical));
+                    prop_assert!(!enables, "federate {} {:?}", i, t);
+                }
+            }
+        }
+
         /// The one-pass GALTs agree with the minimum over the others, ties and gaps included.
         #[test]
         fn one_pass_galts_equal_the_minimum_of_the_others(p in proptest::collection::vec(bound(), 0..10)) {

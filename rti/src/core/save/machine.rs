@@ -121,7 +121,8 @@ impl SaveState {
     /// sent (pipelined) before their federate knew, from the state being left; any other
     /// service is refused with `RestoreInProgress`.
     pub(crate) fn check_service(&self, h: FederateHandle, req: &Request) -> Result<Admit, RtiError> {
-        if allowed_while_frozen(req) {
+        // Outside a save or restore every service is performed: decided before looking at it.
+        if self.is_idle() || allowed_while_frozen(req) {
             return Ok(Admit::Perform);
         }
         let service = req.service();
@@ -149,6 +150,12 @@ impl SaveState {
             Phase::Restoring(_) => Err(RtiError::RestoreInProgress { service }),
             _ => Ok(Admit::Perform),
         }
+    }
+
+    /// No save or restore is under way: [`Self::grant_gate`] lets every grant through
+    /// and instructs nobody.
+    pub(crate) fn is_idle(&self) -> bool {
+        matches!(self.phase, Phase::Idle)
     }
 
     /// What may happen to `h`'s pending advance: `t` is the time it would be granted now
