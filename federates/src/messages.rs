@@ -256,7 +256,9 @@ mod tests {
                 let got = kind.decode_onto(&borrowed, &mut kept);
                 // Compared as text: random bytes may decode to NaN, which is not equal to itself.
                 match expected {
-                    Ok(m) => assert_eq!(format!("{kept:?}"), format!("{:?}", Some(m)), "{kind:?} round {round}"),
+                    Ok(m) => {
+                        assert_eq!(format!("{kept:?}"), format!("{:?}", Some(m)), "{kind:?} round {round}")
+                    }
                     Err(_) => {
                         assert!(got.is_err(), "{kind:?} round {round}");
                         let (kept, before) = (format!("{kept:?}"), format!("{before:?}"));

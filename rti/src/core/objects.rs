@@ -212,8 +212,7 @@ impl Federation {
         let class = self.known_class(h, object)?;
         let info = self.tables.class(class)?;
         let class_attributes = info.attributes.len();
-        check_updatable(&info.attributes, obj, h, &values)
-            .map_err(|e| e.into_error(class, object))?;
+        check_updatable(&info.attributes, obj, h, &values).map_err(|e| e.into_error(class, object))?;
         let tso = self.timestamp_order(h, time)?;
         self.rediscover(out, object);
         // Split by order type (the FOM's, or the owner's change) only when the message

@@ -662,23 +662,29 @@ mod tests {
         let kind = prop_oneof![Just(AdvanceKind::Tar), Just(AdvanceKind::Tara), Just(AdvanceKind::Fqr)];
         (
             (0i64..4, any::<bool>(), 0i64..3, any::<bool>()),
-            (any::<bool>(), proptest::option::of((kind, 0i64..6)), proptest::option::of(Just(AdvanceKind::Tar))),
+            (
+                any::<bool>(),
+                proptest::option::of((kind, 0i64..6)),
+                proptest::option::of(Just(AdvanceKind::Tar)),
+            ),
         )
-            .prop_map(|((logical, regulating, lookahead, constrained), (pending_enable, advancing, last))| {
-                let advancing = advancing
-                    .map(|(k, r)| (k, LogicalTime(logical + r)))
-                    .filter(|(k, _)| !(constrained && *k == AdvanceKind::Fqr));
-                TimeState {
-                    logical: LogicalTime(logical),
-                    regulating,
-                    lookahead: LogicalTimeInterval(lookahead),
-                    constrained: constrained && !pending_enable,
-                    constrained_pending: pending_enable && advancing.is_none(),
-                    advancing,
-                    last_grant: last,
-                    ..TimeState::default()
-                }
-            })
+            .prop_map(
+                |((logical, regulating, lookahead, constrained), (pending_enable, advancing, last))| {
+                    let advancing = advancing
+                        .map(|(k, r)| (k, LogicalTime(logical + r)))
+                        .filter(|(k, _)| !(constrained && *k == AdvanceKind::Fqr));
+                    TimeState {
+                        logical: LogicalTime(logical),
+                        regulating,
+                        lookahead: LogicalTimeInterval(lookahead),
+                        constrained: constrained && !pending_enable,
+                        constrained_pending: pending_enable && advancing.is_none(),
+                        advancing,
+                        last_grant: last,
+                        ..TimeState::default()
+                    }
+                },
+            )
     }
 
     proptest! {
