@@ -617,7 +617,8 @@ impl Joined {
 /// An empty pairs buffer with the allocation of `pairs`, for borrows of another lifetime:
 /// the message being decoded borrows its callback, the kept buffer outlives it. Collecting
 /// an emptied vector into one of the same layout reuses its allocation.
-fn recycle<'a, 'b>(mut pairs: Vec<(usize, &'a [u8])>) -> Vec<(usize, &'b [u8])> {
+fn recycle<'b>(mut pairs: Vec<(usize, &[u8])>) -> Vec<(usize, &'b [u8])> {
     pairs.clear();
-    pairs.into_iter().filter_map(|_| None).collect()
+    // Empty: the map never runs, it only changes the borrow's lifetime.
+    pairs.into_iter().map(|(i, _)| (i, &[][..])).collect()
 }
