@@ -126,6 +126,15 @@ pub fn objects_and_interactions(ep: &Endpoint) {
     assert_eq!(object, obj);
     assert_eq!(values, vec![(h.position, bytes(b"pos-1"))], "only subscribed attributes are reflected");
     assert_eq!((&tag[..], order, time), (&b"tag1"[..], OrderType::Receive, None));
+    // A tag handed over as Bytes (a static one: nothing copied) arrives as given.
+    let values = vec![(h.position, bytes(b"pos-2"))];
+    p.rti
+        .update_attribute_values_tagged(obj, values, prost::bytes::Bytes::from_static(b"static"), None)
+        .unwrap();
+    p.rti.flush().unwrap();
+    let r = s.wait(|c| matches!(c, Callback::ReflectAttributeValues { .. }));
+    let Callback::ReflectAttributeValues { values, tag, .. } = r else { unreachable!() };
+    assert_eq!((values, &tag[..]), (vec![(h.position, bytes(b"pos-2"))], &b"static"[..]));
 
     // The subscriber does not own the object; a stranger handle is not known.
     let r = s.rti.update_attribute_values(obj, vec![(h.position, bytes(b"x"))], b"", None);
@@ -178,6 +187,18 @@ pub fn objects_and_interactions(ep: &Endpoint) {
     let rx = s.wait(|c| matches!(c, Callback::ReceiveInteraction { .. }));
     let Callback::ReceiveInteraction { class, parameters, tag, .. } = rx else { unreachable!() };
     assert_eq!((class, parameters, &tag[..]), (h.ping, vec![(h.seq, bytes(b"7"))], &b"hi"[..]));
+    p.rti
+        .send_interaction_tagged(
+            h.ping,
+            vec![(h.seq, bytes(b"8"))],
+            prost::bytes::Bytes::from_static(b"ho"),
+            None,
+        )
+        .unwrap();
+    p.rti.flush().unwrap();
+    let rx = s.wait(|c| matches!(c, Callback::ReceiveInteraction { .. }));
+    let Callback::ReceiveInteraction { parameters, tag, .. } = rx else { unreachable!() };
+    assert_eq!((parameters, &tag[..]), (vec![(h.seq, bytes(b"8"))], &b"ho"[..]));
     s.rti.unsubscribe_interaction_class(h.ping).unwrap();
     p.rti.send_interaction(h.ping, vec![(h.seq, bytes(b"8"))], b"", None).unwrap();
     p.rti.unpublish_interaction_class(h.ping).unwrap();
