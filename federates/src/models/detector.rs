@@ -99,10 +99,10 @@ impl Detector {
         let c = &self.config;
         let half = c.fov_deg / 2.0;
         let step = c.fov_deg / (c.ray_count - 1) as f64;
-        // Rays reach `range_m`: only obstacles whose boxes are that near can be seen, and
-        // far from every obstacle (most of a flight) there is nothing to cast at.
-        let near = world.obstacles_near(position, c.range_m);
-        if near.is_empty() {
+        // Rays reach `range_m`: far from every obstacle (most of a flight) there is nothing
+        // to cast at. Near some, each ray walks the tree, which prunes far better than
+        // testing every near obstacle (a dense field puts hundreds within range).
+        if world.obstacles_near(position, c.range_m).is_empty() {
             return Vec::new();
         }
         // Per obstacle index: nearest (distance, bearing), leftmost and rightmost bearing.
@@ -113,7 +113,7 @@ impl Detector {
                 let bearing = -half + step * i as f64;
                 let az = heading + bearing.to_radians();
                 let dir = Vector3::new(ce * az.sin(), ce * az.cos(), se);
-                if let Some(hit) = world.cast_ray_among(&near, position, &dir, c.range_m) {
+                if let Some(hit) = world.cast_ray(position, &dir, c.range_m) {
                     let e = seen.entry(hit.index).or_insert((hit.distance, bearing, bearing, bearing));
                     if hit.distance < e.0 {
                         e.0 = hit.distance;

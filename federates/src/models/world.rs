@@ -202,41 +202,14 @@ impl World {
     }
 
     /// Indices (ascending) of the obstacles whose boxes come within `reach` of `p` on every
-    /// axis: every obstacle a ray of length `reach` from `p` can meet is among them.
+    /// axis: every obstacle a ray of length `reach` from `p` can meet is among them, so an
+    /// empty answer means no such ray can hit anything.
     pub fn obstacles_near(&self, p: &Point3<f64>, reach: f64) -> Vec<usize> {
         let r = Vector3::repeat(reach);
         let mut near: Vec<usize> =
             self.index.intersect_aabb(&Aabb::new(p - r, p + r)).map(|i| i as usize).collect();
         near.sort_unstable();
         near
-    }
-
-    /// [`World::cast_ray`] tested against `candidates` only (ascending indices, e.g. from
-    /// [`World::obstacles_near`]): the same hit, without walking the tree once per ray.
-    pub fn cast_ray_among(
-        &self,
-        candidates: &[usize],
-        origin: &Point3<f64>,
-        dir: &Vector3<f64>,
-        max_distance: f64,
-    ) -> Option<RayHit> {
-        let n = dir.norm();
-        if n <= 0.0 {
-            return None;
-        }
-        let ray = Ray::new(*origin, dir / n);
-        let mut best: Option<RayHit> = None;
-        for &index in candidates {
-            let Some(ob) = self.obstacles.get(index) else { continue };
-            // Ascending indices: a strictly nearer hit wins, so at equal distance the first
-            // configured stays, as in `cast_ray`.
-            if let Some(d) = ob.shape().cast_ray(ob.pose(), &ray, max_distance, true)
-                && best.as_ref().is_none_or(|b| d < b.distance)
-            {
-                best = Some(RayHit { index, distance: d });
-            }
-        }
-        best
     }
 
     /// Distance from a point to every obstacle.
