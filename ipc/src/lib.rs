@@ -9,6 +9,8 @@
 //! - [`client::Module`]: the blocking client (connect, define, subscribe, publish, listen);
 //! - [`embedded`] and [`local`]: the `"inproc"` address, central's core inside the process,
 //!   driven on the modules' own threads;
+//! - [`sockets`]: TCP and the Unix sockets `/tmp/x_ipc/<port>`, as the real library
+//!   chooses between them;
 //! - [`mod@bench`]: the routed round-trip and throughput benchmark.
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
@@ -22,6 +24,7 @@ pub mod format;
 pub mod local;
 pub mod native;
 pub mod protocol;
+pub mod sockets;
 pub mod value;
 pub mod wire;
 

@@ -173,7 +173,8 @@ pub fn run_ipc(cmd: IpcCommand) -> Result<ExitCode, CliError> {
             let handle = cb3a_ipc::start_central(&config)
                 .map_err(|e| CliError::Other(format!("central on {}: {e}", config.addr)))?;
             let mode = if direct { " (direct mode)" } else { "" };
-            eprintln!("cb3a IPC central listening on {}{mode}", handle.addr());
+            let unix = handle.unix_path().map(|p| format!(" and {}", p.display())).unwrap_or_default();
+            eprintln!("cb3a IPC central listening on {}{unix}{mode}", handle.addr());
             handle.wait();
             Ok(ExitCode::SUCCESS)
         }

@@ -15,12 +15,13 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::thread::JoinHandle;
 
 use foldhash::{HashMap, HashMapExt};
-use mio::net::{TcpListener, TcpStream};
+use mio::net::{TcpListener, UnixListener};
 use mio::{Events, Interest, Poll, Token, Waker};
 use tracing::{debug, info, warn};
 
 use super::core::{CentralCore, ConnId, Output};
 use crate::error::ProtocolError;
+use crate::sockets::{PolledStream, SocketFile};
 
 /// IPC's reserved port (`SERVER_PORT` in `tcaInternal.h`).
 pub const DEFAULT_PORT: u16 = 1381;
@@ -38,6 +39,9 @@ pub struct CentralConfig {
     /// Direct mode, like the real `central -c`: modules that listen get publications
     /// straight from their publishers (see the `direct` module of the core).
     pub direct: bool,
+    /// Also listen on `<dir>/<port>` (default `/tmp/x_ipc`, where the real central's
+    /// socket is and where the C library looks); `None`: TCP only.
+    pub unix_dir: Option<std::path::PathBuf>,
 }
 
 impl Default for CentralConfig {
@@ -47,6 +51,7 @@ impl Default for CentralConfig {
             max_section: crate::wire::DEFAULT_MAX_SECTION,
             max_queued_bytes: super::DEFAULT_MAX_QUEUED_BYTES,
             direct: false,
+            unix_dir: Some(crate::sockets::SOCKET_DIR.into()),
         }
     }
 }
@@ -65,6 +70,7 @@ impl CentralConfig {
 #[derive(Debug)]
 pub struct CentralHandle {
     addr: SocketAddr,
+    unix_path: Option<std::path::PathBuf>,
     /// `/proc/<pid>/task/<tid>/stat` of central's thread, for CPU accounting.
     thread_stat: Arc<std::sync::OnceLock<std::path::PathBuf>>,
     stop: Arc<AtomicBool>,
@@ -76,6 +82,11 @@ impl CentralHandle {
     /// The address actually bound.
     pub fn addr(&self) -> SocketAddr {
         self.addr
+    }
+
+    /// The Unix socket central also listens on, if it could bind one.
+    pub fn unix_path(&self) -> Option<&std::path::Path> {
+        self.unix_path.as_deref()
     }
 
     /// `/proc/<pid>/task/<tid>/stat` of central's thread (Linux), to measure its CPU time.
@@ -121,12 +132,15 @@ impl Drop for CentralHandle {
 }
 
 const LISTENER: Token = Token(usize::MAX - 1);
+const UNIX_LISTENER: Token = Token(usize::MAX - 2);
 const WAKER: Token = Token(usize::MAX);
 /// One read takes at most this much; a read that fills it is followed by another.
 const READ_CHUNK: usize = 64 * 1024;
 
-/// Binds `config.addr` and serves CMU IPC clients on a background thread.
-/// `cb3a ipc central --port N` calls `start(&CentralConfig::on_port(N))` then `wait()`.
+/// Binds `config.addr` (and, like the real central, `<unix_dir>/<port>`) and serves CMU
+/// IPC clients on a background thread. A Unix socket that cannot be bound is a warning:
+/// TCP still serves. `cb3a ipc central --port N` calls
+/// `start(&CentralConfig::on_port(N))` then `wait()`.
 pub fn start(config: &CentralConfig) -> std::io::Result<CentralHandle> {
     let std_listener = std::net::TcpListener::bind(config.addr)?;
     std_listener.set_nonblocking(true)?;
@@ -134,6 +148,23 @@ pub fn start(config: &CentralConfig) -> std::io::Result<CentralHandle> {
     let mut listener = TcpListener::from_std(std_listener);
     let poll = Poll::new()?;
     poll.registry().register(&mut listener, LISTENER, Interest::READABLE)?;
+    // After the TCP bind, as the real central: a live central on this port would have
+    // made that fail, so a file at the path is a dead one's.
+    let unix = match &config.unix_dir {
+        None => None,
+        Some(dir) => match crate::sockets::bind_unix(dir, addr.port()) {
+            Ok((mut l, file)) => {
+                poll.registry().register(&mut l, UNIX_LISTENER, Interest::READABLE)?;
+                Some((l, file))
+            }
+            Err(e) => {
+                let path = crate::sockets::socket_path(dir, addr.port());
+                warn!(path = %path.display(), error = %e, "cannot listen on the Unix socket; serving TCP only");
+                None
+            }
+        },
+    };
+    let unix_path = unix.as_ref().map(|(_, f)| f.path().to_path_buf());
     let waker = Arc::new(Waker::new(poll.registry(), WAKER)?);
     let stop = Arc::new(AtomicBool::new(false));
     let thread_stat = Arc::new(std::sync::OnceLock::new());
@@ -141,6 +172,7 @@ pub fn start(config: &CentralConfig) -> std::io::Result<CentralHandle> {
     let driver = Driver {
         poll,
         listener,
+        unix,
         core: CentralCore::new(config.max_section)
             .with_max_queued_bytes(config.max_queued_bytes)
             .with_direct(config.direct),
@@ -153,21 +185,22 @@ pub fn start(config: &CentralConfig) -> std::io::Result<CentralHandle> {
         read_buf: vec![0u8; READ_CHUNK],
     };
     let stopping = stop.clone();
+    let unix_shown = unix_path.as_ref().map_or_else(|| "none".to_string(), |p| p.display().to_string());
     let thread =
         std::thread::Builder::new().name(format!("ipc-central-{}", addr.port())).spawn(move || {
             if let Ok(me) = std::fs::read_link("/proc/thread-self") {
                 let _ = stat_slot.set(std::path::Path::new("/proc").join(me).join("stat"));
             }
-            info!(%addr, "IPC central listening");
+            info!(%addr, unix = %unix_shown, "IPC central listening");
             driver.run(&stopping);
             info!(%addr, "IPC central stopped");
         })?;
-    Ok(CentralHandle { addr, thread_stat, stop, waker, thread: Some(thread) })
+    Ok(CentralHandle { addr, unix_path, thread_stat, stop, waker, thread: Some(thread) })
 }
 
 /// One client connection's socket side.
 struct Conn {
-    stream: TcpStream,
+    stream: PolledStream,
     /// Bytes for the module not yet written; `out[sent..]` is what is left.
     out: Vec<u8>,
     sent: usize,
@@ -188,6 +221,8 @@ impl Conn {
 struct Driver {
     poll: Poll,
     listener: TcpListener,
+    /// The Unix socket and its file (removed when the driver stops).
+    unix: Option<(UnixListener, SocketFile)>,
     core: CentralCore,
     max_queued: usize,
     conns: HashMap<ConnId, Conn>,
@@ -218,7 +253,8 @@ impl Driver {
             for ev in events.iter() {
                 match ev.token() {
                     WAKER => {}
-                    LISTENER => self.accept(),
+                    LISTENER => self.accept_tcp(),
+                    UNIX_LISTENER => self.accept_unix(),
                     Token(t) => {
                         let conn = t as ConnId;
                         if ev.is_readable() || ev.is_read_closed() || ev.is_error() {
@@ -248,25 +284,12 @@ impl Driver {
         }
     }
 
-    fn accept(&mut self) {
+    fn accept_tcp(&mut self) {
         loop {
             match self.listener.accept() {
-                Ok((mut stream, peer)) => {
+                Ok((stream, peer)) => {
                     let _ = stream.set_nodelay(true);
-                    let (conn, boot) = self.core.open();
-                    if let Err(e) =
-                        self.poll.registry().register(&mut stream, token(conn), Interest::READABLE)
-                    {
-                        warn!(error = %e, %peer, "cannot watch a new connection; dropping it");
-                        self.core.closed(conn, &mut self.outs);
-                        self.route();
-                        continue;
-                    }
-                    debug!(conn, %peer, "accepted");
-                    let c =
-                        Conn { stream, out: boot, sent: 0, want_write: false, closing: false, dirty: false };
-                    self.conns.insert(conn, c);
-                    self.mark(conn);
+                    self.add_conn(PolledStream::Tcp(stream), &peer.to_string());
                 }
                 Err(e) if e.kind() == ErrorKind::WouldBlock => return,
                 Err(e) if e.kind() == ErrorKind::Interrupted => {}
@@ -277,6 +300,35 @@ impl Driver {
                 }
             }
         }
+    }
+
+    fn accept_unix(&mut self) {
+        loop {
+            let Some((listener, _)) = &self.unix else { return };
+            match listener.accept() {
+                Ok((stream, _)) => self.add_conn(PolledStream::Unix(stream), "unix"),
+                Err(e) if e.kind() == ErrorKind::WouldBlock => return,
+                Err(e) if e.kind() == ErrorKind::Interrupted => {}
+                Err(e) => {
+                    warn!(error = %e, "accept on the Unix socket failed");
+                    return;
+                }
+            }
+        }
+    }
+
+    fn add_conn(&mut self, mut stream: PolledStream, peer: &str) {
+        let (conn, boot) = self.core.open();
+        if let Err(e) = self.poll.registry().register(&mut stream, token(conn), Interest::READABLE) {
+            warn!(error = %e, peer, "cannot watch a new connection; dropping it");
+            self.core.closed(conn, &mut self.outs);
+            self.route();
+            return;
+        }
+        debug!(conn, peer, "accepted");
+        let c = Conn { stream, out: boot, sent: 0, want_write: false, closing: false, dirty: false };
+        self.conns.insert(conn, c);
+        self.mark(conn);
     }
 
     /// Reads until the socket is drained (a short read says so: readiness is edge

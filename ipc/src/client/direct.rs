@@ -1,8 +1,11 @@
 //! Direct mode on the client side, what the C library does when central (`central -c`, or
 //! ours with `--direct`) says `direct = 1` in the newModuleConnect reply:
 //!
-//! - the module listens on a port of its own (any free one; the C library scans from
-//!   8000) and reports it with `x_ipc_directResMsg {int port, string module}`;
+//! - the module listens on a port of its own, the first free one from 8000 on every
+//!   interface, and on the Unix socket `/tmp/x_ipc/<port>`, as the C library does, and
+//!   reports the port with `x_ipc_directResMsg {int port, string module}`;
+//! - a publisher reaches a subscriber whose reported host is this machine's name through
+//!   that Unix socket (TCP if it cannot), any other over TCP;
 //! - publishers connect to it and write plain frames: class 15, intent = this module's
 //!   handler id, no class data, the VARCONTENT body. No acknowledgement goes back;
 //! - to publish a message whose id central reports negated, the module asks
@@ -21,14 +24,15 @@
 
 use std::collections::{HashMap, VecDeque};
 use std::io::{ErrorKind, Read, Write};
-use std::net::{Ipv4Addr, SocketAddr, TcpStream, ToSocketAddrs};
+use std::net::{Ipv4Addr, SocketAddr};
 use std::time::Duration;
 
-use mio::net::{TcpListener, TcpStream as MioStream};
+use mio::net::{TcpListener, UnixListener};
 use mio::{Events, Interest, Poll, Token};
 use tracing::{debug, info, warn};
 
 use crate::error::IpcError;
+use crate::sockets::{PolledStream, SocketFile, Stream};
 use crate::value::Value;
 use crate::wire::{Frame, FrameDecoder, class};
 
@@ -40,7 +44,10 @@ const MAX_WAITING_FRAMES: usize = 4096;
 
 const LISTENER: Token = Token(0);
 const CENTRAL: Token = Token(1);
-const FIRST_PEER: usize = 2;
+const UNIX_LISTENER: Token = Token(2);
+const FIRST_PEER: usize = 3;
+/// Where the C library starts looking for a free port to listen on.
+const FIRST_DIRECT_PORT: u16 = 8000;
 
 /// One handler of a message, as directMsgQuery and `V_watch_` report it.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -84,15 +91,16 @@ struct Route {
 /// An outgoing connection to a subscriber, keyed by its host and port.
 #[derive(Debug)]
 enum Peer {
-    Connected(TcpStream),
+    Connected(Stream),
     /// Connecting or writing failed; not retried until central's list names it again.
     Failed,
 }
 
 /// A publisher connected to us.
 struct Inbound {
-    stream: MioStream,
-    addr: SocketAddr,
+    stream: PolledStream,
+    /// The publisher's address, or "unix", for logs.
+    addr: String,
     decoder: FrameDecoder,
 }
 
@@ -101,9 +109,11 @@ pub(super) struct Direct {
     poll: Poll,
     events: Events,
     listener: TcpListener,
+    /// `/tmp/x_ipc/<port>` and its file (removed with this), unless it could not be bound.
+    unix: Option<(UnixListener, SocketFile)>,
     port: u16,
     /// A second handle on the connection to central, kept only so `poll` watches it.
-    _central: MioStream,
+    _central: PolledStream,
     inbound: HashMap<Token, Inbound>,
     next_token: usize,
     /// Frames from publishers (and direct askers), with the connection each came on,
@@ -125,22 +135,35 @@ impl std::fmt::Debug for Direct {
 }
 
 impl Direct {
-    /// Listens on a free port of every interface (publishers on other machines connect
-    /// by our host name) and watches `central` beside it.
-    pub fn listen(central: &TcpStream, max_section: usize, io_timeout: Duration) -> Result<Direct, IpcError> {
-        let bind = SocketAddr::from((Ipv4Addr::UNSPECIFIED, 0));
-        let mut listener = TcpListener::bind(bind).map_err(|source| IpcError::DirectListen { source })?;
+    /// Listens on the first free port from 8000 of every interface (publishers on other
+    /// machines connect by our host name) and on its Unix socket, and watches `central`
+    /// beside them. A Unix socket that cannot be bound is a warning: TCP still serves.
+    pub fn listen(central: &Stream, max_section: usize, io_timeout: Duration) -> Result<Direct, IpcError> {
+        let mut listener = bind_first_free(FIRST_DIRECT_PORT)?;
         let port = listener.local_addr().map_err(|source| IpcError::DirectListen { source })?.port();
         let poll = Poll::new()?;
         poll.registry().register(&mut listener, LISTENER, Interest::READABLE)?;
+        let dir = std::path::Path::new(crate::sockets::SOCKET_DIR);
+        let unix = match crate::sockets::bind_unix(dir, port) {
+            Ok((mut l, file)) => {
+                poll.registry().register(&mut l, UNIX_LISTENER, Interest::READABLE)?;
+                Some((l, file))
+            }
+            Err(e) => {
+                let path = crate::sockets::socket_path(dir, port);
+                warn!(path = %path.display(), error = %e, "cannot listen for direct connections on the Unix socket; TCP only");
+                None
+            }
+        };
         // The clone shares the socket with the module's own handle; epoll only watches it.
-        let mut central = MioStream::from_std(central.try_clone()?);
+        let mut central = central.try_clone_polled()?;
         poll.registry().register(&mut central, CENTRAL, Interest::READABLE)?;
-        debug!(port, "listening for direct connections");
+        debug!(port, unix = unix.is_some(), "listening for direct connections");
         Ok(Direct {
             poll,
             events: Events::with_capacity(64),
             listener,
+            unix,
             port,
             _central: central,
             inbound: HashMap::new(),
@@ -176,18 +199,9 @@ impl Direct {
         let mut got = false;
         loop {
             match self.listener.accept() {
-                Ok((mut stream, addr)) => {
-                    let token = Token(self.next_token);
-                    self.next_token += 1;
+                Ok((stream, addr)) => {
                     let _ = stream.set_nodelay(true);
-                    if let Err(e) = self.poll.registry().register(&mut stream, token, Interest::READABLE) {
-                        warn!(%addr, error = %e, "cannot watch a publisher's direct connection; dropping it");
-                        continue;
-                    }
-                    debug!(%addr, "publisher connected directly");
-                    let decoder = FrameDecoder::new(self.max_section);
-                    self.inbound.insert(token, Inbound { stream, addr, decoder });
-                    got = true;
+                    got |= self.add_inbound(PolledStream::Tcp(stream), addr.to_string());
                 }
                 Err(e) if e.kind() == ErrorKind::WouldBlock => break,
                 Err(e) if e.kind() == ErrorKind::Interrupted => {}
@@ -197,11 +211,35 @@ impl Direct {
                 }
             }
         }
+        while let Some((l, _)) = &self.unix {
+            match l.accept() {
+                Ok((stream, _)) => got |= self.add_inbound(PolledStream::Unix(stream), "unix".into()),
+                Err(e) if e.kind() == ErrorKind::WouldBlock => break,
+                Err(e) if e.kind() == ErrorKind::Interrupted => {}
+                Err(e) => {
+                    warn!(error = %e, "accepting a direct connection on the Unix socket failed");
+                    break;
+                }
+            }
+        }
         let tokens: Vec<Token> = self.inbound.keys().copied().collect();
         for t in tokens {
             got |= self.read_peer(t);
         }
         got
+    }
+
+    fn add_inbound(&mut self, mut stream: PolledStream, addr: String) -> bool {
+        let token = Token(self.next_token);
+        self.next_token += 1;
+        if let Err(e) = self.poll.registry().register(&mut stream, token, Interest::READABLE) {
+            warn!(%addr, error = %e, "cannot watch a publisher's direct connection; dropping it");
+            return false;
+        }
+        debug!(%addr, "publisher connected directly");
+        let decoder = FrameDecoder::new(self.max_section);
+        self.inbound.insert(token, Inbound { stream, addr, decoder });
+        true
     }
 
     /// Reads one publisher until it would block; a publisher that hangs up or sends
@@ -244,7 +282,7 @@ impl Direct {
                 Err(e) => break Some(e.to_string()),
             }
         };
-        let addr = p.addr;
+        let addr = &p.addr;
         match (bad, ended) {
             (Some(what), _) => warn!(%addr, "direct connection from a publisher sent {what}; closing it"),
             (None, Some(Some(e))) => warn!(%addr, error = %e, "direct connection from a publisher failed"),
@@ -389,21 +427,28 @@ impl Direct {
     }
 }
 
-fn connect(host: &str, port: i32, timeout: Duration) -> std::io::Result<TcpStream> {
-    let port = u16::try_from(port).map_err(|_| std::io::Error::other(format!("bad port {port}")))?;
-    let mut last = std::io::Error::other(format!("host name {host:?} resolves to no address"));
-    for addr in (host, port).to_socket_addrs()? {
-        match TcpStream::connect_timeout(&addr, timeout) {
-            Ok(s) => {
-                s.set_nodelay(true)?;
-                // A subscriber that stops reading must not hang its publisher forever.
-                s.set_write_timeout(Some(timeout))?;
-                return Ok(s);
-            }
-            Err(e) => last = e,
+/// The first port from `first` on which a listener binds on every interface.
+fn bind_first_free(first: u16) -> Result<TcpListener, IpcError> {
+    let mut last = None;
+    for port in first..=u16::MAX {
+        match TcpListener::bind(SocketAddr::from((Ipv4Addr::UNSPECIFIED, port))) {
+            Ok(l) => return Ok(l),
+            Err(e) if e.kind() == ErrorKind::AddrInUse => last = Some(e),
+            Err(source) => return Err(IpcError::DirectListen { source }),
         }
     }
-    Err(last)
+    let source = last.unwrap_or_else(|| std::io::Error::other("no port to try"));
+    Err(IpcError::DirectListen { source })
+}
+
+/// Connects to a subscriber the C library's way: its Unix socket first when its host is
+/// this machine's name, else (or if that fails) TCP.
+fn connect(host: &str, port: i32, timeout: Duration) -> std::io::Result<Stream> {
+    let port = u16::try_from(port).map_err(|_| std::io::Error::other(format!("bad port {port}")))?;
+    let s = Stream::connect(host, port, crate::sockets::is_this_host(host), Some(timeout))?;
+    // A subscriber that stops reading must not hang its publisher forever.
+    s.set_write_timeout(Some(timeout))?;
+    Ok(s)
 }
 
 impl super::Module {

@@ -58,7 +58,7 @@ impl Module {
     /// Writes every held frame.
     pub(super) fn flush(&mut self) -> Result<(), IpcError> {
         let stream = match &mut self.stream {
-            Transport::Tcp(s) => s,
+            Transport::Socket(s) => s,
             Transport::Local(port) => {
                 let r = port.write(&self.write_buf);
                 self.write_buf.clear();
@@ -139,7 +139,7 @@ impl Module {
             self.flush()?;
         }
         let stream = match &mut self.stream {
-            Transport::Tcp(s) => s,
+            Transport::Socket(s) => s,
             Transport::Local(port) => return port.read(&mut self.read_buf, timeout),
         };
         let want = match timeout {

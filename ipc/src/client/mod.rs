@@ -8,7 +8,6 @@ mod io;
 mod queries;
 
 use std::collections::{HashMap, VecDeque};
-use std::net::{Shutdown, TcpStream, ToSocketAddrs};
 use std::time::{Duration, Instant};
 
 use crate::error::IpcError;
@@ -118,7 +117,8 @@ struct Subscription {
 
 /// How a module reaches central.
 enum Transport {
-    Tcp(TcpStream),
+    /// TCP, or the Unix socket `/tmp/x_ipc/<port>` when central is on this machine.
+    Socket(crate::sockets::Stream),
     /// The `"inproc"` central, driven on this module's thread ([`crate::local`]).
     Local(crate::local::LocalPort),
 }
@@ -182,18 +182,10 @@ impl Module {
             return Self::start(Transport::Local(port), name, opts);
         }
         let addr = crate::embedded::resolve(central)?;
-        let sock = addr
-            .to_socket_addrs()
-            .map_err(|e| IpcError::Connect { addr: addr.clone(), source: e })?
-            .next()
-            .ok_or_else(|| IpcError::BadAddress {
-                addr: addr.clone(),
-                reason: "resolves to nothing".into(),
-            })?;
-        let stream =
-            TcpStream::connect(sock).map_err(|e| IpcError::Connect { addr: addr.clone(), source: e })?;
-        stream.set_nodelay(true)?;
-        Self::start(Transport::Tcp(stream), name, opts)
+        // With CENTRALHOST unset the C library takes central to be on this machine.
+        let unset = central.trim().is_empty() && std::env::var_os("CENTRALHOST").is_none();
+        let stream = connect_central(&addr, unset)?;
+        Self::start(Transport::Socket(stream), name, opts)
     }
 
     fn start(stream: Transport, name: &str, opts: &ModuleOptions) -> Result<Module, IpcError> {
@@ -236,6 +228,12 @@ impl Module {
         &self.name
     }
 
+    /// True when this module reached central through its Unix socket (`/tmp/x_ipc/<port>`)
+    /// rather than TCP.
+    pub fn uses_unix_socket(&self) -> bool {
+        matches!(&self.stream, Transport::Socket(s) if s.is_unix())
+    }
+
     fn handshake(&mut self, host: &str) -> Result<(), IpcError> {
         // Unframed bootstrap: msgInfo's id and its two formats.
         let mut boot = Vec::new();
@@ -269,7 +267,7 @@ impl Module {
         );
         if said_direct
             && self.listen_direct
-            && let Transport::Tcp(s) = &self.stream
+            && let Transport::Socket(s) = &self.stream
         {
             let timeout = self.reply_timeout.unwrap_or(Duration::from_secs(30));
             let d = direct::Direct::listen(s, self.max_section, timeout)?;
@@ -493,8 +491,8 @@ impl Module {
         let close = self.msg_id(names::CLOSE, "")?;
         self.send(close, class::INFORM, &[])?;
         match &mut self.stream {
-            Transport::Tcp(s) => {
-                let _ = s.shutdown(Shutdown::Write);
+            Transport::Socket(s) => {
+                let _ = s.shutdown_write();
             }
             Transport::Local(p) => p.close(),
         }
@@ -647,6 +645,23 @@ impl Module {
 }
 
 /// Strips the `{int, <byte:1>}` envelope: length, array count (equal), then the bytes.
+/// Connects to central at `addr` (`host:port`) the C library's way: through the Unix
+/// socket first when `host` is this machine's name (or `local`), TCP otherwise or if that
+/// fails.
+fn connect_central(addr: &str, local: bool) -> Result<crate::sockets::Stream, IpcError> {
+    let err = |source| IpcError::Connect { addr: addr.to_string(), source };
+    let (host, port) = match addr.parse::<std::net::SocketAddr>() {
+        Ok(sock) => (sock.ip().to_string(), sock.port()),
+        Err(_) => {
+            let bad = |reason: String| IpcError::BadAddress { addr: addr.to_string(), reason };
+            let (host, port) = addr.rsplit_once(':').ok_or_else(|| bad("no port".into()))?;
+            (host.to_string(), port.parse().map_err(|_| bad(format!("bad port {port:?}")))?)
+        }
+    };
+    let local = local || crate::sockets::is_this_host(&host);
+    crate::sockets::Stream::connect(&host, port, local, None).map_err(err)
+}
+
 fn unwrap_varcontent(mut body: Vec<u8>, order: ByteOrder) -> Result<Vec<u8>, IpcError> {
     let int_at = |at: usize| -> Option<i32> {
         let b: [u8; 4] = body.get(at..at + 4)?.try_into().ok()?;
