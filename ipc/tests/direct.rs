@@ -7,7 +7,6 @@
 mod common;
 
 use std::path::PathBuf;
-use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use cb3a_ipc::{Module, Value};
@@ -40,31 +39,6 @@ fn setup(real: bool, test: &str) -> Option<(PathBuf, Central)> {
         Central::Ours(common::private_direct_central())
     };
     Some((modules, central))
-}
-
-/// What this thread logs (info and up) while the guard lives, for tests that check a
-/// module says what happened.
-struct LogCapture(Arc<Mutex<Vec<u8>>>);
-
-impl std::io::Write for LogCapture {
-    fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
-        self.0.lock().unwrap().extend_from_slice(b);
-        Ok(b.len())
-    }
-    fn flush(&mut self) -> std::io::Result<()> {
-        Ok(())
-    }
-}
-
-fn capture_logs() -> (Arc<Mutex<Vec<u8>>>, tracing::subscriber::DefaultGuard) {
-    let buf = Arc::new(Mutex::new(Vec::new()));
-    let sink = buf.clone();
-    let subscriber = tracing_subscriber::fmt()
-        .with_max_level(tracing::Level::INFO)
-        .with_ansi(false)
-        .with_writer(move || LogCapture(sink.clone()))
-        .finish();
-    (buf, tracing::subscriber::set_default(subscriber))
 }
 
 /// The values of the "seq N" lines a C subscriber printed, sorted: the C library handles
@@ -149,8 +123,9 @@ fn rust_publisher_reaches_a_c_subscriber_directly(real: bool, test: &str) {
     }
     let (out, err) = sink.finish_with_stderr();
     assert_eq!(seq_lines(&out), (0..30).collect::<Vec<_>>());
-    // A direct connection was accepted (by TCP: our module reports no Unix socket).
-    assert!(err.contains("New TCP Connection Established for a Module"), "{err}");
+    // A direct connection was accepted, through the subscriber's Unix socket: it reported
+    // this machine's name as its host, and so is our publisher's.
+    assert!(err.contains("New UNIX Connection Established for a Module"), "{err}");
     source.disconnect().unwrap();
 }
 
@@ -169,7 +144,7 @@ fn rust_publisher_reaches_a_c_subscriber_directly_through_ours() {
 fn rust_publisher_outlives_subscribers_that_come_and_go(real: bool, test: &str) {
     let Some((modules, central)) = setup(real, test) else { return };
     let addr = central.addr();
-    let (log, _guard) = capture_logs();
+    let (log, _guard) = common::capture_logs(tracing::Level::INFO);
     const N: i64 = 150;
     let mut early = spawn_role(&modules, &addr, &["seq-sub", "c_early", "100000"]);
     early.wait_line("subscribed");

@@ -66,6 +66,7 @@ direct_too!(
     rust_modules_publish_and_subscribe,
     num_handlers_counts_subscribers,
     rust_asks_a_c_responder_and_answers_a_c_asker,
+    queries_reach_a_responder_that_does_not_listen,
     fixed_length_messages_between_rust_and_c,
     enums_from_a_c_module,
 );
@@ -151,6 +152,55 @@ fn rust_asks_a_c_responder_and_answers_a_c_asker(central: &Central) {
     assert_eq!(fs[0], Value::Int(30));
     me.respond(&q, answer, &Value::Struct(vec![Value::Int(31), Value::String("from rust".into())])).unwrap();
     assert!(c_asker.finish().contains("reply 31 from rust\n"));
+}
+
+/// A responder connected without listening (`IPC_connectNoListen`: in direct mode central
+/// lists it with port -1) answers a Rust asker and a C asker: the query must reach it
+/// through central, under the message's plain id.
+fn queries_reach_a_responder_that_does_not_listen(central: &Central) {
+    let (ask, answer, fmt) = ("cb3aTestAsk", "cb3aTestAnswer", "{int, string}");
+    let opts = cb3a_ipc::ModuleOptions { listen_direct: false, ..Default::default() };
+    let mut me = Module::connect_with("rust_portless_responder", &central.addr, &opts).unwrap();
+    assert_eq!(me.direct_port(), None);
+    me.define_msg(ask, fmt).unwrap();
+    me.define_msg(answer, fmt).unwrap();
+    me.subscribe_queued(ask).unwrap();
+    let addr = central.addr.clone();
+    let asker = std::thread::spawn(move || {
+        let mut asker = Module::connect("rust_asker_of_portless", &addr).unwrap();
+        asker.define_msg(ask, fmt).unwrap();
+        asker.define_msg(answer, fmt).unwrap();
+        let q = Value::Struct(vec![Value::Int(4), Value::String("rust".into())]);
+        let reply = asker.query_response(ask, &q).unwrap();
+        asker.disconnect().unwrap();
+        reply.value().unwrap()
+    });
+    let c_asker = spawn_role(&central.modules, &central.addr, &["asker", "30"]);
+    let mut seen = Vec::new();
+    for _ in 0..2 {
+        let q = listen_for(&mut me, "query");
+        assert!(q.is_query());
+        let Value::Struct(fs) = q.value().unwrap() else { panic!("query not a struct") };
+        let Value::Int(n) = fs[0] else { panic!("query carried {fs:?}") };
+        seen.push(n);
+        me.respond(&q, answer, &Value::Struct(vec![Value::Int(n + 1), Value::String("portless".into())]))
+            .unwrap();
+    }
+    seen.sort_unstable();
+    assert_eq!(seen, [4, 30]);
+    assert_eq!(asker.join().unwrap(), Value::Struct(vec![Value::Int(5), Value::String("portless".into())]));
+    assert!(c_asker.finish().contains("reply 31 portless\n"));
+    me.disconnect().unwrap();
+}
+
+#[test]
+fn queries_reach_a_responder_that_does_not_listen_real() {
+    through(true, "portless_responder_real", queries_reach_a_responder_that_does_not_listen);
+}
+
+#[test]
+fn queries_reach_a_responder_that_does_not_listen_ours() {
+    through(false, "portless_responder_ours", queries_reach_a_responder_that_does_not_listen);
 }
 
 fn fixed_length_messages_between_rust_and_c(central: &Central) {

@@ -25,7 +25,9 @@ const FIRST_USER_HANDLER_ID: i32 = 198;
 /// Connection options; the defaults are what a real module would send.
 #[derive(Debug, Clone)]
 pub struct ModuleOptions {
-    /// Host name sent in newModuleConnect (default: `$HOSTNAME`, else "localhost").
+    /// Host name sent in newModuleConnect (default: `$HOSTNAME`, else this machine's name
+    /// as the C library sends it, else "localhost"). Direct-mode publishers on this
+    /// machine reach a module through its Unix socket only when this is their own name.
     pub host_name: Option<String>,
     /// Number appended to handler names (`HND-<msg><n>`; the C library uses the handler's
     /// address). Default: derived from the process id.
@@ -219,6 +221,7 @@ impl Module {
             .host_name
             .clone()
             .or_else(|| std::env::var("HOSTNAME").ok())
+            .or_else(|| crate::sockets::this_host().map(str::to_string))
             .unwrap_or_else(|| "localhost".to_string());
         m.handshake(&host)?;
         Ok(m)
