@@ -7,6 +7,10 @@
 //! Both centrals run for the whole comparison and are measured in alternating rounds
 //! (ours first in even rounds, the real one first in odd ones), so a change in the
 //! machine's load during the run falls on both rather than on whichever went second.
+//! Routed, a relay ([`crate::bench_relay`]: read a frame, write it on, no protocol) is
+//! measured in the same rounds: the floor of the transport under any central. Both
+//! centrals listen on TCP and on `/tmp/x_ipc/<port>`, and the client takes the Unix socket
+//! when given this machine's name, so the table is measured over each transport.
 
 use std::fmt;
 use std::path::Path;
@@ -14,6 +18,7 @@ use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
 use crate::bench::{ipc_round_trips, ipc_throughput, percentile_of, us};
+use crate::bench_relay::Relay;
 use crate::central::{self, CentralConfig};
 use crate::error::IpcError;
 
@@ -33,6 +38,8 @@ pub struct CompareConfig {
     /// Both centrals in direct mode (ours `--direct`, the real one `-c`): publishers
     /// write straight to subscribers, so the figures are the clients' and the loopback's.
     pub direct: bool,
+    /// Measure over the Unix sockets too (clients given this machine's name).
+    pub unix: bool,
 }
 
 impl Default for CompareConfig {
@@ -43,6 +50,7 @@ impl Default for CompareConfig {
             throughput_messages: 50_000,
             rounds: 3,
             direct: false,
+            unix: true,
         }
     }
 }
@@ -65,10 +73,35 @@ pub struct CentralFigures {
 /// Subscriber capacity of the second throughput figure.
 pub const WIDE_CAPACITY: usize = 64;
 
+/// The relay's figures: the least a central can cost on the transport.
 #[derive(Debug, Clone)]
-pub struct CompareReport {
+pub struct RelayFigures {
+    pub rtt_median: Option<Duration>,
+    pub rtt_p99: Option<Duration>,
+    /// One-way frames per second (nothing paces them: compare with capacity 64).
+    pub msgs_per_sec: f64,
+    /// Relay CPU per frame that arrived alone (the ping-pong): one wake, read and write,
+    /// the floor of a capacity-1 delivery's cost to central.
+    pub cpu_per_msg: Option<Duration>,
+    /// Relay CPU per frame over the one-way bursts (reads then carry several frames).
+    pub burst_cpu_per_msg: Option<Duration>,
+}
+
+/// One transport's table.
+#[derive(Debug, Clone)]
+pub struct TransportFigures {
+    /// "TCP" or "Unix".
+    pub transport: &'static str,
     pub ours: CentralFigures,
     pub real: CentralFigures,
+    /// Routed mode only.
+    pub relay: Option<RelayFigures>,
+}
+
+#[derive(Debug, Clone)]
+pub struct CompareReport {
+    /// TCP first, then Unix when measured.
+    pub transports: Vec<TransportFigures>,
     /// Measured in direct mode ([`CompareConfig::direct`]).
     pub direct: bool,
 }
@@ -172,6 +205,58 @@ impl Tally {
     }
 }
 
+/// What the relay accumulates over the rounds, on one transport.
+struct RelayTally {
+    unix: bool,
+    rtt: Vec<Duration>,
+    rates: Vec<f64>,
+    cpu_ns: Option<u64>,
+    frames: usize,
+    burst_cpu_ns: Option<u64>,
+    messages: usize,
+}
+
+impl RelayTally {
+    fn new(unix: bool) -> Self {
+        RelayTally {
+            unix,
+            rtt: Vec::new(),
+            rates: Vec::new(),
+            cpu_ns: Some(0),
+            frames: 0,
+            burst_cpu_ns: Some(0),
+            messages: 0,
+        }
+    }
+
+    fn round(&mut self, relay: &Relay, round_trips: usize, warmup: usize, messages: usize) -> Result<(), IpcError> {
+        let stat = relay.thread_stat();
+        let before = stat.and_then(cpu_ns);
+        let rtt = relay.round_trips(self.unix, round_trips + warmup)?;
+        let after = stat.and_then(cpu_ns);
+        self.cpu_ns = add_cpu(self.cpu_ns, before, after);
+        self.frames += 2 * rtt.len();
+        self.rtt.extend(rtt.get(warmup.min(rtt.len())..).unwrap_or_default());
+        let before = stat.and_then(cpu_ns);
+        self.rates.push(relay.throughput(self.unix, messages)?);
+        let after = stat.and_then(cpu_ns);
+        self.burst_cpu_ns = add_cpu(self.burst_cpu_ns, before, after);
+        self.messages += messages;
+        Ok(())
+    }
+
+    fn figures(mut self) -> RelayFigures {
+        self.rtt.sort_unstable();
+        RelayFigures {
+            rtt_median: percentile_of(&self.rtt, 0.5),
+            rtt_p99: percentile_of(&self.rtt, 0.99),
+            msgs_per_sec: median(&mut self.rates),
+            cpu_per_msg: per_msg(self.cpu_ns, self.frames),
+            burst_cpu_per_msg: per_msg(self.burst_cpu_ns, self.messages),
+        }
+    }
+}
+
 /// The real central as a child process, killed on drop.
 struct RealCentral(Child);
 
@@ -194,7 +279,6 @@ fn listening(port: u16) -> bool {
 /// Measures our central (in this process) and the real `central` binary at `real`.
 pub fn compare(real: &Path, cfg: &CompareConfig) -> Result<CompareReport, IpcError> {
     let ours = central::start(&CentralConfig { direct: cfg.direct, ..CentralConfig::on_port(0) })?;
-    let mut ours_tally = Tally::new("ours", ours.addr().to_string(), ours.thread_stat(), cfg.direct);
 
     let port = std::net::TcpListener::bind("127.0.0.1:0")?.local_addr()?.port();
     let child = Command::new(real)
@@ -217,20 +301,58 @@ pub fn compare(real: &Path, cfg: &CompareConfig) -> Result<CompareReport, IpcErr
         std::thread::sleep(Duration::from_millis(20));
     }
     let stat = std::path::PathBuf::from(format!("/proc/{}/stat", real_central.0.id()));
-    let mut real_tally = Tally::new("real", format!("127.0.0.1:{port}"), Some(stat), cfg.direct);
+    let real_stat = Some(stat);
+
+    // The same centrals by this machine's name: the client then takes their Unix sockets.
+    let host = crate::sockets::this_host().filter(|_| cfg.unix);
+    let mut transports: Vec<(&'static str, Tally, Tally, Option<RelayTally>)> = vec![(
+        "TCP",
+        Tally::new("ours", ours.addr().to_string(), ours.thread_stat(), cfg.direct),
+        Tally::new("real", format!("127.0.0.1:{port}"), real_stat.clone(), cfg.direct),
+        (!cfg.direct).then(|| RelayTally::new(false)),
+    )];
+    if let Some(host) = host {
+        transports.push((
+            "Unix",
+            Tally::new("ours", format!("{host}:{}", ours.addr().port()), ours.thread_stat(), cfg.direct),
+            Tally::new("real", format!("{host}:{port}"), real_stat, cfg.direct),
+            (!cfg.direct).then(|| RelayTally::new(true)),
+        ));
+    }
+    let relay = if cfg.direct { None } else { Some(Relay::start()?) };
 
     let rounds = cfg.rounds.max(1);
     let (trips, messages) = (cfg.round_trips.div_ceil(rounds), cfg.throughput_messages);
+    // Each round warms its fresh connections up again.
+    let warmup = cfg.warmup / rounds;
     for r in 0..rounds {
-        let order =
-            if r % 2 == 0 { [&mut ours_tally, &mut real_tally] } else { [&mut real_tally, &mut ours_tally] };
-        for t in order {
-            // Each round warms its fresh connections up again.
-            t.round(trips, cfg.warmup / rounds, messages)?;
+        for (_, ours_t, real_t, relay_t) in &mut transports {
+            // Ours, real, relay in even rounds; the reverse in odd ones.
+            let mut order = [0, 1, 2];
+            if r % 2 == 1 {
+                order.reverse();
+            }
+            for which in order {
+                match (which, &relay, relay_t.as_mut()) {
+                    (0, _, _) => ours_t.round(trips, warmup, messages)?,
+                    (1, _, _) => real_t.round(trips, warmup, messages)?,
+                    (_, Some(relay), Some(t)) => t.round(relay, trips, warmup, messages)?,
+                    _ => {}
+                }
+            }
         }
     }
     drop(ours);
-    Ok(CompareReport { ours: ours_tally.figures(), real: real_tally.figures(), direct: cfg.direct })
+    let transports = transports
+        .into_iter()
+        .map(|(transport, ours, real, relay)| TransportFigures {
+            transport,
+            ours: ours.figures(),
+            real: real.figures(),
+            relay: relay.map(RelayTally::figures),
+        })
+        .collect();
+    Ok(CompareReport { transports, direct: cfg.direct })
 }
 
 fn ratio(a: Option<f64>, b: Option<f64>) -> String {
@@ -242,10 +364,23 @@ fn ratio(a: Option<f64>, b: Option<f64>) -> String {
 
 impl fmt::Display for CompareReport {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let mode = if self.direct { "direct mode (ours --direct, real -c)" } else { "routed" };
+        for (i, t) in self.transports.iter().enumerate() {
+            if i > 0 {
+                writeln!(f)?;
+            }
+            t.write(f, self.direct)?;
+        }
+        Ok(())
+    }
+}
+
+impl TransportFigures {
+    fn write(&self, f: &mut fmt::Formatter<'_>, direct: bool) -> fmt::Result {
+        let mode = if direct { "direct mode (ours --direct, real -c)" } else { "routed" };
         writeln!(
             f,
-            "CMU IPC centrals, {mode}, same run in alternating rounds, same client, 100-byte bodies, loopback"
+            "CMU IPC centrals, {mode}, over {} (loopback), same run in alternating rounds, same client, 100-byte bodies",
+            self.transport
         )?;
         writeln!(
             f,
@@ -263,8 +398,19 @@ impl fmt::Display for CompareReport {
                 us(c.cpu_per_msg)
             )?;
         }
+        if let Some(r) = &self.relay {
+            writeln!(
+                f,
+                "{:<8} {:>11} {:>9} {:>12.0} {:>14}",
+                "relay",
+                us(r.rtt_median),
+                us(r.rtt_p99),
+                r.msgs_per_sec,
+                us(r.cpu_per_msg)
+            )?;
+        }
         let secs = |d: Option<Duration>| d.map(|d| d.as_secs_f64());
-        if self.direct {
+        if direct {
             // Central only answers lookups here: the figures are the clients' own.
             return writeln!(
                 f,
@@ -280,6 +426,17 @@ impl fmt::Display for CompareReport {
             ratio(Some(self.ours.msgs_per_sec), Some(self.real.msgs_per_sec)),
             ratio(secs(self.ours.cpu_per_msg), secs(self.real.cpu_per_msg)),
         )?;
+        if let Some(r) = &self.relay {
+            writeln!(
+                f,
+                "over the relay (read a frame, write it on; its clients write and read raw frames): \
+                 RTT ours {} real {}; CPU/msg ours {} real {} (relay: per frame arriving alone)",
+                ratio(secs(self.ours.rtt_median), secs(r.rtt_median)),
+                ratio(secs(self.real.rtt_median), secs(r.rtt_median)),
+                ratio(secs(self.ours.cpu_per_msg), secs(r.cpu_per_msg)),
+                ratio(secs(self.real.cpu_per_msg), secs(r.cpu_per_msg)),
+            )?;
+        }
         writeln!(
             f,
             "subscriber at IPC_setCapacity({WIDE_CAPACITY}) (no acknowledgement per message): \
@@ -290,6 +447,15 @@ impl fmt::Display for CompareReport {
             us(self.real.wide_cpu_per_msg),
             us(self.ours.wide_cpu_per_msg),
             ratio(secs(self.ours.wide_cpu_per_msg), secs(self.real.wide_cpu_per_msg)),
-        )
+        )?;
+        match &self.relay {
+            Some(r) => writeln!(
+                f,
+                "relay one-way bursts (nothing paces them): {:.0} frames/s, CPU µs/frame {}",
+                r.msgs_per_sec,
+                us(r.burst_cpu_per_msg)
+            ),
+            None => Ok(()),
+        }
     }
 }

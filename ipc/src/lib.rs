@@ -16,6 +16,7 @@
 
 pub mod bench;
 pub mod bench_centrals;
+pub mod bench_relay;
 pub mod central;
 pub mod client;
 pub mod embedded;

@@ -35,17 +35,27 @@ fn both_centrals_are_measured_in_one_run() {
         throughput_messages: 2000,
         rounds: 2,
         direct: false,
+        unix: true,
     };
     let r = cb3a_ipc::bench_centrals::compare(&dir.join("bin/central"), &cfg).unwrap();
-    for c in [&r.ours, &r.real] {
-        assert!(c.rtt_p99.unwrap() >= c.rtt_median.unwrap(), "{}", c.name);
-        assert!(c.msgs_per_sec > 0.0, "{}", c.name);
-        assert!(c.cpu_per_msg.is_some(), "{}: no CPU figure from /proc", c.name);
-        assert!(c.wide_msgs_per_sec > 0.0, "{}", c.name);
-        assert!(c.wide_cpu_per_msg.is_some(), "{}: no CPU figure at capacity 64", c.name);
+    let names: Vec<&str> = r.transports.iter().map(|t| t.transport).collect();
+    assert_eq!(names, ["TCP", "Unix"], "both transports, TCP first");
+    for t in &r.transports {
+        for c in [&t.ours, &t.real] {
+            assert!(c.rtt_p99.unwrap() >= c.rtt_median.unwrap(), "{} {}", t.transport, c.name);
+            assert!(c.msgs_per_sec > 0.0, "{} {}", t.transport, c.name);
+            assert!(c.cpu_per_msg.is_some(), "{} {}: no CPU figure from /proc", t.transport, c.name);
+            assert!(c.wide_msgs_per_sec > 0.0, "{} {}", t.transport, c.name);
+            assert!(c.wide_cpu_per_msg.is_some(), "{} {}: no CPU figure at capacity 64", t.transport, c.name);
+        }
+        let relay = t.relay.as_ref().expect("routed tables have a relay row");
+        assert!(relay.rtt_p99.unwrap() >= relay.rtt_median.unwrap(), "{}", t.transport);
+        assert!(relay.msgs_per_sec > 0.0 && relay.cpu_per_msg.is_some(), "{}", t.transport);
     }
     let text = r.to_string();
     assert!(text.contains("ours/real: RTT") && text.contains("real "), "{text}");
+    assert!(text.contains("over TCP") && text.contains("over Unix"), "{text}");
+    assert!(text.contains("\nrelay ") && text.contains("over the relay"), "{text}");
     assert!(text.contains("IPC_setCapacity(64)"), "{text}");
 }
 
@@ -58,12 +68,15 @@ fn both_centrals_are_measured_in_direct_mode_too() {
         throughput_messages: 2000,
         rounds: 2,
         direct: true,
+        unix: false,
     };
     let r = cb3a_ipc::bench_centrals::compare(&dir.join("bin/central"), &cfg).unwrap();
-    for c in [&r.ours, &r.real] {
+    assert_eq!(r.transports.len(), 1);
+    for c in [&r.transports[0].ours, &r.transports[0].real] {
         assert!(c.rtt_p99.unwrap() >= c.rtt_median.unwrap(), "{}", c.name);
         assert!(c.msgs_per_sec > 0.0, "{}", c.name);
     }
+    assert!(r.transports[0].relay.is_none(), "central is off the data path: no relay row");
     let text = r.to_string();
     assert!(text.contains("direct mode") && text.contains("ours/real, direct: RTT"), "{text}");
 }
