@@ -229,7 +229,13 @@ impl RelayTally {
         }
     }
 
-    fn round(&mut self, relay: &Relay, round_trips: usize, warmup: usize, messages: usize) -> Result<(), IpcError> {
+    fn round(
+        &mut self,
+        relay: &Relay,
+        round_trips: usize,
+        warmup: usize,
+        messages: usize,
+    ) -> Result<(), IpcError> {
         let stat = relay.thread_stat();
         let before = stat.and_then(cpu_ns);
         let rtt = relay.round_trips(self.unix, round_trips + warmup)?;
