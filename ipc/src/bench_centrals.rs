@@ -68,6 +68,9 @@ pub struct CentralFigures {
     /// does when the subscriber's acknowledgement no longer paces every message.
     pub wide_msgs_per_sec: f64,
     pub wide_cpu_per_msg: Option<Duration>,
+    /// Central CPU per routed message during the round trips (two per round trip, each
+    /// arriving alone): the pattern the relay's CPU figure is measured in.
+    pub rtt_cpu_per_msg: Option<Duration>,
 }
 
 /// Subscriber capacity of the second throughput figure.
@@ -136,6 +139,8 @@ struct Tally {
     wide_rates: Vec<f64>,
     wide_cpu_ns: Option<u64>,
     messages: usize,
+    rtt_cpu_ns: Option<u64>,
+    rtt_messages: usize,
     /// Direct mode: no capacity-64 figure (central no longer paces deliveries).
     direct: bool,
 }
@@ -169,12 +174,18 @@ impl Tally {
             wide_rates: Vec::new(),
             wide_cpu_ns: Some(0),
             messages: 0,
+            rtt_cpu_ns: Some(0),
+            rtt_messages: 0,
             direct,
         }
     }
 
     fn round(&mut self, round_trips: usize, warmup: usize, messages: usize) -> Result<(), IpcError> {
+        let before = self.stat.as_deref().and_then(cpu_ns);
         let rtt = ipc_round_trips(&self.addr, round_trips + warmup, TEXT_100)?;
+        let after = self.stat.as_deref().and_then(cpu_ns);
+        self.rtt_cpu_ns = add_cpu(self.rtt_cpu_ns, before, after);
+        self.rtt_messages += 2 * rtt.len();
         self.rtt.extend(rtt.get(warmup.min(rtt.len())..).unwrap_or_default());
         let before = self.stat.as_deref().and_then(cpu_ns);
         self.rates.push(ipc_throughput(&self.addr, messages, TEXT_100, None)?);
@@ -201,6 +212,7 @@ impl Tally {
             cpu_per_msg: per_msg(self.cpu_ns, self.messages),
             wide_msgs_per_sec: median(&mut self.wide_rates),
             wide_cpu_per_msg: per_msg(self.wide_cpu_ns, self.messages),
+            rtt_cpu_per_msg: per_msg(self.rtt_cpu_ns, self.rtt_messages),
         }
     }
 }
@@ -435,12 +447,20 @@ impl TransportFigures {
         if let Some(r) = &self.relay {
             writeln!(
                 f,
-                "over the relay (read a frame, write it on; its clients write and read raw frames): \
-                 RTT ours {} real {}; CPU/msg ours {} real {} (relay: per frame arriving alone)",
+                "relay row: read a frame, write it on, clients writing and reading raw frames; its msg/s \
+                 is one-way and unpaced, its CPU per frame arriving alone. Over the relay: RTT ours {} real {}",
                 ratio(secs(self.ours.rtt_median), secs(r.rtt_median)),
                 ratio(secs(self.real.rtt_median), secs(r.rtt_median)),
-                ratio(secs(self.ours.cpu_per_msg), secs(r.cpu_per_msg)),
-                ratio(secs(self.real.cpu_per_msg), secs(r.cpu_per_msg)),
+            )?;
+            writeln!(
+                f,
+                "CPU µs per message arriving alone (the round trips): real {}, ours {}, relay {}; \
+                 over the relay: ours {} real {}",
+                us(self.real.rtt_cpu_per_msg),
+                us(self.ours.rtt_cpu_per_msg),
+                us(r.cpu_per_msg),
+                ratio(secs(self.ours.rtt_cpu_per_msg), secs(r.cpu_per_msg)),
+                ratio(secs(self.real.rtt_cpu_per_msg), secs(r.cpu_per_msg)),
             )?;
         }
         writeln!(

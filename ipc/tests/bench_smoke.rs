@@ -47,6 +47,12 @@ fn both_centrals_are_measured_in_one_run() {
             assert!(c.cpu_per_msg.is_some(), "{} {}: no CPU figure from /proc", t.transport, c.name);
             assert!(c.wide_msgs_per_sec > 0.0, "{} {}", t.transport, c.name);
             assert!(c.wide_cpu_per_msg.is_some(), "{} {}: no CPU figure at capacity 64", t.transport, c.name);
+            assert!(
+                c.rtt_cpu_per_msg.is_some(),
+                "{} {}: no CPU figure for the round trips",
+                t.transport,
+                c.name
+            );
         }
         let relay = t.relay.as_ref().expect("routed tables have a relay row");
         assert!(relay.rtt_p99.unwrap() >= relay.rtt_median.unwrap(), "{}", t.transport);
@@ -55,7 +61,7 @@ fn both_centrals_are_measured_in_one_run() {
     let text = r.to_string();
     assert!(text.contains("ours/real: RTT") && text.contains("real "), "{text}");
     assert!(text.contains("over TCP") && text.contains("over Unix"), "{text}");
-    assert!(text.contains("\nrelay ") && text.contains("over the relay"), "{text}");
+    assert!(text.contains("\nrelay ") && text.contains("Over the relay: RTT"), "{text}");
     assert!(text.contains("IPC_setCapacity(64)"), "{text}");
 }
 
