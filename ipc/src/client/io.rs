@@ -62,7 +62,6 @@ impl Module {
             Transport::Local(port) => {
                 let r = port.write(&self.write_buf);
                 self.write_buf.clear();
-                self.ack_bytes = 0;
                 return r;
             }
         };
@@ -91,7 +90,6 @@ impl Module {
             }
         };
         self.write_buf.clear();
-        self.ack_bytes = 0;
         r
     }
 

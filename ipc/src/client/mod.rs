@@ -150,8 +150,6 @@ pub struct Module {
     write_buf: Vec<u8>,
     /// Inside a batch: frames wait in `write_buf` instead of being written at once.
     holding: bool,
-    /// How many bytes at the front of `write_buf` are acknowledgements alone.
-    ack_bytes: usize,
     /// Socket mode last set, to skip the two syscalls of setting it again.
     mode: ReadMode,
     reply_timeout: Option<Duration>,
@@ -213,7 +211,6 @@ impl Module {
             read_buf: vec![0; 64 * 1024],
             write_buf: Vec::new(),
             holding: false,
-            ack_bytes: 0,
             mode: ReadMode::Blocking(None),
             reply_timeout: opts.reply_timeout,
             direct: None,
@@ -470,13 +467,7 @@ impl Module {
         loop {
             // The acknowledgements of everything handled (and what callbacks publish)
             // leave in one write.
-            let outer = std::mem::replace(&mut self.holding, true);
-            let r = self.handle_ready();
-            self.holding = outer;
-            handled += r?;
-            if !outer && !self.write_buf.is_empty() && !self.acks_can_wait() {
-                self.flush()?;
-            }
+            handled += self.batch(Self::handle_ready)?;
             if handled > 0 {
                 return Ok(Listen::Handled(handled));
             }
@@ -614,21 +605,7 @@ impl Module {
             dispatch_ref: dispatch,
             msg_ref: NO_REF,
         };
-        let only_acks = self.write_buf.len() == self.ack_bytes;
-        self.write_frame(&h, &[])?;
-        if only_acks {
-            self.ack_bytes = self.write_buf.len();
-        }
-        Ok(())
-    }
-
-    /// True when what `listen` leaves unwritten is acknowledgements alone, to a central
-    /// over a socket: they then go with this module's next write (a reply it publishes,
-    /// typically) or before its next read, so central wakes once for both. Nothing waits
-    /// on them but central's next delivery to this module, which it could only take by
-    /// reading. In-process there is no wake-up to save, and nothing is held.
-    fn acks_can_wait(&self) -> bool {
-        matches!(self.stream, Transport::Socket(_)) && self.write_buf.len() == self.ack_bytes
+        self.write_frame(&h, &[])
     }
 
     /// The id of `name`, asking central the first time.
