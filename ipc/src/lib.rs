@@ -9,11 +9,14 @@
 //! - [`client::Module`]: the blocking client (connect, define, subscribe, publish, listen);
 //! - [`embedded`] and [`local`]: the `"inproc"` address, central's core inside the process,
 //!   driven on the modules' own threads;
+//! - [`sockets`]: TCP and the Unix sockets `/tmp/x_ipc/<port>`, as the real library
+//!   chooses between them;
 //! - [`mod@bench`]: the routed round-trip and throughput benchmark.
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
 pub mod bench;
 pub mod bench_centrals;
+pub mod bench_relay;
 pub mod central;
 pub mod client;
 pub mod embedded;
@@ -22,6 +25,7 @@ pub mod format;
 pub mod local;
 pub mod native;
 pub mod protocol;
+pub mod sockets;
 pub mod value;
 pub mod wire;
 
