@@ -275,14 +275,34 @@ impl RelayTally {
     }
 }
 
-/// The real central as a child process, killed on drop.
+/// The real central as a child process, stopped on drop.
 struct RealCentral(Child);
 
 impl Drop for RealCentral {
     fn drop(&mut self) {
-        let _ = self.0.kill();
-        let _ = self.0.wait();
+        terminate(&mut self.0);
     }
+}
+
+/// Stops a real `central` process: SIGTERM first, on which it removes its Unix socket file
+/// `/tmp/x_ipc/<port>` (a SIGKILL leaves one behind per run), SIGKILL if it has not exited
+/// within two seconds.
+pub fn terminate(child: &mut Child) {
+    let asked = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success());
+    let deadline = Instant::now() + Duration::from_secs(2);
+    while asked && Instant::now() < deadline {
+        if let Ok(Some(_)) = child.try_wait() {
+            return;
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    let _ = child.kill();
+    let _ = child.wait();
 }
 
 fn listening(port: u16) -> bool {

@@ -142,8 +142,8 @@ impl RealCentral {
 
 impl Drop for RealCentral {
     fn drop(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
+        // SIGTERM, so the central removes its /tmp/x_ipc socket file.
+        cb3a_ipc::bench_centrals::terminate(&mut self.child);
     }
 }
 
