@@ -180,7 +180,7 @@ fn rust_publisher_outlives_subscribers_that_come_and_go(real: bool, test: &str) 
     assert!((41..=90).contains(&first), "late subscriber started at {first}");
     assert_eq!(got, (first..N).collect::<Vec<_>>());
     // The publisher says who came and who went.
-    let log = String::from_utf8_lossy(&log.lock().unwrap()).into_owned();
+    let log = log.text();
     let said = |what: &str, module: &str| log.lines().any(|l| l.contains(what) && l.contains(module));
     assert!(said("subscriber joined", "c_late"), "{log}");
     assert!(said("subscriber left", "c_early"), "{log}");

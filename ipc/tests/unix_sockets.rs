@@ -174,7 +174,7 @@ fn direct_mode_peers_on_one_machine_meet_through_unix_sockets() {
     }
     assert_eq!(got, (0..5).map(Value::Int).collect::<Vec<_>>());
     publisher.finish();
-    let text = String::from_utf8(log.lock().unwrap().clone()).unwrap();
+    let text = log.text();
     assert!(
         text.lines().any(|l| l.contains("publisher connected directly") && l.contains("addr=unix")),
         "{text}"

@@ -62,6 +62,7 @@ use std::time::Duration;
 
 use cb3a_ipc::central::{self, CentralConfig, CentralHandle};
 use cb3a_ipc::wire::{ClassId, Header, encode_parts};
+use cb3a_test_support::SharedBuf;
 
 /// A central of our own on a free loopback port.
 pub fn private_central() -> CentralHandle {
@@ -117,27 +118,13 @@ pub mod cmu;
 
 /// What this thread logs (`level` and up) while the guard lives, for tests that check a
 /// module says what happened.
-pub fn capture_logs(
-    level: tracing::Level,
-) -> (std::sync::Arc<std::sync::Mutex<Vec<u8>>>, tracing::subscriber::DefaultGuard) {
-    let buf = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
+pub fn capture_logs(level: tracing::Level) -> (SharedBuf, tracing::subscriber::DefaultGuard) {
+    let buf = SharedBuf::new();
     let sink = buf.clone();
     let subscriber = tracing_subscriber::fmt()
         .with_max_level(level)
         .with_ansi(false)
-        .with_writer(move || LogCapture(sink.clone()))
+        .with_writer(move || sink.clone())
         .finish();
     (buf, tracing::subscriber::set_default(subscriber))
-}
-
-struct LogCapture(std::sync::Arc<std::sync::Mutex<Vec<u8>>>);
-
-impl std::io::Write for LogCapture {
-    fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
-        self.0.lock().unwrap().extend_from_slice(b);
-        Ok(b.len())
-    }
-    fn flush(&mut self) -> std::io::Result<()> {
-        Ok(())
-    }
 }

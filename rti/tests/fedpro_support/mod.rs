@@ -346,27 +346,16 @@ pub mod raw {
 
 /// Captures what the RTI logs (tracing), for tests that check a logged reason.
 pub mod logs {
-    use std::sync::{Arc, Mutex, OnceLock};
+    use std::sync::OnceLock;
 
-    #[derive(Clone, Default)]
-    struct Buf(Arc<Mutex<Vec<u8>>>);
+    use cb3a_test_support::SharedBuf;
 
-    impl std::io::Write for Buf {
-        fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
-            self.0.lock().unwrap().extend_from_slice(b);
-            Ok(b.len())
-        }
-        fn flush(&mut self) -> std::io::Result<()> {
-            Ok(())
-        }
-    }
-
-    static BUF: OnceLock<Buf> = OnceLock::new();
+    static BUF: OnceLock<SharedBuf> = OnceLock::new();
 
     /// Starts capturing (once per test binary).
     pub fn capture() {
         BUF.get_or_init(|| {
-            let buf = Buf::default();
+            let buf = SharedBuf::new();
             let writer = buf.clone();
             let subscriber = tracing_subscriber::fmt()
                 .with_max_level(tracing::Level::INFO)
@@ -380,7 +369,7 @@ pub mod logs {
 
     /// Everything logged so far.
     pub fn text() -> String {
-        BUF.get().map(|b| String::from_utf8_lossy(&b.0.lock().unwrap()).into_owned()).unwrap_or_default()
+        BUF.get().map(SharedBuf::text).unwrap_or_default()
     }
 }
 
