@@ -62,23 +62,23 @@ proptest! {
         }
     }
 
-    /// The detector casts no ray when nothing is near: every obstacle a ray within
-    /// `reach` hits must be among the near ones.
+    /// The detector casts no ray when nothing is near: every obstacle a ray within `reach`
+    /// hits must count as near, even in a world holding it alone.
     #[test]
-    fn every_obstacle_a_ray_hits_is_among_the_near_ones(
+    fn an_obstacle_a_ray_hits_is_near(
         world in field(),
         origin in (-900.0..900.0f64, -900.0..900.0f64, 1.0..100.0f64),
         reach in 50.0..600.0f64,
         azimuths in prop::collection::vec((0.0..std::f64::consts::TAU, -0.3..0.3f64), 40),
     ) {
         let o = Point3::new(origin.0, origin.1, origin.2);
-        let near = world.obstacles_near(&o, reach);
-        prop_assert!(near.windows(2).all(|w| w[0] < w[1]), "near obstacles ascend: {:?}", near);
         for (az, el) in azimuths {
             let dir = Vector3::new(az.sin() * el.cos(), az.cos() * el.cos(), el.sin());
-            if let Some((index, _)) = brute_ray(&world, &o, &dir, reach) {
-                prop_assert!(near.contains(&index), "hit {} is not among the near {:?}", index, near);
-            }
+            let Some((index, d)) = brute_ray(&world, &o, &dir, reach) else { continue };
+            let ob = &world.obstacles()[index];
+            let only = ObstacleConfig { id: ob.id(), name: ob.name().into(), shape: ob.spec().clone() };
+            let alone = World::new(&WorldConfig { obstacles: vec![only], ..Default::default() }, 1).unwrap();
+            prop_assert!(alone.any_obstacle_near(&o, reach), "obstacle {} is hit at {} m within {} m, yet not near", index, d, reach);
         }
     }
 

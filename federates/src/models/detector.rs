@@ -102,7 +102,7 @@ impl Detector {
         // Rays reach `range_m`: far from every obstacle (most of a flight) there is nothing
         // to cast at. Near some, each ray walks the tree, which prunes far better than
         // testing every near obstacle (a dense field puts hundreds within range).
-        if world.obstacles_near(position, c.range_m).is_empty() {
+        if !world.any_obstacle_near(position, c.range_m) {
             return Vec::new();
         }
         // Per obstacle index: nearest (distance, bearing), leftmost and rightmost bearing.

@@ -201,15 +201,11 @@ impl World {
         best
     }
 
-    /// Indices (ascending) of the obstacles whose boxes come within `reach` of `p` on every
-    /// axis: every obstacle a ray of length `reach` from `p` can meet is among them, so an
-    /// empty answer means no such ray can hit anything.
-    pub fn obstacles_near(&self, p: &Point3<f64>, reach: f64) -> Vec<usize> {
+    /// Whether some obstacle's box comes within `reach` of `p` on every axis. When none
+    /// does, no ray of length `reach` from `p` can meet anything.
+    pub fn any_obstacle_near(&self, p: &Point3<f64>, reach: f64) -> bool {
         let r = Vector3::repeat(reach);
-        let mut near: Vec<usize> =
-            self.index.intersect_aabb(&Aabb::new(p - r, p + r)).map(|i| i as usize).collect();
-        near.sort_unstable();
-        near
+        self.index.intersect_aabb(&Aabb::new(p - r, p + r)).next().is_some()
     }
 
     /// Distance from a point to every obstacle.
