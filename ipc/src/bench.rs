@@ -130,25 +130,39 @@ pub fn run(cfg: &BenchConfig) -> Result<BenchReport, IpcError> {
 
 fn raw_tcp_round_trips(n: usize, size: usize) -> Result<Vec<Duration>, IpcError> {
     let listener = TcpListener::bind("127.0.0.1:0")?;
-    let addr = listener.local_addr()?;
+    let ping = TcpStream::connect(listener.local_addr()?)?;
+    let (pong, _) = listener.accept()?;
+    ping.set_nodelay(true)?;
+    pong.set_nodelay(true)?;
+    echo_round_trips(ping, pong, size, n)
+}
+
+/// `n` timed round trips of `size` bytes: written on `ping`, echoed back on `pong` by a
+/// thread, read again on `ping`. How the floor rows (raw TCP, the relay) are measured.
+pub(crate) fn echo_round_trips<P, Q>(
+    mut ping: P,
+    mut pong: Q,
+    size: usize,
+    n: usize,
+) -> Result<Vec<Duration>, IpcError>
+where
+    P: Read + Write,
+    Q: Read + Write + Send + 'static,
+{
     let echo = std::thread::spawn(move || -> std::io::Result<()> {
-        let (mut s, _) = listener.accept()?;
-        s.set_nodelay(true)?;
         let mut buf = vec![0u8; size];
         for _ in 0..n {
-            s.read_exact(&mut buf)?;
-            s.write_all(&buf)?;
+            pong.read_exact(&mut buf)?;
+            pong.write_all(&buf)?;
         }
         Ok(())
     });
-    let mut s = TcpStream::connect(addr)?;
-    s.set_nodelay(true)?;
     let mut buf = vec![7u8; size];
     let mut times = Vec::with_capacity(n);
     for _ in 0..n {
         let t = Instant::now();
-        s.write_all(&buf)?;
-        s.read_exact(&mut buf)?;
+        ping.write_all(&buf)?;
+        ping.read_exact(&mut buf)?;
         times.push(t.elapsed());
     }
     echo.join().map_err(|_| IpcError::Unexpected("echo thread panicked".into()))??;

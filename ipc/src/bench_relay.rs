@@ -87,26 +87,9 @@ impl Relay {
 
     /// `n` round trips of one frame each, through the relay and back.
     pub fn round_trips(&self, unix: bool, n: usize) -> Result<Vec<Duration>, IpcError> {
-        let mut ping = self.connect(unix)?;
-        let mut pong = self.connect(unix)?;
-        let echo = std::thread::spawn(move || -> std::io::Result<()> {
-            let mut buf = [0u8; FRAME];
-            for _ in 0..n {
-                pong.read_exact(&mut buf)?;
-                pong.write_all(&buf)?;
-            }
-            Ok(())
-        });
-        let mut buf = [7u8; FRAME];
-        let mut times = Vec::with_capacity(n);
-        for _ in 0..n {
-            let t = Instant::now();
-            ping.write_all(&buf)?;
-            ping.read_exact(&mut buf)?;
-            times.push(t.elapsed());
-        }
-        echo.join().map_err(|_| IpcError::Unexpected("relay echo thread panicked".into()))??;
-        Ok(times)
+        let ping = self.connect(unix)?;
+        let pong = self.connect(unix)?;
+        crate::bench::echo_round_trips(ping, pong, FRAME, n)
     }
 
     /// Frames per second from a publisher writing `n` frames (one write each, as a
